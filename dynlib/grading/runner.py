@@ -20,7 +20,10 @@ import hashlib
 import json
 import os
 import resource
+import signal
+import subprocess
 import sys
+import tempfile
 import threading
 import time
 
@@ -124,15 +127,18 @@ def run(job):
 
 def _execute(job, limits, sources, result):
     import nbformat
-    from jupyter_client.manager import AsyncKernelManager
+    import zmq.asyncio
     from nbclient.exceptions import CellTimeoutError, DeadKernelError
 
     from . import sandbox
     from .serialize import ANSWER_MIME
 
     uid = sandbox.pick_uid()
-    result["sandbox"] = {**sandbox.capabilities(), "own_user": uid is not None}
+    boxed = uid is not None and sandbox.capabilities()["namespaces"]
+    result["sandbox"] = {**sandbox.capabilities(), "own_user": uid is not None, "namespaces": boxed}
     folder = sandbox.make_folder(uid)
+    _ACTIVE.update(uid=uid, folder=folder, pgid=None)
+    _write_state(job.get("state"))
     nb = nbformat.v4.new_notebook()
     nb.cells = [nbformat.v4.new_code_cell(s) for s in sources]
     nb.cells.append(nbformat.v4.new_code_cell(harvest_source(job["names"], job.get("calls", {}))))
@@ -141,9 +147,13 @@ def _execute(job, limits, sources, result):
         with open(path, "w", encoding="utf-8") as handle:
             handle.write(text)
         sandbox.give(path, uid)
-    km = AsyncKernelManager(kernel_name="python3")
+    # A context of our own, destroyed after the kernel: each context holds a dozen file
+    # descriptors (its I/O threads' event fds) that the default shared one never gives back.
+    context = zmq.asyncio.Context()
+    km = _box_manager_class()(kernel_name="python3", context=context)
+    km.box = sandbox.box_command(uid, folder, job.get("hide", [])) if boxed else []
     km.connection_file = os.path.join(folder, "kernel.json")
-    if uid is not None and sandbox.capabilities()["namespaces"]:  # no network: talk over Unix sockets
+    if boxed:  # no network in the box: talk over Unix sockets in its folder
         km.transport = "ipc"
         km.ip = os.path.join(folder, "ipc")
     client = _capped_client_class(limits)(
@@ -152,21 +162,23 @@ def _execute(job, limits, sources, result):
         record_timing=False, store_widget_state=False, startup_timeout=60, iopub_timeout=10,
     )
     started = time.monotonic()
-    pgid = [None]
     stop = threading.Event()
 
     def watchdog():
         if not stop.wait(limits["total_seconds"]):
             result["status"] = "timeout"
-            sandbox.end_all(uid, pgid[0])
+            sandbox.end_all(uid, _ACTIVE.get("pgid"))
 
     guard = threading.Thread(target=watchdog, daemon=True)
     client.reset_execution_trackers()
     try:
-        with client.setup_kernel(cwd=folder, env=sandbox.kernel_env(folder),
-                                 preexec_fn=sandbox.preexec(uid, job.get("limits", {}), km.connection_file,
-                                                            folder, job.get("hide", []))):
-            pgid[0] = km.provisioner.pgid if km.provisioner else None
+        # The kernel's own stdin, stdout and stderr are /dev/null: whatever it writes to
+        # fd 1 or 2 (os.write, os.system, sys.__stdout__) reaches no one.
+        with client.setup_kernel(cwd=folder, env=sandbox.kernel_env(folder), cleanup_kc=True,
+                                 stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                 preexec_fn=sandbox.preexec(uid, job.get("limits", {}), km.connection_file)):
+            _ACTIVE["pgid"] = km.provisioner.pgid if km.provisioner else None
+            _write_state(job.get("state"))
             guard.start()
             result["timings"]["start"] = round(time.monotonic() - started, 3)
             for index, cell in enumerate(nb.cells):
@@ -177,12 +189,10 @@ def _execute(job, limits, sources, result):
                 try:
                     client.execute_cell(cell, index)
                 except CellTimeoutError:
-                    result["cells"].append({"cell": index, "status": "timeout"})
+                    result["cells"].append({"cell": index, "status": "timeout", "line": first_line(cell.source)})
                     continue
-                errors = [o for o in cell.outputs if o.get("output_type") == "error"]
                 if not harvest:
-                    result["cells"].append({"cell": index, "status": "error" if errors else "ok",
-                                            **({"error": str(errors[0].get("ename", ""))[:80]} if errors else {})})
+                    result["cells"].append(cell_record(index, cell))
             result["timings"]["execute"] = round(time.monotonic() - started - result["timings"]["start"], 3)
     except DeadKernelError:
         if result["status"] == "ok":
@@ -190,17 +200,124 @@ def _execute(job, limits, sources, result):
     except Exception as err:  # the kernel failed to start or the protocol broke: fail closed
         if result["status"] == "ok":
             result["status"] = "kernel failed"
-            result["message"] = type(err).__name__
+            result["message"] = f"{type(err).__name__}: {str(err)[:200]}"
     finally:
         stop.set()
-        sandbox.end_all(uid, pgid[0])
-        sandbox.remove_folder(folder)
+        _end_active()
+        context.destroy(linger=0)
+        _write_state(None, remove=job.get("state"))
     if result["status"] == "ok":
         result["payload"], problem = _read_payload(nb.cells[-1], ANSWER_MIME, limits)
         if problem:
             result["status"], result["message"] = "no answers", problem
     result["timings"]["total"] = round(time.monotonic() - started, 3)
     return result
+
+
+def first_line(source):
+    """The cell's first non-blank line, shortened: how a student finds the cell in JupyterLab."""
+    lines = [line.strip() for line in source.splitlines() if line.strip()]
+    return (lines[0][:77] + "...") if lines and len(lines[0]) > 80 else (lines[0] if lines else "")
+
+
+def cell_record(index, cell):
+    """Status of one executed cell: ok, or error with the exception's type and message."""
+    errors = [o for o in cell.outputs if o.get("output_type") == "error"]
+    if not errors:
+        return {"cell": index, "status": "ok"}
+    return {"cell": index, "status": "error", "error": str(errors[0].get("ename", ""))[:80],
+            "message": str(errors[0].get("evalue", ""))[:200], "line": first_line(cell.source)}
+
+
+def _box_manager_class():
+    from jupyter_client.manager import AsyncKernelManager
+
+    class BoxManager(AsyncKernelManager):
+        """A kernel manager that puts ``box`` (the ``bwrap`` words) before the kernel's command.
+
+        In the box's PID namespace the kernel's parent is the box's init, never the runner,
+        so ipykernel's watch on its parent (which would end it at once) is turned off:
+        ``bwrap --die-with-parent`` does that job.
+        """
+
+        box = []
+
+        def format_kernel_cmd(self, extra_arguments=None):
+            command = super().format_kernel_cmd(extra_arguments)
+            return [*self.box, *command, "--IPKernelApp.parent_handle=0"] if self.box else command
+
+    return BoxManager
+
+
+# The kernel being run now ({"uid", "folder", "pgid"}), so that a SIGTERM to the runner, or a
+# later batch reading the state file after the runner was killed, can end and remove it.
+_ACTIVE = {}
+
+
+def _end_active():
+    from . import sandbox
+
+    box = dict(_ACTIVE)
+    _ACTIVE.clear()
+    sandbox.end_all(box.get("uid"), box.get("pgid"))
+    if box.get("folder"):
+        sandbox.remove_folder(box["folder"])
+
+
+def _write_state(path, remove=None):
+    if remove:
+        try:
+            os.remove(remove)
+        except OSError:
+            pass
+    if path:
+        tmp = path + ".tmp"
+        with open(tmp, "w", encoding="utf-8") as handle:
+            json.dump({"pid": os.getpid(), **_ACTIVE}, handle)
+        os.replace(tmp, path)
+
+
+def sweep_state(path):
+    """End and remove what a runner that is no longer alive left (read from its state file).
+
+    Safe to call on any state file: a runner that is still alive is left alone, and only
+    the sandbox user id and the kernel folder it recorded are touched.
+    """
+    from . import sandbox
+
+    state = _read_json_file(path)
+    if not isinstance(state, dict):
+        return _remove_quietly(path)
+    try:
+        os.kill(int(state.get("pid")), 0)
+        return None  # still running: not ours to sweep
+    except (ProcessLookupError, TypeError, ValueError):
+        pass
+    except PermissionError:
+        return None
+    uid = state.get("uid")
+    if isinstance(uid, int) and sandbox.UID_BASE <= uid < sandbox.UID_BASE + 5000:
+        sandbox.end_all(uid, None)
+    folder = state.get("folder")
+    if isinstance(folder, str) and os.path.basename(folder).startswith(sandbox.FOLDER_PREFIX) \
+            and os.path.dirname(folder) == tempfile.gettempdir():
+        sandbox.remove_folder(folder)
+    return _remove_quietly(path)
+
+
+def _remove_quietly(path):
+    try:
+        os.remove(path)
+    except OSError:
+        pass
+
+
+def _read_json_file(path):
+    try:
+        with open(path, encoding="utf-8") as handle:
+            return json.load(handle)
+    except (OSError, ValueError):
+        return None
 
 
 def _read_payload(cell, mime, limits):
@@ -229,19 +346,27 @@ def run_job_file(path):
     os.replace(tmp, job["out"])
 
 
+def _on_sigterm(signum, frame):
+    _end_active()
+    os._exit(128 + signum)
+
+
 def main(argv=None):
-    """``runner JOB.json`` runs one job; ``runner --serve`` runs one job per line of stdin
-    (a job file's path), answering ``done`` on stdout after each, until stdin closes."""
+    """``runner JOB.json`` runs one job; ``runner --serve FD`` runs one job per line of stdin
+    (a job file's path), answering ``done <path>`` on file descriptor FD after each, until
+    stdin closes. The replies never share a stream with anything a kernel can write to.
+    SIGTERM ends the kernel being run, removes its folder, and exits."""
     argv = sys.argv[1:] if argv is None else argv
     cap = DEFAULTS["runner_memory_mb"] * 2**20
     resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
+    signal.signal(signal.SIGTERM, _on_sigterm)
     if argv[:1] != ["--serve"]:
         run_job_file(argv[0])
         return 0
+    reply = int(argv[1])
     for line in sys.stdin:
         run_job_file(line.strip())
-        sys.stdout.write("done\n")
-        sys.stdout.flush()
+        os.write(reply, f"done {line.strip()}\n".encode())
     return 0
 
 

@@ -5,23 +5,29 @@
 - resource limits: address space, CPU seconds, file size, open files, processes;
 - when the grader runs as root (Linux): a user id of its own, unused by anyone else, so
   the kernel cannot read root's 0600 files nor touch other kernels, and every process it
-  leaves behind can be found and ended by that id; a private mount namespace in which
-  every non-system top-level folder and the folders named in ``hide`` (the key, the
-  exercise sources, the submissions, the results) are empty, but for the few paths the
-  kernel needs; and a private network namespace with no network at all (the kernel talks
-  to the runner over Unix sockets in its folder).
+  leaves behind can be found and ended by that id;
+- when the grader runs as root and Debian's ``bubblewrap`` (``bwrap``) is installed: the
+  kernel starts inside ``bwrap`` (:func:`box_command`), in private mount, PID, network,
+  IPC and UTS namespaces. It sees the system folders read-only, its own folder, the
+  virtual environment, the Python installation and the ``dynlib`` package; nothing else
+  (no /root, /home, /work, /srv, /opt, nor the key, sources, submissions and results
+  folders named in ``hide``); empty private /tmp, /dev/shm, /var/tmp and /run (with
+  /run/lock) of capped size; no network (it talks to the runner over Unix sockets in
+  its folder); only its own processes (PID namespace). When the runner ends or dies,
+  ``bwrap`` ends every process of the namespace (``--die-with-parent``).
 
 >>> env = kernel_env("/tmp/box")
 >>> env["HOME"], "PYTHONPATH" in env
 ('/tmp/box', False)
 """
 
-import ctypes
+import functools
 import os
 import pwd
 import resource
 import shutil
 import signal
+import subprocess
 import sys
 import tempfile
 
@@ -33,8 +39,8 @@ DEFAULTS = {
     "open_files": 256,
 }
 UID_BASE = 61000
-CLONE_NEWNS, CLONE_NEWNET = 0x00020000, 0x40000000
-MS_BIND, MS_MOVE, MS_REC, MS_PRIVATE = 4096, 8192, 16384, 1 << 18
+SCRATCH_MB = 16              # size of each private tmpfs: /tmp, /dev/shm, /var/tmp, /run
+FOLDER_PREFIX = "dynlib-grade-"
 
 
 def kernel_env(folder):
@@ -65,25 +71,25 @@ _support = {}
 
 
 def capabilities():
-    """What this machine lets the sandbox do: {"own_user": bool, "namespaces": bool}.
+    """What this machine lets the sandbox do: {"own_user", "namespaces", "bwrap"}.
 
-    Namespaces need root and a kernel that allows them (some containers do not); without
-    them the kernel can run as its own user only if that user can reach the Python
-    installation (pyenv under root's 0700 home cannot be reached).
+    ``namespaces`` (the ``bwrap`` box) needs root, ``bwrap`` and ``setpriv`` on the PATH,
+    and a kernel that allows namespaces (some containers do not): a trial box is started
+    once to find out. Without namespaces the kernel can run as its own user only if that
+    user can reach the Python installation (pyenv under root's 0700 home cannot be
+    reached).
     """
     if not _support:
-        namespaces = False
-        if os.geteuid() == 0:
-            pid = os.fork()
-            if pid == 0:
-                try:
-                    _libc_call("unshare", CLONE_NEWNS | CLONE_NEWNET)
-                    os._exit(0)
-                except BaseException:
-                    os._exit(1)
-            namespaces = os.waitpid(pid, 0)[1] == 0
+        tool = shutil.which("bwrap")
+        namespaces = os.geteuid() == 0 and tool is not None and shutil.which("setpriv") is not None
+        if namespaces:
+            trial = [tool, "--unshare-pid", "--unshare-net", "--ro-bind", "/", "/", "--proc", "/proc",
+                     "--dev", "/dev", "--", "true"]
+            namespaces = subprocess.run(trial, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                                        stderr=subprocess.DEVNULL, check=False).returncode == 0
         reachable = _reachable_by_others(os.path.realpath(sys.base_prefix))
-        _support.update(own_user=os.geteuid() == 0 and (namespaces or reachable), namespaces=namespaces)
+        _support.update(own_user=os.geteuid() == 0 and (namespaces or reachable), namespaces=namespaces,
+                        bwrap=tool)
     return dict(_support)
 
 
@@ -124,7 +130,7 @@ def pick_uid():
 
 
 def make_folder(uid):
-    folder = tempfile.mkdtemp(prefix="dynlib-grade-")
+    folder = tempfile.mkdtemp(prefix=FOLDER_PREFIX)
     os.chmod(folder, 0o700)
     if uid is not None:
         os.chown(folder, uid, uid)
@@ -137,22 +143,12 @@ def give(path, uid):
         os.chown(path, uid, uid)
 
 
-def _libc_call(name, *args):
-    libc = ctypes.CDLL(None, use_errno=True)
-    if getattr(libc, name)(*args) != 0:
-        err = ctypes.get_errno()
-        raise OSError(err, f"{name}: {os.strerror(err)}")
-
-
-def _mount(source, target, fstype, flags, data):
-    enc = lambda x: None if x is None else x.encode()  # noqa: E731
-    _libc_call("mount", enc(source), enc(target), enc(fstype), ctypes.c_ulong(flags), enc(data))
-
-
-# Top-level folders of a Linux system that hold no one's work: left visible to the kernel.
-# Every other top-level folder (/root, /home, /tmp, /work, /srv, /opt, ...) is covered.
+# Top-level folders of a Linux system that hold no one's work: shown read-only to the kernel.
+# Every other top-level folder (/root, /home, /tmp, /work, /srv, /opt, ...) is left out.
 SYSTEM_ROOTS = {"bin", "boot", "dev", "etc", "lib", "lib32", "lib64", "libx32", "proc", "run",
                 "sbin", "sys", "usr", "var"}
+# Writable scratch places every program expects; each is a fresh, empty, capped tmpfs.
+SCRATCH = ("/tmp", "/dev/shm", "/var/tmp", "/run")
 
 
 def _outermost(paths):
@@ -163,44 +159,96 @@ def _outermost(paths):
     return kept
 
 
-def isolate(folder, hide):
-    """Enter private mount and network namespaces in which the kernel sees only what it needs.
+def _inside(path, others):
+    return any(path != o and path.startswith(o.rstrip(os.sep) + os.sep) for o in others)
 
-    Every top-level folder that is not a system folder (``SYSTEM_ROOTS``) is covered by an
-    empty tmpfs, and so is every folder in ``hide`` (the key, the exercise sources, the
-    submissions, the results) wherever it lies; then exactly the paths the kernel needs are
-    mounted back at their own places: its folder, the virtual environment, the Python
-    installation and the dynlib package. So other checkouts of the course (another copy
-    of the sources with solutions, say), other kernels' folders and root's home are out
-    of sight, whatever their file modes.
+
+def _parents(paths):
+    """Every ancestor folder of ``paths`` but ``/``, outermost first."""
+    found = set()
+    for path in paths:
+        path = os.path.dirname(path)
+        while path != os.path.dirname(path):
+            found.add(path)
+            path = os.path.dirname(path)
+    return sorted(found, key=lambda p: (p.count(os.sep), p))
+
+
+def needed_paths(folder):
+    """What the kernel must see besides the system: its folder (writable), the virtual
+    environment, the Python installation and the ``dynlib`` package (read-only)."""
+    package = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
+    read_only = _outermost([os.path.realpath(p) for p in (sys.prefix, sys.base_prefix, package)])
+    return os.path.realpath(folder), read_only
+
+
+def box_command(uid, folder, hide=()):
+    """The ``bwrap`` + ``setpriv`` words put before the kernel's command line.
+
+    Mounts are made in order, a later one over an earlier one: system folders read-only,
+    the scratch tmpfs, the needed paths, then an empty tmpfs over each folder in ``hide``,
+    then the needed paths that lie inside a hidden folder once more. ``setpriv`` then
+    drops to ``uid`` with no groups, no capabilities and no way to regain privileges.
     """
-    _libc_call("unshare", CLONE_NEWNS | CLONE_NEWNET)
-    _mount(None, "/", None, MS_REC | MS_PRIVATE, None)
-    needed = _outermost([os.path.realpath(folder), os.path.realpath(sys.prefix),
-                         os.path.realpath(sys.base_prefix),
-                         os.path.dirname(os.path.dirname(os.path.realpath(__file__)))])
-    # Park each needed path on a mount of its own, out of the way of what gets covered.
-    stage = tempfile.mkdtemp(prefix="dynlib-stage-", dir="/run")
-    _mount("tmpfs", stage, "tmpfs", 0, "mode=0700,size=64k")
-    parked = []
-    for index, path in enumerate(needed):
-        spot = os.path.join(stage, str(index))
-        os.mkdir(spot)
-        _mount(path, spot, None, MS_BIND | MS_REC, None)
-        parked.append((spot, path))
-    tops = [os.path.join("/", name) for name in os.listdir("/") if name not in SYSTEM_ROOTS]
-    for path in _outermost([os.path.realpath(p) for p in [*tops, *hide]]):
+    words = [capabilities()["bwrap"] or "bwrap", "--die-with-parent", "--unshare-pid", "--unshare-net",
+             "--unshare-ipc", "--unshare-uts", "--unshare-cgroup-try", "--hostname", "sandbox"]
+    for name in sorted(os.listdir("/")):
+        path = "/" + name
+        if name not in SYSTEM_ROOTS or name in ("dev", "proc", "run"):
+            continue
+        if os.path.islink(path):
+            words += ["--symlink", os.readlink(path), path]
+        elif os.path.isdir(path):
+            words += ["--ro-bind", path, path]
+    words += ["--dev", "/dev", "--proc", "/proc"]
+    size = str(SCRATCH_MB * 2**20)
+    for path in SCRATCH:
         if os.path.isdir(path) and not os.path.islink(path):
-            _mount("tmpfs", path, "tmpfs", 0, "mode=0755,size=64k")
-    for spot, path in parked:
-        os.makedirs(path, exist_ok=True)
-        _mount(spot, path, None, MS_MOVE, None)
-    _libc_call("umount", stage.encode())
-    os.rmdir(stage)
+            words += ["--perms", "0755" if path == "/run" else "1777", "--size", size, "--tmpfs", path]
+    words += ["--perms", "1777", "--dir", "/run/lock"]
+    own, read_only = needed_paths(folder)
+    binds = [["--ro-bind", p, p] for p in read_only] + [["--bind", own, own]]
+    present = [os.path.join("/", n) for n in SYSTEM_ROOTS] + list(SCRATCH)
+    for parent in _parents([own, *read_only]):
+        if parent not in present and not _inside(parent, present):  # bwrap would make it 0700
+            words += ["--perms", "0755", "--dir", parent]
+    for bind in binds:
+        words += bind
+    hidden = _outermost([os.path.realpath(p) for p in hide if os.path.isdir(p) and os.path.realpath(p) != "/"])
+    for path in hidden:
+        words += ["--perms", "0755", "--size", "65536", "--tmpfs", path]
+    for bind in binds:
+        if _inside(bind[2], hidden):
+            words += bind
+    words += ["--chdir", own, "--", shutil.which("setpriv") or "setpriv", f"--reuid={uid}", f"--regid={uid}",
+              "--clear-groups", "--no-new-privs", "--inh-caps=-all", "--bounding-set=-all", "--"]
+    return words
 
 
-def preexec(uid, limits, connection_file, folder=None, hide=()):
-    """The function Popen runs in the kernel's process just before the kernel starts."""
+@functools.lru_cache(maxsize=None)
+def check_kernel_dynlib():
+    """Raise ValueError unless the kernel's Python imports this very ``dynlib``.
+
+    A kernel starts from a clean environment in its own folder; if the grader was started
+    from a folder that holds another copy of ``dynlib`` (or the venv points elsewhere), the
+    kernel would import a different copy, or none, and every student would score 0.
+    """
+    probe = "import importlib.util as u; s = u.find_spec('dynlib'); print(s.origin if s else '')"
+    env = kernel_env(tempfile.gettempdir())
+    done = subprocess.run([sys.executable, "-c", probe], env=env, cwd="/", capture_output=True,
+                          text=True, check=False, timeout=60)
+    theirs = done.stdout.strip()
+    ours = os.path.join(os.path.dirname(os.path.dirname(os.path.realpath(__file__))), "__init__.py")
+    if not theirs or os.path.realpath(theirs) != ours:
+        raise ValueError(
+            f"the grader runs dynlib from {os.path.dirname(ours)}, but a kernel started by "
+            f"{sys.executable} would import {os.path.dirname(theirs) if theirs else 'no dynlib at all'}; "
+            "run dynlib-grade from outside any folder holding a copy of dynlib, with the "
+            "environment dynlib is installed in (e.g. .venv/bin/dynlib-grade)")
+
+
+def preexec(uid, limits, connection_file):
+    """The function Popen runs in the kernel's process (or its ``bwrap``) just before exec."""
     limits = {**DEFAULTS, **limits}
 
     def apply():
@@ -217,12 +265,11 @@ def preexec(uid, limits, connection_file, folder=None, hide=()):
         for which, value in settings:
             resource.setrlimit(which, (value, value))
         if uid is not None:
-            if capabilities()["namespaces"]:
-                isolate(folder, hide)
             os.chown(connection_file, uid, uid)
-            os.setgroups([])
-            os.setgid(uid)
-            os.setuid(uid)
+            if not capabilities()["namespaces"]:  # else setpriv, inside the box, drops to uid
+                os.setgroups([])
+                os.setgid(uid)
+                os.setuid(uid)
 
     return apply
 
