@@ -1,16 +1,21 @@
 """Grade a folder of submissions against one key, two kernels at a time, resumably.
 
-For each submission the batch starts a runner process (:mod:`dynlib.grading.runner`),
+For each submission the batch hands a job to a runner process (:mod:`dynlib.grading.runner`),
 and when it finishes judges its answers in this process (each question in a killable
 fork, :mod:`dynlib.grading.limits`) and writes ``<out>/submissions/<student>.json`` at
-once. Run again, it skips every submission whose result exists for the same notebook
-hash, key and grader version, so an interrupted batch loses nothing. A runner that
-outlives its limit is ended; a submission that cannot be graded scores 0 with its
-status, and the batch goes on. At the end it writes ``gradebook.csv`` and one
-Gradescope ``results.json`` per submission under ``<out>/gradescope/``.
+once. Run again, it keeps every result whose status is ``graded`` for the same notebook
+hash, key and grader version, and grades the rest again (it says how many it retries), so
+an interrupted batch loses nothing and a failure is never final. A runner that outlives its
+limit is ended; a submission that cannot be graded scores 0 with its status, and the batch
+goes on. SIGINT (Ctrl-C) and SIGTERM end every runner, its kernel and everything the kernel
+started, and remove their folders, before the batch stops. At the end it writes
+``gradebook.csv`` and one Gradescope ``results.json`` per submission under ``<out>/gradescope/``.
 
-Submissions: ``<folder>/<student>.ipynb``, or ``<folder>/<student>/<any>.ipynb``
-(one notebook per student folder, as Gradescope and LMS exports have it).
+Submissions: ``<folder>/<student>.ipynb``, or ``<folder>/<student>/<any>.ipynb`` (one notebook
+per student folder, as Gradescope and LMS exports have it). Hidden files and folders (such as
+``.ipynb_checkpoints``) are ignored. A student with two notebooks (``alice.ipynb`` and
+``alice/resubmit.ipynb``, or two in one folder) scores 0 with status ``several notebooks``
+naming them: the grader never picks one.
 """
 
 import datetime
@@ -18,30 +23,54 @@ import hashlib
 import json
 import os
 import random
+import signal
 import subprocess
 import sys
+import threading
 import time
 
 from . import GRADER_VERSION
 from .limits import judge_submission
 from .results import gradebook_csv, gradescope, load_results, versions, write_atomic, write_json
 from .runner import DEFAULTS as RUN_DEFAULTS
+from .runner import sweep_state
+from .sandbox import check_kernel_dynlib
 from .spec import public_spec
 
 PROBES = 8
 
 
 def find_submissions(folder):
-    """(student id, notebook path) pairs, sorted by student id."""
-    found = []
+    """(student id, list of that student's notebook paths) pairs, sorted by student id.
+
+    Hidden names (``.ipynb_checkpoints``, ``.DS_Store``, ...) are skipped. A student
+    folder's notebooks are the ``*.ipynb`` files directly in it; the list may hold none
+    (an empty folder) or several (a problem the batch reports, never resolves).
+    """
+    found = {}
     for name in sorted(os.listdir(folder)):
         path = os.path.join(folder, name)
+        if name.startswith("."):
+            continue
         if name.endswith(".ipynb") and os.path.isfile(path):
-            found.append((name[: -len(".ipynb")], path))
+            found.setdefault(name[: -len(".ipynb")], []).append(path)
         elif os.path.isdir(path):
-            notebooks = sorted(n for n in os.listdir(path) if n.endswith(".ipynb"))
-            found.append((name, os.path.join(path, notebooks[0]) if notebooks else path))
-    return found
+            inside = sorted(n for n in os.listdir(path) if n.endswith(".ipynb") and not n.startswith("."))
+            found.setdefault(name, []).extend(os.path.join(path, n) for n in inside
+                                              if os.path.isfile(os.path.join(path, n)))
+    return sorted(found.items())
+
+
+def files_hash(paths):
+    """SHA-256 of one file, or of the list of the files' hashes (None if one is unreadable)."""
+    hashes = [file_hash(p) for p in paths]
+    if None in hashes or not hashes:
+        return None
+    return hashes[0] if len(hashes) == 1 else hashlib.sha256(" ".join(hashes).encode()).hexdigest()
+
+
+class Interrupted(Exception):
+    """The batch got SIGINT or SIGTERM; everything it started has been ended."""
 
 
 def file_hash(path):
@@ -65,6 +94,7 @@ class Batch:
         self.seed = seed if seed is not None else int(self.key_sha[:8], 16)
         self.log = log
         self.spec = self.key["spec"]
+        check_kernel_dynlib()
         for sub in ("submissions", "gradescope", ".work"):
             os.makedirs(os.path.join(self.out, sub), exist_ok=True)
         os.chmod(self.out, 0o700)
@@ -95,57 +125,106 @@ class Batch:
             "limits": self.limits,
             "hide": hide,
             "out": os.path.join(work, f"{student}.run.json"),
+            "state": os.path.join(work, f"{student}.state.json"),
         }, probes
 
     def result_path(self, student):
         return os.path.join(self.out, "submissions", f"{student}.json")
 
-    def done(self, student, path):
-        try:
-            with open(self.result_path(student), encoding="utf-8") as handle:
-                old = json.load(handle)
-        except (OSError, ValueError):
-            return False
-        return (old.get("sha256") == file_hash(path) and old.get("key_sha256") == self.key_sha
+    def previous(self, student):
+        """The stored result of ``student`` (None if there is none or it cannot be read)."""
+        return _read_json(self.result_path(student))
+
+    def done(self, student, paths):
+        """Whether ``student`` was graded (status ``graded``) from these very files, key and grader."""
+        old = self.previous(student)
+        return (isinstance(old, dict) and old.get("status") == "graded" and old.get("sha256") == files_hash(paths)
+                and old.get("key_sha256") == self.key_sha
                 and old.get("versions", {}).get("dynlib-grade") == GRADER_VERSION)
 
     # -- the loop ------------------------------------------------------------------------------
 
     def run(self):
-        todo = [(s, p) for s, p in find_submissions(self.submissions) if not self.done(s, p)]
-        self.log(f"{len(todo)} submissions to grade ({self.jobs} at a time)")
+        """Grade every submission not yet graded; return the time spent per stage (seconds).
+
+        Raises :class:`Interrupted` after SIGINT or SIGTERM, once every process the batch
+        started is ended and its folders removed (results written so far are kept).
+        """
+        self.sweep()
+        found = find_submissions(self.submissions)
+        todo = [(s, p) for s, p in found if not self.done(s, p)]
+        retried = sum(1 for s, _ in todo if (self.previous(s) or {}).get("status", "graded") != "graded")
+        self.log(f"{len(todo)} submissions to grade ({self.jobs} at a time): {retried} retried "
+                 f"(their earlier status was not 'graded'), {len(found) - len(todo)} kept from earlier runs")
         limits = {**RUN_DEFAULTS, **self.limits}
-        slots = [_Worker() for _ in range(min(self.jobs, len(todo)))]
         timing = {"runner": 0.0, "start": 0.0, "execute": 0.0, "judge": 0.0}
-        try:
-            while todo or any(w.busy for w in slots):
+        for student, paths in [t for t in todo if len(t[1]) != 1]:
+            self.log(self.report(self.unrunnable(student, paths)))
+        todo = [(s, p[0]) for s, p in todo if len(p) == 1]
+        slots = [_Worker(os.path.join(self.out, ".work")) for _ in range(min(self.jobs, len(todo)))]
+        with _signals_raise(Interrupted):
+            try:
+                while todo or any(w.busy for w in slots):
+                    for worker in slots:
+                        if not worker.busy and todo:
+                            student, path = todo.pop(0)
+                            job, probes = self.job(student, path)
+                            job_path = job["out"][: -len(".run.json")] + ".job.json"
+                            write_atomic(job_path, json.dumps(job))
+                            worker.submit(job_path, (student, path, job, probes))
+                    finished = [w for w in slots if w.busy and w.finished(limits["total_seconds"] + 60)]
+                    if not finished:
+                        time.sleep(0.02)
+                        continue
+                    for worker in finished:
+                        (student, path, job, probes), elapsed = worker.take()
+                        timing["runner"] += elapsed
+                        result = self.finish(student, path, job, probes)
+                        for part in ("start", "execute", "judge"):
+                            timing[part] += result["timings"].get(part, 0.0)
+                        self.log(self.report(result))
+            finally:
                 for worker in slots:
-                    if not worker.busy and todo:
-                        student, path = todo.pop(0)
-                        job, probes = self.job(student, path)
-                        job_path = job["out"][: -len(".run.json")] + ".job.json"
-                        write_atomic(job_path, json.dumps(job))
-                        worker.submit(job_path, (student, path, job, probes))
-                finished = [w for w in slots if w.busy and w.finished(limits["total_seconds"] + 60)]
-                if not finished:
-                    time.sleep(0.02)
-                    continue
-                for worker in finished:
-                    (student, path, job, probes), elapsed = worker.take()
-                    timing["runner"] += elapsed
-                    result = self.finish(student, path, job, probes)
-                    for part in ("start", "execute", "judge"):
-                        timing[part] += result["timings"].get(part, 0.0)
-                    self.log(f"{student}: {result['score']}/{result['max_score']} ({result['status']})")
-        finally:
-            for worker in slots:
-                worker.close()
+                    worker.stop()
+                for worker in slots:
+                    worker.close()
+                self.sweep()
         self.write_summaries()
         return timing
 
-    def finish(self, student, path, job, probes):
-        run = _read_json(job["out"]) or {"status": "runner failed", "message": "the runner stopped unexpectedly",
-                                         "payload": None, "cells": [], "timings": {}, "sha256": file_hash(path)}
+    @staticmethod
+    def report(result):
+        return f"{result['student']}: {result['score']}/{result['max_score']} ({result['status']})"
+
+    def sweep(self):
+        """End and remove what runners killed earlier left behind (their state files say what),
+        and drop stale job files; results are never touched."""
+        work = os.path.join(self.out, ".work")
+        for name in os.listdir(work):
+            path = os.path.join(work, name)
+            if name.endswith(".state.json"):
+                sweep_state(path)
+            elif name.endswith((".job.json", ".run.json", ".tmp")) and not _Worker.live(work):
+                os.remove(path)
+
+    def unrunnable(self, student, paths):
+        """The result of a student who handed in no notebook, or several: 0, with a status naming them."""
+        names = [os.path.relpath(p, self.submissions) for p in paths]
+        if names:
+            status = "several notebooks"
+            message = (f"{len(names)} notebooks were handed in for {student}: {', '.join(names)}; "
+                       "hand in exactly one (the grader does not choose)")
+        else:
+            status = "no notebook"
+            message = f"the folder {student}/ holds no notebook (.ipynb)"
+        run = {"status": status, "message": message, "payload": None, "cells": [], "timings": {},
+               "sha256": files_hash(paths)}
+        return self.finish(student, paths[0] if paths else os.path.join(self.submissions, student), None, {}, run)
+
+    def finish(self, student, path, job, probes, run=None):
+        if run is None:
+            run = _read_json(job["out"]) or {"status": "runner failed", "message": "the runner stopped unexpectedly",
+                                             "payload": None, "cells": [], "timings": {}, "sha256": file_hash(path)}
         began = time.monotonic()
         questions = self.spec["questions"]
         params = {}
@@ -157,6 +236,7 @@ class Batch:
                          "feedback": [run.get("message") or f"the notebook could not be graded ({run['status']})"],
                          "evidence": ""} for q in questions]
             status = run["status"]
+        verdicts = [_explain_unanswered(v, run.get("cells", [])) for v in verdicts]
         notes = []
         claimed = (run.get("payload") or {}).get("student_id") if isinstance(run.get("payload"), dict) else None
         if self.spec.get("params") and claimed != student:
@@ -186,7 +266,7 @@ class Batch:
         }
         write_json(self.result_path(student), result)
         write_json(os.path.join(self.out, "gradescope", f"{student}.json"), gradescope(result))
-        for leftover in (job["out"], job["out"][: -len(".run.json")] + ".job.json"):
+        for leftover in (job["out"], job["out"][: -len(".run.json")] + ".job.json") if job else ():
             if os.path.exists(leftover):
                 os.remove(leftover)
         return result
@@ -197,13 +277,60 @@ class Batch:
         write_atomic(os.path.join(self.out, "gradebook.csv"), gradebook_csv(results, names))
 
 
-class _Worker:
-    """One runner process (``runner --serve``) kept for many submissions, replaced when it dies
-    or overruns; ``submit`` hands it a job file, ``finished`` says when the job is over."""
+def _explain_unanswered(verdict, cells):
+    """Say so when an unanswered question's cell failed: the student did answer, the cell broke."""
+    failed = [c for c in cells if c.get("status") != "ok" and verdict.get("question") in c.get("sets", ())]
+    if verdict.get("status") != "unanswered" or not failed:
+        return verdict
+    cell = failed[0]
+    what = f"{cell.get('error', '')}: {cell.get('message', '')}" if cell["status"] == "error" else "ran out of time"
+    return {**verdict, "feedback": [f"{verdict['question']} was not set because the cell starting "
+                                    f"{cell.get('line', '')!r} failed ({what})"]}
 
-    def __init__(self):
-        self.proc = None
-        self.item = None
+
+class _signals_raise:
+    """Within ``with``, SIGINT and SIGTERM raise ``error`` (in the main thread only)."""
+
+    def __init__(self, error):
+        self.error, self.saved, self.fired = error, {}, False
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            for signum in (signal.SIGINT, signal.SIGTERM):
+                self.saved[signum] = signal.signal(signum, self.handle)
+        return self
+
+    def handle(self, signum, frame):
+        if not self.fired:  # a second Ctrl-C must not cut the clean-up short
+            self.fired = True
+            raise self.error(f"stopped by {signal.Signals(signum).name}")
+
+    def __exit__(self, *exc):
+        for signum, handler in self.saved.items():
+            signal.signal(signum, handler)
+        return False
+
+
+class _Worker:
+    """One runner process (``runner --serve FD``) kept for many submissions, replaced when it dies
+    or overruns; ``submit`` hands it a job file, ``finished`` says when the job is over.
+
+    The runner answers on a pipe of its own (FD), and its stdout and stderr are /dev/null, so no
+    output of a kernel can be mistaken for an answer. It runs in a session of its own, so a
+    Ctrl-C in the terminal reaches the batch only; ``close`` ends it with SIGTERM (it then ends
+    its kernel and removes its folder), or SIGKILL after a grace period (the batch then sweeps
+    what its state file names).
+    """
+
+    GRACE_SECONDS = 10
+    _alive = {}
+
+    def __init__(self, work):
+        self.work, self.proc, self.item, self.reply, self.buffer = work, None, None, None, b""
+
+    @classmethod
+    def live(cls, work):
+        return any(w.proc is not None and w.proc.poll() is None for w in cls._alive.get(work, ()))
 
     @property
     def busy(self):
@@ -211,34 +338,70 @@ class _Worker:
 
     def submit(self, job_path, item):
         if self.proc is None or self.proc.poll() is not None:
-            self.proc = subprocess.Popen([sys.executable, "-m", "dynlib.grading.runner", "--serve"],
-                                         stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                                         stderr=subprocess.DEVNULL, text=True)
-            os.set_blocking(self.proc.stdout.fileno(), False)
-        self.item, self.started = item, time.monotonic()
-        self.proc.stdin.write(job_path + "\n")
-        self.proc.stdin.flush()
+            self.close()
+            read_fd, write_fd = os.pipe()
+            try:
+                self.proc = subprocess.Popen([sys.executable, "-m", "dynlib.grading.runner", "--serve", str(write_fd)],
+                                             stdin=subprocess.PIPE, stdout=subprocess.DEVNULL,
+                                             stderr=subprocess.DEVNULL, pass_fds=(write_fd,), text=True,
+                                             start_new_session=True)
+            finally:
+                os.close(write_fd)
+            self.reply, self.buffer = read_fd, b""
+            os.set_blocking(read_fd, False)
+            self._alive.setdefault(self.work, set()).add(self)
+        self.item, self.started, self.job_path = item, time.monotonic(), job_path
+        try:
+            self.proc.stdin.write(job_path + "\n")
+            self.proc.stdin.flush()
+        except OSError:
+            pass  # the runner died just now: finished() sees it and the job gets its status
 
     def finished(self, limit):
-        if self.proc.poll() is not None:
+        try:
+            chunk = os.read(self.reply, 4096)
+        except BlockingIOError:
+            chunk = None
+        if chunk:
+            self.buffer += chunk
+        if f"done {self.job_path}\n".encode() in self.buffer:
+            self.buffer = b""
             return True
-        line = self.proc.stdout.readline()
-        if line:
+        if self.proc.poll() is not None or chunk == b"":
+            self.close()
             return True
         if time.monotonic() - self.started > limit:
             self.close()
             return True
         return False
 
+    def stop(self):
+        """Ask the runner to end (SIGTERM); ``close`` waits for it."""
+        if self.proc is not None and self.proc.poll() is None:
+            self.proc.terminate()
+
     def take(self):
         item, self.item = self.item, None
         return item, time.monotonic() - self.started
 
     def close(self):
-        if self.proc is not None and self.proc.poll() is None:
-            self.proc.kill()
-            self.proc.wait()
-        self.proc = None
+        if self.proc is not None:
+            if self.proc.poll() is None:
+                self.proc.terminate()
+                try:
+                    self.proc.wait(self.GRACE_SECONDS)
+                except subprocess.TimeoutExpired:
+                    self.proc.kill()
+                    self.proc.wait()
+            if self.proc.stdin:
+                try:
+                    self.proc.stdin.close()
+                except OSError:
+                    pass
+        if self.reply is not None:
+            os.close(self.reply)
+        self.proc, self.reply = None, None
+        self._alive.get(self.work, set()).discard(self)
 
 
 def _read_json(path):

@@ -19,6 +19,7 @@ submission's total wall-clock time is spent; outputs beyond a cap are dropped.
 import hashlib
 import json
 import os
+import re
 import resource
 import signal
 import subprocess
@@ -161,6 +162,7 @@ def _execute(job, limits, sources, result):
         shutdown_kernel="immediate",
         record_timing=False, store_widget_state=False, startup_timeout=60, iopub_timeout=10,
     )
+    answer_names = [*job["names"], *job.get("calls", {})]
     started = time.monotonic()
     stop = threading.Event()
 
@@ -189,10 +191,11 @@ def _execute(job, limits, sources, result):
                 try:
                     client.execute_cell(cell, index)
                 except CellTimeoutError:
-                    result["cells"].append({"cell": index, "status": "timeout", "line": first_line(cell.source)})
+                    result["cells"].append({"cell": index, "status": "timeout", "line": first_line(cell.source),
+                                            "sets": assigned_names(cell.source, answer_names)})
                     continue
                 if not harvest:
-                    result["cells"].append(cell_record(index, cell))
+                    result["cells"].append(cell_record(index, cell, answer_names))
             result["timings"]["execute"] = round(time.monotonic() - started - result["timings"]["start"], 3)
     except DeadKernelError:
         if result["status"] == "ok":
@@ -220,13 +223,25 @@ def first_line(source):
     return (lines[0][:77] + "...") if lines and len(lines[0]) > 80 else (lines[0] if lines else "")
 
 
-def cell_record(index, cell):
-    """Status of one executed cell: ok, or error with the exception's type and message."""
+def assigned_names(source, names):
+    """Which of ``names`` the cell's source sets (``name = ...`` or ``def name(``), by its text.
+
+    >>> assigned_names("x = 1\\ndef f(q):\\n    return q", ["x", "f", "y"])
+    ['x', 'f']
+    """
+    return [n for n in names if re.search(rf"^\s*(def\s+{re.escape(n)}\s*\(|{re.escape(n)}\s*(:[^=]*)?=[^=])",
+                                          source, re.MULTILINE)]
+
+
+def cell_record(index, cell, names=()):
+    """Status of one executed cell: ok, or error with the exception's type and message, the
+    cell's first line and the answer names it sets."""
     errors = [o for o in cell.outputs if o.get("output_type") == "error"]
     if not errors:
         return {"cell": index, "status": "ok"}
     return {"cell": index, "status": "error", "error": str(errors[0].get("ename", ""))[:80],
-            "message": str(errors[0].get("evalue", ""))[:200], "line": first_line(cell.source)}
+            "message": str(errors[0].get("evalue", ""))[:200], "line": first_line(cell.source),
+            "sets": assigned_names(cell.source, names)}
 
 
 def _box_manager_class():
