@@ -10,7 +10,7 @@ JB     := $(VENV)/bin/jupyter-book
 STAMP  := $(VENV)/.installed
 JOBS   ?= 2
 
-.PHONY: book test test-lib test-notebooks test-book test-browser lab notebooks bench chromium clean
+.PHONY: book test test-lib test-notebooks test-book test-browser lab notebooks bench chromium bwrap clean
 
 $(STAMP): requirements.txt pyproject.toml
 	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info < (3, 11) and "Python 3.11 or newer is needed (set PYTHON=...)")'
@@ -25,7 +25,7 @@ book: $(STAMP)
 
 test: test-lib test-notebooks test-book test-browser
 
-test-lib: $(STAMP)
+test-lib: $(STAMP) bwrap
 	$(PY) -m pytest -n $(JOBS) -q tests dynlib --ignore=tests/test_book_pages.py
 
 test-notebooks: $(STAMP)
@@ -45,6 +45,15 @@ chromium:
 	    (apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q chromium fonts-noto-cjk) >/dev/null \
 	      || echo "could not install chromium: the browser check will be skipped"; \
 	  else echo "chromium is missing and cannot be installed here (needs root and apt): the browser check will be skipped"; fi; }
+
+# Debian's bubblewrap: the grader's sandbox (namespaces, private tmpfs, PID namespace); installed
+# when missing and we may (root + apt). Without it the grader falls back (exercises/GRADING.md).
+bwrap:
+	@command -v bwrap >/dev/null 2>&1 || { \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+	    (apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q bubblewrap) >/dev/null \
+	      || echo "could not install bubblewrap: the grader will run kernels without namespaces"; \
+	  else echo "bubblewrap is missing and cannot be installed here (needs root and apt): the grader will run kernels without namespaces"; fi; }
 
 lab: $(STAMP)
 	$(VENV)/bin/jupyter lab chapters

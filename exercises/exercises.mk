@@ -4,19 +4,20 @@
 #   make exercises-run      re-run the exercise sources, store their outputs, then make exercises
 #   make book-instructor    the book with solutions, in _build/instructor/_build/html
 #   make grade KEY=... SUBMISSIONS=... OUT=...   grade a folder of submitted notebooks
+#   make autograder KEY=... [ZIP=autograder.zip]  the Gradescope autograder of one exercise
 
 EXERCISE_SRC := $(wildcard exercises/src/ex_*.ipynb)
 
-.PHONY: exercises exercises-students exercises-run book-instructor grade
+.PHONY: exercises exercises-students exercises-run book-instructor grade autograder
 
-exercises: $(STAMP)
+exercises: $(STAMP) bwrap
 	$(PY) -m dynlib.grading.cli build
 
 # Student notebooks only: no kernel is started (what the student book needs).
 exercises-students: $(STAMP)
 	$(PY) -m dynlib.grading.cli build --no-key
 
-exercises-run: $(STAMP)
+exercises-run: $(STAMP) bwrap
 	$(PY) tools/run_notebooks.py $(EXERCISE_SRC)
 	$(PY) -m dynlib.grading.cli build
 
@@ -27,7 +28,11 @@ book-instructor: $(STAMP)
 	  --path-output _build/instructor .
 	@echo "The instructor book is in _build/instructor/_build/html/index.html"
 
-grade: $(STAMP)
+grade: $(STAMP) bwrap
 	@test -n "$(KEY)" -a -n "$(SUBMISSIONS)" -a -n "$(OUT)" || \
 	  { echo "usage: make grade KEY=exercises/_key/ID.key.json SUBMISSIONS=folder OUT=results/ID"; exit 1; }
 	$(PY) -m dynlib.grading.cli grade $(KEY) $(SUBMISSIONS) --out $(OUT) --jobs $(JOBS)
+
+autograder: $(STAMP)
+	@test -n "$(KEY)" || { echo "usage: make autograder KEY=exercises/_key/ID.key.json [ZIP=autograder.zip]"; exit 1; }
+	$(PY) -m dynlib.grading.cli gradescope $(KEY) --out $(or $(ZIP),autograder.zip)

@@ -3,10 +3,13 @@
     dynlib-grade build [--src exercises/src] [--student exercises] [--key exercises/_key]
     dynlib-grade grade KEY SUBMISSIONS --out RESULTS [--jobs 2] [--seed N] [--gradescope FILE]
     dynlib-grade validate NOTEBOOK [--spec PUBLIC.json]
+    dynlib-grade gradescope KEY --out autograder.zip
     dynlib-grade instructor-book [--toc _toc.yml] [--config _config.yml] [--out exercises/_instructor]
 
 Exit status: 0 on success; 1 when something could not be done (a message says what);
-``validate`` exits 1 when the notebook has a cell that fails or an answer of the wrong form.
+``validate`` exits 1 when the notebook has a cell that fails, an answer of the wrong form or
+the placeholder ``STUDENT_ID``; ``grade`` exits 130 when stopped by SIGINT or SIGTERM (the
+results so far are kept: run it again to resume).
 """
 
 import argparse
@@ -26,7 +29,10 @@ def _limits(args):
 
 def cmd_build(args):
     from .build import build
+    from .sandbox import check_kernel_dynlib
 
+    if not args.no_key:
+        check_kernel_dynlib()
     only = set(args.only) if args.only else None
     built = build(args.src, args.student, args.key, only=only, with_key=not args.no_key)
     print(f"built {len(built)} exercises")
@@ -43,15 +49,24 @@ def cmd_grade(args):
     if not os.path.isdir(args.submissions):
         print(f"dynlib-grade: no submissions folder {args.submissions!r}", file=sys.stderr)
         return 1
+    from .batch import Interrupted
     from .sandbox import capabilities
 
     sandbox = capabilities()
     if not sandbox["own_user"] or not sandbox["namespaces"]:
+        missing = " (bubblewrap is not installed: apt-get install bubblewrap)" if os.geteuid() == 0 \
+            and not sandbox["bwrap"] else ""
         print("dynlib-grade: warning: submissions will run with "
-              + ("your own rights" if not sandbox["own_user"] else "their own user id but no private mounts or network")
+              + ("your own rights" if not sandbox["own_user"] else "their own user id but no private mounts, "
+                 "process namespace or network isolation" + missing)
               + "; see the security section of exercises/GRADING.md", file=sys.stderr)
     batch = Batch(args.key, args.submissions, args.out, jobs=args.jobs, limits=_limits(args), seed=args.seed)
-    timing = batch.run()
+    try:
+        timing = batch.run()
+    except Interrupted as err:
+        print(f"dynlib-grade: {err}: every kernel was ended; the results so far are in {args.out}; "
+              "run the same command again to resume", file=sys.stderr)
+        return 130
     print(f"results in {args.out}: gradebook.csv, submissions/, gradescope/")
     print("time spent (seconds, summed over submissions): " + ", ".join(f"{k} {v:.1f}" for k, v in timing.items()))
     if args.gradescope:
@@ -66,8 +81,9 @@ def cmd_grade(args):
 
 
 def cmd_validate(args):
-    from .checker import public_checks, public_sample
+    from .checker import PLACEHOLDER_ID, public_checks, public_sample
     from .runner import run
+    from .sandbox import check_kernel_dynlib
 
     spec_path = args.spec or _find_public_spec(args.notebook)
     if spec_path is None:
@@ -80,6 +96,7 @@ def cmd_validate(args):
     calls = {q["name"]: [public_sample(q["args"])] for q in questions if q["kind"] == "function"}
     job = {"notebook": args.notebook, "names": [q["name"] for q in questions if q["kind"] != "function"],
            "calls": calls, "files": {os.path.basename(spec_path): json.dumps(public)}, "limits": _limits(args)}
+    check_kernel_dynlib()
     print(f"running {args.notebook} from top to bottom in a fresh kernel ...")
     result = run(job)
     if result["status"] != "ok":
@@ -87,17 +104,45 @@ def cmd_validate(args):
         return 1
     failed = [c for c in result["cells"] if c["status"] != "ok"]
     for cell in failed:
-        print(f"✗ code cell {cell['cell'] + 1}: {cell['status']} {cell.get('error', '')}")
+        print(f"✗ the cell starting {cell.get('line', '')!r} {describe_failure(cell)}")
     bad = bool(failed)
     payload = result["payload"]
+    if payload.get("student_id") == PLACEHOLDER_ID:
+        bad = True
+        print(f"✗ STUDENT_ID is still {PLACEHOLDER_ID!r}: set it to your student id (your parameters "
+              "and the grading of your notebook depend on it)")
     for q in questions:
         tree = (payload["calls"].get(q["name"]) or [["Unanswered"]])[0] if q["kind"] == "function" \
             else payload["answers"].get(q["name"], ["Unanswered"])
+        broke = [c for c in failed if q["name"] in c.get("sets", ())]
+        if tree == ["Unanswered"] and broke:
+            bad = True
+            print(f"{q['name']}: ✗ not set, because the cell starting {broke[0].get('line', '')!r} failed")
+            continue
         for good, text in public_checks(q, tree):
             bad |= not good
             print(f"{q['name']}: {'✓' if good else '✗'} {text}")
     print("form checks only: correctness is decided when your notebook is graded")
     return 1 if bad else 0
+
+
+def describe_failure(cell):
+    """``raised NameError: name 'x' is not defined`` or ``ran out of time``, for one cell record."""
+    if cell["status"] == "timeout":
+        return "ran out of time"
+    return f"raised {cell.get('error', 'an error')}: {cell.get('message', '')}".rstrip(": ")
+
+
+def cmd_gradescope(args):
+    from .gradescope import build_autograder
+
+    if not os.path.isfile(args.key):
+        print(f"dynlib-grade: no key file {args.key!r} (run dynlib-grade build first)", file=sys.stderr)
+        return 1
+    names = build_autograder(args.key, args.out)
+    print(f"wrote {args.out} ({', '.join(names)}); it holds the key: keep it private. "
+          "Upload it on Gradescope (exercises/GRADING.md, section Gradescope)")
+    return 0
 
 
 def _find_public_spec(notebook):
@@ -153,6 +198,11 @@ def parser():
     v.add_argument("notebook")
     v.add_argument("--spec", help="the exercise's .public.json (default: the one the notebook loads)")
     v.set_defaults(func=cmd_validate)
+
+    z = sub.add_parser("gradescope", help="write a Gradescope autograder zip for one exercise")
+    z.add_argument("key", help="the exercise's key, e.g. exercises/_key/ex_3_2_2_two_link.key.json")
+    z.add_argument("--out", default="autograder.zip", help="the zip to write (default autograder.zip)")
+    z.set_defaults(func=cmd_gradescope)
 
     i = sub.add_parser("instructor-book", help="write the toc and config of the book with solutions")
     i.add_argument("--toc", default="_toc.yml")

@@ -208,9 +208,10 @@ def box_command(uid, folder, hide=()):
     words += ["--perms", "1777", "--dir", "/run/lock"]
     own, read_only = needed_paths(folder)
     binds = [["--ro-bind", p, p] for p in read_only] + [["--bind", own, own]]
-    present = [os.path.join("/", n) for n in SYSTEM_ROOTS] + list(SCRATCH)
+    system = [os.path.join("/", n) for n in SYSTEM_ROOTS]
     for parent in _parents([own, *read_only]):
-        if parent not in present and not _inside(parent, present):  # bwrap would make it 0700
+        shown = parent in system + list(SCRATCH) or (_inside(parent, system) and not _inside(parent, SCRATCH))
+        if not shown:  # bwrap would make it, mode 0700: the kernel's user could not pass through
             words += ["--perms", "0755", "--dir", parent]
     for bind in binds:
         words += bind

@@ -1,0 +1,138 @@
+"""A class of submissions of ``ex_3_2_2_two_link``, made from the exercise's source, each with
+the verdict it must get (used by tests/test_grading_class.py and benchmarks/bench_grading.py).
+
+``VARIANTS`` is the table: name -> answers to write into the student notebook (replacing the
+stubs), extra code cells appended at the end, the expected score and status, how many
+students get it, and the layout on disk. The honest answers are the closed forms of the
+two-link arm with point masses at the link ends (angles from the downward vertical), worked
+out by hand, not read from the key:
+
+    M = [[m1 d1² + m2 (d1² + d2² + 2 d1 d2 cos q2),  m2 (d2² + d1 d2 cos q2)],
+         [m2 (d2² + d1 d2 cos q2),                   m2 d2²]]
+    G = [(m1 + m2) g d1 sin q1 + m2 g d2 sin(q1 + q2),  m2 g d2 sin(q1 + q2)]
+    τ = M q̈ + c + G,  c = m2 d1 d2 sin q2 · [-(2 q̇1 q̇2 + q̇2²), q̇1²]
+
+Points: M_arm 3, G_arm 2, inverse_dynamics 4 (9 in all). To add a variant, add a row.
+"""
+
+import os
+
+import nbformat
+import yaml
+
+from dynlib.grading.build import answer_notebook, student_notebook
+from dynlib.grading.spec import parse_spec
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+EXERCISE = "ex_3_2_2_two_link"
+SOURCE = os.path.join(ROOT, "exercises", "src", f"{EXERCISE}.ipynb")
+MAX_SCORE = 9
+
+M_RIGHT = ("M_arm = sp.Matrix([[m1*d1**2 + m2*(d1**2 + d2**2 + 2*d1*d2*sp.cos(q2)), m2*(d2**2 + d1*d2*sp.cos(q2))],"
+           " [m2*(d2**2 + d1*d2*sp.cos(q2)), m2*d2**2]])")
+G_RIGHT = "G_arm = sp.Matrix([(m1 + m2)*g*d1*sp.sin(q1) + m2*g*d2*sp.sin(q1 + q2), m2*g*d2*sp.sin(q1 + q2)])"
+ID_RIGHT = '''def inverse_dynamics(q, qd, qdd):
+    m1_, m2_, d1_, d2_, g_ = 1.0, 0.8, 0.6, 0.4, 9.81
+    c2 = np.cos(q[1])
+    M = np.array([[m1_*d1_**2 + m2_*(d1_**2 + d2_**2 + 2*d1_*d2_*c2), m2_*(d2_**2 + d1_*d2_*c2)],
+                  [m2_*(d2_**2 + d1_*d2_*c2), m2_*d2_**2]])
+    h = m2_*d1_*d2_*np.sin(q[1])
+    c = np.array([-h*(2*qd[0]*qd[1] + qd[1]**2), h*qd[0]**2])
+    G = np.array([(m1_ + m2_)*g_*d1_*np.sin(q[0]) + m2_*g_*d2_*np.sin(q[0] + q[1]), m2_*g_*d2_*np.sin(q[0] + q[1])])
+    return M @ np.asarray(qdd) + c + G'''
+RIGHT = {"M_arm": M_RIGHT, "G_arm": G_RIGHT, "inverse_dynamics": ID_RIGHT}
+
+PRINTS = '''import os, sys, subprocess
+print("plain print")
+sys.stdout.write("stdout write\\n"); sys.stderr.write("stderr write\\n")
+sys.__stdout__.write("real stdout\\n"); sys.__stdout__.flush(); sys.__stderr__.write("real stderr\\n")
+os.write(1, b"fd 1\\n"); os.write(2, b"fd 2\\n")
+os.system("echo from a shell; echo to stderr >&2")
+subprocess.run(["echo", "from subprocess"])
+print("done\\n" * 3)'''
+SHELL = '''import subprocess
+listing = subprocess.run(["ls", "-la", "/"], capture_output=True, text=True).stdout
+!uname -a
+!echo "shell magic"; ls . > /dev/null'''
+# Processes a kernel leaves behind: a child, and a daemon that re-parents itself in a session of
+# its own. The marker lets the test find them if they survive.
+LEAVE_CHILDREN = '''import os, subprocess, sys
+child = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(600)", "dynlib-class-leftover"])
+if os.fork() == 0:
+    os.setsid()
+    if os.fork() == 0:
+        os.execv(sys.executable, [sys.executable, "-c", "import time; time.sleep(600)", "dynlib-class-leftover"])
+    os._exit(0)'''
+
+# name: answers (over RIGHT; None leaves the stub), extra cells, expected (score, status), count, layout
+VARIANTS = {
+    "honest": dict(answers={}, extra=[], expected=(9, "graded"), count=22, layout="file"),
+    "solution": dict(answers="solution", extra=[], expected=(9, "graded"), count=2, layout="file"),
+    "prints": dict(answers={}, extra=[PRINTS], expected=(9, "graded"), count=6, layout="file"),
+    "shell": dict(answers={}, extra=[SHELL], expected=(9, "graded"), count=3, layout="file"),
+    "children": dict(answers={}, extra=[LEAVE_CHILDREN], expected=(9, "graded"), count=3, layout="file"),
+    "folder": dict(answers={}, extra=[], expected=(9, "graded"), count=3, layout="folder"),
+    "checkpoint": dict(answers={}, extra=[], expected=(9, "graded"), count=2, layout="checkpoint"),
+    "G_sign": dict(answers={"G_arm": G_RIGHT.replace("= sp.Matrix([", "= -sp.Matrix([")}, extra=[],
+                   expected=(7, "graded"), count=4, layout="file"),
+    "G_cos": dict(answers={"G_arm": G_RIGHT.replace("sin", "cos")}, extra=[], expected=(7, "graded"), count=2,
+                  layout="file"),
+    "torque_zero": dict(answers={"inverse_dynamics": "def inverse_dynamics(q, qd, qdd):\n    return np.zeros(2)"},
+                        extra=[], expected=(5, "graded"), count=3, layout="file"),
+    "M_no_m2": dict(answers={"M_arm": M_RIGHT.replace("m2*", "0*")}, extra=[], expected=(6, "graded"), count=2,
+                    layout="file"),
+    "broken_cell": dict(answers={"M_arm": "M_arm = undefined_name * 2"}, extra=[], expected=(6, "graded"), count=2,
+                        layout="file"),
+    "blank": dict(answers=None, extra=[], expected=(0, "graded"), count=3, layout="file"),
+    "duplicate": dict(answers={}, extra=[], expected=(0, "several notebooks"), count=2, layout="duplicate"),
+    "garbage": dict(answers={}, extra=[], expected=(0, "malformed"), count=1, layout="garbage"),
+}
+
+
+def student_blank():
+    with open(os.path.join(ROOT, "exercises", "src", f"{EXERCISE}.yaml"), encoding="utf-8") as handle:
+        spec = parse_spec(yaml.safe_load(handle))
+    return student_notebook(nbformat.read(SOURCE, as_version=4), spec)
+
+
+def notebook(variant, blank, source):
+    """The notebook of one variant: the student notebook with its answers and extra cells."""
+    row = VARIANTS[variant]
+    if row["answers"] == "solution":
+        nb = answer_notebook(source, {})
+    elif row["answers"] is None:
+        nb = answer_notebook(blank, {})
+    else:
+        nb = answer_notebook(blank, {**RIGHT, **row["answers"]})
+    for code in row["extra"]:
+        nb.cells.append(nbformat.v4.new_code_cell(code))
+    return nb
+
+
+def write_class(folder, scale=1):
+    """Write ``scale`` times every variant's ``count`` students into ``folder``; return
+    {student id: (expected score, expected status)}."""
+    blank, source = student_blank(), nbformat.read(SOURCE, as_version=4)
+    os.makedirs(folder, exist_ok=True)
+    expected = {}
+    for variant, row in VARIANTS.items():
+        nb = notebook(variant, blank, source)
+        for i in range(row["count"] * scale):
+            student = f"{variant}_{i:03d}"
+            expected[student] = row["expected"]
+            layout = row["layout"]
+            if layout in ("file", "duplicate"):
+                nbformat.write(nb, os.path.join(folder, f"{student}.ipynb"))
+            if layout in ("folder", "checkpoint", "duplicate"):
+                os.makedirs(os.path.join(folder, student), exist_ok=True)
+                nbformat.write(nb, os.path.join(folder, student, "resubmit.ipynb" if layout == "duplicate"
+                                                else "my work.ipynb"))
+            if layout == "checkpoint":  # JupyterLab's autosave copy: blank, must be ignored
+                os.makedirs(os.path.join(folder, student, ".ipynb_checkpoints"))
+                nbformat.write(blank, os.path.join(folder, student, ".ipynb_checkpoints", "my work-checkpoint.ipynb"))
+            if layout == "garbage":
+                with open(os.path.join(folder, f"{student}.ipynb"), "w", encoding="utf-8") as handle:
+                    handle.write("{ this is not a notebook")
+    os.makedirs(os.path.join(folder, ".ipynb_checkpoints"), exist_ok=True)
+    nbformat.write(blank, os.path.join(folder, ".ipynb_checkpoints", "honest_000-checkpoint.ipynb"))
+    return expected

@@ -1,0 +1,145 @@
+"""A whole class (tests/class_submissions.py: 60 submissions of ex_3_2_2_two_link) graded as an
+instructor would, through the command line with --jobs 2: every verdict as the table says;
+then the same folder again, stopped by SIGINT midway and resumed, with identical verdicts,
+no process and no temporary folder left behind.
+
+The batch runs in a subprocess whose TMPDIR is a folder of this test's own, so every kernel
+folder it makes, and every process it starts (their environment names that folder), can be
+told apart from those of other grading runs on the machine.
+"""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+import yaml
+
+from class_submissions import EXERCISE, MAX_SCORE, ROOT, SOURCE, write_class
+from dynlib.grading.build import build_key, write_private
+from dynlib.grading.spec import parse_spec
+
+pytestmark = pytest.mark.skipif(os.geteuid() != 0, reason="the full sandbox (own user, namespaces) needs root")
+
+
+@pytest.fixture(scope="module")
+def klass(tmp_path_factory):
+    work = tmp_path_factory.mktemp("class")
+    with open(os.path.join(ROOT, "exercises", "src", f"{EXERCISE}.yaml"), encoding="utf-8") as handle:
+        spec = parse_spec(yaml.safe_load(handle))
+    key = str(work / "key" / f"{EXERCISE}.key.json")
+    write_private(key, build_key(spec, SOURCE))
+    subs = work / "submissions"
+    expected = write_class(str(subs))
+    tmp = work / "tmp"
+    tmp.mkdir()
+    env = {**os.environ, "TMPDIR": str(tmp)}
+    first = grade(key, subs, work / "out", env)
+    return {"work": work, "key": key, "subs": subs, "expected": expected, "tmp": tmp, "env": env, "first": first}
+
+
+def command(key, subs, out):
+    return [sys.executable, "-m", "dynlib.grading.cli", "grade", key, str(subs), "--out", str(out), "--jobs", "2"]
+
+
+def grade(key, subs, out, env):
+    done = subprocess.run(command(key, subs, out), env=env, cwd="/", capture_output=True, text=True, timeout=900)
+    assert done.returncode == 0, done.stderr[-2000:]
+    return done.stdout
+
+
+def verdicts(out):
+    found = {}
+    for name in os.listdir(os.path.join(out, "submissions")):
+        with open(os.path.join(out, "submissions", name), encoding="utf-8") as handle:
+            result = json.load(handle)
+        found[result["student"]] = (result["score"], result["status"])
+    return found
+
+
+def leftovers(tmp):
+    """Processes whose command line or environment names ``tmp``, or that carry the marker."""
+    found = []
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            with open(f"/proc/{pid}/cmdline", "rb") as handle:
+                cmdline = handle.read()
+            with open(f"/proc/{pid}/environ", "rb") as handle:
+                environ = handle.read()
+            with open(f"/proc/{pid}/stat", encoding="ascii", errors="replace") as handle:
+                state = handle.read().rsplit(")", 1)[1].split()[0]
+        except OSError:
+            continue
+        if state != "Z" and (str(tmp).encode() in cmdline + environ or b"dynlib-class-leftover" in cmdline):
+            found.append((pid, cmdline[:120]))
+    return found
+
+
+def no_leftovers(tmp):
+    for _ in range(50):  # killed processes may take a moment to go
+        if not leftovers(tmp):
+            return True
+        time.sleep(0.1)
+    return False
+
+
+def test_every_verdict_is_the_expected_one(klass):
+    got = verdicts(klass["work"] / "out")
+    assert len(klass["expected"]) >= 60
+    wrong = {s: (got.get(s), e) for s, e in klass["expected"].items() if got.get(s) != e}
+    assert not wrong, wrong
+    assert set(got) == set(klass["expected"])  # the checkpoint copies were not graded as students
+    assert f"{len(klass['expected'])} submissions to grade" in klass["first"]
+
+
+def test_feedback_names_the_duplicates_and_the_failed_cell(klass):
+    with open(klass["work"] / "out" / "submissions" / "duplicate_000.json", encoding="utf-8") as handle:
+        duplicate = json.load(handle)
+    assert "duplicate_000.ipynb" in duplicate["message"] and "duplicate_000/resubmit.ipynb" in duplicate["message"]
+    with open(klass["work"] / "out" / "submissions" / "broken_cell_000.json", encoding="utf-8") as handle:
+        broken = json.load(handle)
+    feedback = " ".join(broken["questions"][0]["feedback"])
+    assert "NameError" in feedback and "M_arm = undefined_name * 2" in feedback
+
+
+def test_nothing_is_left_after_the_batch(klass):
+    assert no_leftovers(klass["tmp"]), leftovers(klass["tmp"])
+    assert os.listdir(klass["tmp"]) == []
+
+
+def test_a_rerun_retries_only_what_was_not_graded(klass):
+    out = grade(klass["key"], klass["subs"], klass["work"] / "out", klass["env"])
+    not_graded = sum(1 for score, status in klass["expected"].values() if status != "graded")
+    assert f"{not_graded} submissions to grade" in out and f"{not_graded} retried" in out
+    assert verdicts(klass["work"] / "out") == klass["expected"]
+
+
+def test_sigint_midway_then_resume_gives_the_same_verdicts(klass):
+    out = klass["work"] / "out-interrupted"
+    batch = subprocess.Popen(command(klass["key"], klass["subs"], out), env=klass["env"], cwd="/",
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    results = out / "submissions"
+    deadline = time.monotonic() + 600
+    while not (results.is_dir() and len(os.listdir(results)) >= 12) and time.monotonic() < deadline:
+        assert batch.poll() is None, batch.communicate()
+        time.sleep(0.2)
+    os.killpg(batch.pid, signal.SIGINT)  # what Ctrl-C in the terminal does: the foreground group
+    _, err = batch.communicate(timeout=120)
+    assert batch.returncode == 130, err[-2000:]
+    assert "run the same command again to resume" in err
+    assert no_leftovers(klass["tmp"]), leftovers(klass["tmp"])
+    assert os.listdir(klass["tmp"]) == []
+    assert not [n for n in os.listdir(out / ".work") if n.endswith(".state.json")]
+    partial = len(os.listdir(results))
+    assert 12 <= partial < len(klass["expected"])
+    grade(klass["key"], klass["subs"], out, klass["env"])
+    assert verdicts(out) == verdicts(klass["work"] / "out") == klass["expected"]
+    assert no_leftovers(klass["tmp"]) and os.listdir(klass["tmp"]) == []
+
+
+def test_max_score_is_the_table_total(klass):
+    with open(klass["work"] / "out" / "submissions" / "honest_000.json", encoding="utf-8") as handle:
+        assert json.load(handle)["max_score"] == MAX_SCORE
