@@ -109,15 +109,15 @@ def notebook(variant, blank, source):
     return nb
 
 
-def write_class(folder, scale=1):
-    """Write ``scale`` times every variant's ``count`` students into ``folder``; return
-    {student id: (expected score, expected status)}."""
+def write_class(folder, scale=1.0):
+    """Write every variant's ``count`` students (times ``scale``, at least one) into ``folder``;
+    return {student id: (expected score, expected status)}."""
     blank, source = student_blank(), nbformat.read(SOURCE, as_version=4)
     os.makedirs(folder, exist_ok=True)
     expected = {}
     for variant, row in VARIANTS.items():
         nb = notebook(variant, blank, source)
-        for i in range(row["count"] * scale):
+        for i in range(max(1, round(row["count"] * scale))):
             student = f"{variant}_{i:03d}"
             expected[student] = row["expected"]
             layout = row["layout"]

@@ -86,12 +86,45 @@ def test_rerun_keeps_what_was_done_and_grades_only_the_rest(setup, capsys):
 
 def test_validate_reports_form_without_grading(setup, capsys, tmp_path):
     notebook = tmp_path / f"{EXERCISE}.ipynb"
-    nbformat.write(answer_notebook(setup["blank"], {"eom_pend": "eom_pend = sp.Matrix([1, 2])"}), str(notebook))
+    nbformat.write(answer_notebook(setup["blank"], {"eom_pend": "eom_pend = sp.Matrix([1, 2])",
+                                                    "T_small": "T_small = period_of(l_mine)"}), str(notebook))
     assert main(["validate", str(notebook)]) == 1
     out = capsys.readouterr().out
     assert "L_pend: ✗ not answered yet" in out
     assert "eom_pend: ✗ expected an equation" not in out  # a column of expressions is a valid form
     assert "correctness is decided when your notebook is graded" in out
+    # the placeholder id, and a failing cell with its exception, message and first line of code
+    assert "STUDENT_ID is still 'your-id'" in out
+    assert ("the cell starting 'T_small = period_of(l_mine)' raised NameError: "
+            "name 'period_of' is not defined") in out
+    assert "T_small: ✗ not set, because the cell starting 'T_small = period_of(l_mine)' failed" in out
+    assert "not answered yet" not in out.split("T_small:")[1].splitlines()[0]
+
+
+def test_batch_names_both_notebooks_of_one_student_and_ignores_checkpoints(tmp_path):
+    from dynlib.grading.batch import find_submissions
+
+    for path in ("alice.ipynb", "alice/resubmit.ipynb", "bob/a.ipynb", "bob/.ipynb_checkpoints/a-checkpoint.ipynb",
+                 ".ipynb_checkpoints/carol-checkpoint.ipynb", "carol.ipynb", "dan/notes.txt"):
+        (tmp_path / path).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / path).write_text("{}")
+    found = {student: [os.path.relpath(p, tmp_path) for p in paths] for student, paths in find_submissions(tmp_path)}
+    assert found == {"alice": ["alice.ipynb", "alice/resubmit.ipynb"], "bob": ["bob/a.ipynb"],
+                     "carol": ["carol.ipynb"], "dan": []}
+
+
+def test_grader_refuses_to_start_beside_another_copy_of_dynlib(setup, tmp_path):
+    import shutil
+    import subprocess
+    import sys
+
+    shutil.copytree(os.path.join(ROOT, "dynlib"), tmp_path / "dynlib", ignore=shutil.ignore_patterns("__pycache__"))
+    done = subprocess.run([sys.executable, "-m", "dynlib.grading.cli", "grade", setup["key"], str(setup["subs"]),
+                           "--out", str(tmp_path / "out")], cwd=tmp_path, capture_output=True, text=True)
+    assert done.returncode == 1
+    assert f"the grader runs dynlib from {tmp_path / 'dynlib'}" in done.stderr
+    assert "would import " + os.path.join(ROOT, "dynlib") in done.stderr
+    assert not (tmp_path / "out" / "submissions").exists()
 
 
 def test_grade_refuses_a_missing_key(tmp_path, capsys):

@@ -105,6 +105,19 @@ def test_feedback_names_the_duplicates_and_the_failed_cell(klass):
     assert "NameError" in feedback and "M_arm = undefined_name * 2" in feedback
 
 
+def test_a_runner_keeps_the_same_open_files_kernel_after_kernel(klass):
+    by_runner = {}
+    for name in os.listdir(klass["work"] / "out" / "submissions"):
+        with open(klass["work"] / "out" / "submissions" / name, encoding="utf-8") as handle:
+            runner = json.load(handle).get("runner")
+        if runner:
+            by_runner.setdefault(runner["pid"], []).append((runner["job"], runner["open_files"]))
+    longest = max(by_runner.values(), key=len)
+    assert len(longest) >= 25  # one runner ran (about) half the class, kernel after kernel
+    counts = [n for _, n in sorted(longest)]
+    assert max(counts[1:]) - min(counts[1:]) <= 2, counts  # no descriptor leaks from kernel to kernel
+
+
 def test_nothing_is_left_after_the_batch(klass):
     assert no_leftovers(klass["tmp"]), leftovers(klass["tmp"])
     assert os.listdir(klass["tmp"]) == []

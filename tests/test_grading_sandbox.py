@@ -17,12 +17,30 @@ has_notebook = int(any(name.endswith(".ipynb") for name in os.listdir(".")))
 limits = [resource.getrlimit(resource.RLIMIT_AS)[0], resource.getrlimit(resource.RLIMIT_FSIZE)[0]]
 """
 NAMES = ["leak", "home_is_cwd", "has_spec", "has_notebook", "limits"]
+# In the box: scratch folders are private and empty (a file written there stays there), and
+# the PID namespace shows the kernel only its own few processes (no runner, no other kernel).
+TOKEN = "dynlib-sandbox-probe-token"
+SOLUTIONS = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "exercises", "src",
+                         "ex_3_1_inertia.ipynb")  # beside the dynlib package the kernel does see
+BOX_PROBE = f"""
+scratch_private = 1
+for place in ("/dev/shm", "/var/tmp", "/run/lock", "/tmp"):
+    # /tmp holds the way down to the kernel's own folder, and nothing else
+    scratch_private *= int(os.listdir(place) == ([os.getcwd().split("/")[2]] if place == "/tmp" else []))
+    with open(os.path.join(place, {TOKEN!r}), "w") as handle:
+        handle.write("x")
+processes = len([p for p in os.listdir("/proc") if p.isdigit()])
+sees_solutions = int(os.path.exists({SOLUTIONS!r}))
+"""
+BOX_NAMES = ["scratch_private", "processes", "sees_solutions"]
 
 
-def run_probe(folder):
+def run_probe(folder, box=False):
     path = folder / "probe.ipynb"
-    nbformat.write(nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(PROBE)]), str(path))
-    job = {"notebook": str(path), "names": NAMES, "files": {"spec.public.json": "{}"},
+    cells = [nbformat.v4.new_code_cell(PROBE + (BOX_PROBE if box else ""))]
+    nbformat.write(nbformat.v4.new_notebook(cells=cells), str(path))
+    names = NAMES + (BOX_NAMES if box else [])
+    job = {"notebook": str(path), "names": names, "files": {"spec.public.json": "{}"},
            "limits": {"memory_mb": 1536, "file_mb": 8}}
     os.environ["DYNLIB_TEST_SECRET"] = "do-not-leak"
     try:
@@ -31,14 +49,44 @@ def run_probe(folder):
         del os.environ["DYNLIB_TEST_SECRET"]
     assert result["status"] == "ok", result
     answers = result["payload"]["answers"]
-    flat = {name: int(answers[name][1]) for name in NAMES[:-1]}
+    flat = {name: int(answers[name][1]) for name in names if name != "limits"}
     flat["limits"] = [int(item[1]) for item in answers["limits"][1:]]
     return result, flat
 
 
+BOXED = sandbox.capabilities()["namespaces"]
+
+
 @pytest.fixture(scope="module")
 def probe(tmp_path_factory):
-    return run_probe(tmp_path_factory.mktemp("probe"))
+    return run_probe(tmp_path_factory.mktemp("probe"), box=BOXED)
+
+
+@pytest.mark.skipif(not BOXED, reason="needs root and bubblewrap (bwrap)")
+def test_scratch_folders_are_private_and_empty(probe):
+    result, seen = probe
+    assert result["sandbox"]["namespaces"] is True
+    assert seen["scratch_private"] == 1
+    for place in ("/dev/shm", "/var/tmp", "/run/lock", "/tmp"):
+        assert not os.path.exists(os.path.join(place, TOKEN))  # what the kernel wrote went with its box
+
+
+@pytest.mark.skipif(not BOXED, reason="needs root and bubblewrap (bwrap)")
+def test_kernel_sees_only_its_own_processes_and_not_the_solutions(probe):
+    _, seen = probe
+    assert 1 <= seen["processes"] <= 4  # the box's init and the kernel (the host has hundreds)
+    assert os.path.exists(SOLUTIONS) and seen["sees_solutions"] == 0
+
+
+@pytest.mark.skipif(not BOXED, reason="needs root and bubblewrap (bwrap)")
+def test_box_command_hides_the_named_folders_and_shows_its_own(tmp_path):
+    folder, secret = tmp_path / "box", tmp_path / "secret"
+    folder.mkdir()
+    secret.mkdir()
+    words = sandbox.box_command(sandbox.UID_BASE + 4999, str(folder), [str(secret)])
+    assert words[words.index("--bind") + 1: words.index("--bind") + 3] == [str(folder), str(folder)]
+    assert words[words.index(str(secret)) - 1] == "--tmpfs"  # an empty tmpfs over the hidden folder
+    assert "--unshare-pid" in words and "--die-with-parent" in words and "--unshare-net" in words
 
 
 def test_environment_is_scrubbed(probe):

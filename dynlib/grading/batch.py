@@ -257,6 +257,7 @@ class Batch:
             "questions": verdicts,
             "cells": run.get("cells", []),
             "sandbox": run.get("sandbox"),
+            "runner": run.get("runner"),
             "params": params,
             "seed": self.seed,
             "probes": probes,

@@ -55,7 +55,7 @@ def cmd_grade(args):
     sandbox = capabilities()
     if not sandbox["own_user"] or not sandbox["namespaces"]:
         missing = " (bubblewrap is not installed: apt-get install bubblewrap)" if os.geteuid() == 0 \
-            and not sandbox["bwrap"] else ""
+            and not sandbox.get("bwrap") else ""
         print("dynlib-grade: warning: submissions will run with "
               + ("your own rights" if not sandbox["own_user"] else "their own user id but no private mounts, "
                  "process namespace or network isolation" + missing)

@@ -218,9 +218,15 @@ def _execute(job, limits, sources, result):
 
 
 def first_line(source):
-    """The cell's first non-blank line, shortened: how a student finds the cell in JupyterLab."""
+    """The cell's first line of code (else its first line), shortened: how a student finds the
+    cell in JupyterLab, which shows no cell numbers (and most cells start ``# your code here``).
+
+    >>> first_line("# your code here\\nM_arm = sp.eye(2)\\nM_arm")
+    'M_arm = sp.eye(2)'
+    """
     lines = [line.strip() for line in source.splitlines() if line.strip()]
-    return (lines[0][:77] + "...") if lines and len(lines[0]) > 80 else (lines[0] if lines else "")
+    code = [line for line in lines if not line.startswith("#")] or lines
+    return (code[0][:77] + "...") if code and len(code[0]) > 80 else (code[0] if code else "")
 
 
 def assigned_names(source, names):
@@ -350,11 +356,19 @@ def _read_payload(cell, mime, limits):
         return None, "the answers could not be read"
 
 
+_JOBS = [0]
+
+
 def run_job_file(path):
-    """Run the job in the JSON file ``path``; write its result atomically to ``job["out"]``."""
+    """Run the job in the JSON file ``path``; write its result atomically to ``job["out"]``.
+
+    The result also says which runner ran it, its how-manieth job that was, and how many file
+    descriptors the runner holds after it (a number that must not grow from job to job)."""
     with open(path, encoding="utf-8") as handle:
         job = json.load(handle)
     result = run(job)
+    _JOBS[0] += 1
+    result["runner"] = {"pid": os.getpid(), "job": _JOBS[0], "open_files": len(os.listdir("/proc/self/fd"))}
     tmp = job["out"] + ".tmp"
     with open(tmp, "w", encoding="utf-8") as handle:
         json.dump(result, handle)
