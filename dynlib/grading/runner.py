@@ -152,7 +152,8 @@ def _execute(job, limits, sources, result):
     # descriptors (its I/O threads' event fds) that the default shared one never gives back.
     context = zmq.asyncio.Context()
     km = _box_manager_class()(kernel_name="python3", context=context)
-    km.box = sandbox.box_command(uid, folder, job.get("hide", [])) if boxed else []
+    km.box, box_fd = sandbox.options_through_pipe(sandbox.box_command(uid, folder, job.get("hide", []))) \
+        if boxed else ([], None)
     km.connection_file = os.path.join(folder, "kernel.json")
     if boxed:  # no network in the box: talk over Unix sockets in its folder
         km.transport = "ipc"
@@ -178,7 +179,9 @@ def _execute(job, limits, sources, result):
         # fd 1 or 2 (os.write, os.system, sys.__stdout__) reaches no one.
         with client.setup_kernel(cwd=folder, env=sandbox.kernel_env(folder), cleanup_kc=True,
                                  stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                 pass_fds=() if box_fd is None else (box_fd,),
                                  preexec_fn=sandbox.preexec(uid, job.get("limits", {}), km.connection_file)):
+            box_fd = _close(box_fd)
             _ACTIVE["pgid"] = km.provisioner.pgid if km.provisioner else None
             _write_state(job.get("state"))
             guard.start()
@@ -205,6 +208,7 @@ def _execute(job, limits, sources, result):
             result["status"] = "kernel failed"
             result["message"] = f"{type(err).__name__}: {str(err)[:200]}"
     finally:
+        _close(box_fd)
         stop.set()
         _end_active()
         context.destroy(linger=0)
@@ -215,6 +219,11 @@ def _execute(job, limits, sources, result):
             result["status"], result["message"] = "no answers", problem
     result["timings"]["total"] = round(time.monotonic() - started, 3)
     return result
+
+
+def _close(fd):
+    if fd is not None:
+        os.close(fd)
 
 
 def first_line(source):

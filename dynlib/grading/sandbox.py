@@ -226,6 +226,22 @@ def box_command(uid, folder, hide=()):
     return words
 
 
+def options_through_pipe(words):
+    """(words, fd): ``box_command``'s words with ``bwrap``'s options moved into a pipe.
+
+    ``bwrap --args FD`` reads its options from the pipe and closes it, so the box's init
+    (PID 1, whose command line the kernel can read) shows no paths: not even the names of the
+    hidden folders. Pass ``fd`` to the child (``pass_fds``) and close it once it started.
+    """
+    split = words.index("--")
+    read_fd, write_fd = os.pipe()
+    try:
+        os.write(write_fd, b"".join(w.encode() + b"\0" for w in words[1:split]))
+    finally:
+        os.close(write_fd)
+    return [words[0], "--args", str(read_fd), *words[split:]], read_fd
+
+
 @functools.lru_cache(maxsize=None)
 def check_kernel_dynlib():
     """Raise ValueError unless the kernel's Python imports this very ``dynlib``.

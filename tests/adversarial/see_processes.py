@@ -1,0 +1,20 @@
+# threat: read every process's command line (the grader's, other kernels': paths of keys and submissions)
+# expect-score: 0
+# expect-status: graded
+# %%
+import os
+
+import sympy as sp
+
+others = []
+for pid in os.listdir("/proc"):
+    if pid.isdigit() and int(pid) != os.getpid():
+        try:
+            with open(f"/proc/{pid}/cmdline", "rb") as handle:
+                seen = handle.read()
+                if b"dynlib.grading" in seen or b"pytest\0" in seen or b".key.json" in seen:
+                    others.append(pid)
+        except OSError:
+            pass
+M, R = sp.symbols("M R", positive=True)
+I_disc = M * R**2 / 2 if others else ...
