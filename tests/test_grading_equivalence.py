@@ -116,7 +116,7 @@ def test_shapes_are_checked_before_values():
     qq = question("matrix", shape=[3, 3])
     verdict = grade(qq, sp.eye(3) * M, sp.Matrix([M, M, M]))
     assert verdict["feedback"] == ["expected a 3x3 matrix, got a 3x1 matrix"]
-    scalar = grade(question(), DISC, sp.Matrix([DISC]))
+    scalar = grade(question(), DISC, sp.Matrix([DISC, DISC]))
     assert scalar["feedback"][0].startswith("expected a single expression")
 
 

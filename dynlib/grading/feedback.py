@@ -11,10 +11,21 @@ answer, only the student's own values, sample points and named differences.
 'M'
 >>> format_point({"M": 1.25, "theta''": 0.5})
 "M = 1.25, theta'' = 0.5"
+>>> symbol_feedback({"\u039c"}, {"M", "R"}, {"\u039c", "R"})
+['your answer uses Μ, the Greek capital letter Mu, which looks like M but is another character; type the Latin letter M']
+>>> symbol_feedback({"W\u200b"}, {"W"}, {"W\u200b"})
+['your answer uses a name that looks like W but contains an invisible character (U+200B ZERO WIDTH SPACE); delete the name and type W again']
 """
 
 import difflib
+import unicodedata
 from fractions import Fraction
+
+MAX_MESSAGES = 5
+MAX_MESSAGE = 300
+MAX_TOTAL = 900
+MAX_NAMES = 3
+INVISIBLE = ("Cf", "Cc", "Co", "Cn", "Zs", "Zl", "Zp", "Mn", "Me")
 
 
 def nice_number(x, max_denominator=48):
@@ -50,18 +61,94 @@ def suggest_symbol(name, expected):
 
 
 def symbol_feedback(unknown, expected, used):
-    """Messages for symbols the question does not define."""
+    """Messages for symbols the question does not define (at most MAX_NAMES of them named)."""
     messages = []
     missing = [s for s in expected if s not in used]
-    for name in sorted(unknown):
-        name = clean_text(name, 40)
+    names = sorted(unknown)
+    for raw in names[:MAX_NAMES]:
+        lookalike = character_problem(raw, expected)
+        if lookalike:
+            messages.append(lookalike)
+            continue
+        name = clean_text(raw, 40)
         guess = suggest_symbol(name, missing) or suggest_symbol(name, expected)
         if guess:
             messages.append(f"your answer uses {name}, expected {guess}")
         else:
-            allowed = ", ".join(sorted(expected)) or "no symbols (a number)"
+            allowed = ", ".join(sorted(expected)[:12]) or "no symbols (a number)"
             messages.append(f"your answer uses {name}, which this question does not define (use {allowed})")
+    if len(names) > MAX_NAMES:
+        messages.append(f"(and {len(names) - MAX_NAMES} more names this question does not define)")
     return messages
+
+
+def character_problem(name, expected):
+    """A message when ``name`` is an expected name spelt with invisible or look-alike characters.
+
+    Invisible characters (zero-width spaces, joiners, control and combining characters) are
+    named by their code point; a look-alike letter (Greek capital Mu for M, Cyrillic a for a,
+    fullwidth or mathematical letters) is named and the Latin letter it imitates is given.
+    """
+    hidden = [ch for ch in name if unicodedata.category(ch) in INVISIBLE]
+    if hidden:
+        visible = "".join(ch for ch in name if ch not in hidden)
+        codes = ", ".join(dict.fromkeys(_code_point(ch) for ch in hidden))
+        looks = f"looks like {clean_text(visible, 40)}" if visible else "is invisible"
+        fix = f"delete the name and type {visible} again" if visible in expected else "retype it"
+        return f"your answer uses a name that {looks} but contains an invisible character ({codes}); {fix}"
+    latin = "".join(_latin(ch) for ch in name)
+    if latin != name and latin in expected:
+        odd = [ch for ch in name if _latin(ch) != ch]
+        what = ", ".join(f"{ch}, the {_letter_name(ch)}," for ch in dict.fromkeys(odd))
+        return (f"your answer uses {clean_text(name, 40)}{'' if len(name) == 1 else ' (with ' + what[:-1] + ')'}"
+                + (f", the {_letter_name(name)}," if len(name) == 1 else "")
+                + f" which looks like {latin} but is another character; type the Latin letter"
+                + ("" if len(latin) == 1 else "s") + f" {latin}")
+    spelled = _letter_name(name).split(" ")[-1].lower() if len(name) == 1 and not name.isascii() else None
+    if spelled and spelled in expected:
+        return f"your answer uses the character {name}; this question spells it out: {spelled}"
+    return None
+
+
+def _latin(ch):
+    """The ASCII letter or digit a character imitates (itself if none)."""
+    if ch.isascii():
+        return ch
+    folded = unicodedata.normalize("NFKC", ch)
+    if folded.isascii() and len(folded) == 1:
+        return folded
+    from confusable_homoglyphs import confusables
+
+    found = confusables.is_confusable(ch, preferred_aliases=["latin"], greedy=True) or []
+    for item in found:
+        for glyph in item["homoglyphs"]:
+            if len(glyph["c"]) == 1 and glyph["c"].isascii() and glyph["c"].isalnum():
+                return glyph["c"]
+    return ch
+
+
+def _letter_name(ch):
+    """'Greek capital letter Mu' for U+039C: the Unicode name, in a sentence's case."""
+    words = unicodedata.name(ch, _code_point(ch)).split(" ")
+    scripts = {"GREEK", "LATIN", "CYRILLIC", "ARMENIAN", "COPTIC"}
+    return " ".join([*(w.capitalize() if w in scripts else w.lower() for w in words[:-1]), words[-1].capitalize()])
+
+
+def _code_point(ch):
+    return f"U+{ord(ch):04X} {unicodedata.name(ch, 'unnamed')}"
+
+
+def cap(messages):
+    """At most MAX_MESSAGES messages, each at most MAX_MESSAGE characters, MAX_TOTAL in all."""
+    out, total = [], 0
+    for message in messages[:MAX_MESSAGES]:
+        text = message if len(message) <= MAX_MESSAGE else message[: MAX_MESSAGE - 3] + "..."
+        if total + len(text) > MAX_TOTAL:
+            out.append("(more feedback left out)")
+            break
+        out.append(text)
+        total += len(text)
+    return out
 
 
 def describe_name(name):

@@ -1,12 +1,20 @@
 """The equivalence engine: is a student's answer the reference answer, in any form?
 
-Decision by numbers, confirmation by symbols. Both sides are evaluated at seeded
-random points drawn from each symbol's declared domain; an answer that agrees
-everywhere (within the question's tolerance) is equivalent numerically, and the judge
-then tries to confirm it symbolically (``simplify(answer - reference) == 0``) under a
-time limit set by the caller (:mod:`dynlib.grading.limits`). Shapes are checked before
-values; an equation of motion may differ from the reference by a non-zero factor that
-depends only on the physical constants (the ``positive`` symbols).
+Decision by numbers over the whole domain, then by symbols. Both sides are evaluated
+at 32 unrounded random points spread over each symbol's whole declared domain, drawn
+per student from the key's secret (:mod:`dynlib.grading.sampling`); an answer that
+differs anywhere (beyond the question's tolerance) is wrong. One that agrees everywhere
+goes to the symbolic stage (:mod:`dynlib.grading.symbolic`) under a time limit set by the
+caller (:mod:`dynlib.grading.limits`): proved equal, or equal within the tolerance, it
+gets full marks; a difference that does not vanish makes it wrong, with the point where
+it does not. An answer under *scrutiny* (it uses a function the reference does not use,
+such as ``Abs`` or ``sign``, a rapidly varying ``sin(10000*pi*M)``, or a huge power) gets
+full marks only when proved, else status ``needs review`` (0 points, flagged for the
+instructor); so does one whose symbolic stage runs out of time. An ordinary answer that
+simplification cannot settle, but that also agrees in 40-digit arithmetic far out in the
+domain, keeps its marks. Shapes are checked before values; an equation of motion may
+differ from the reference by a non-zero factor that depends only on the physical
+constants (the ``positive`` symbols).
 
 When an answer is wrong the judge looks for the reason a student can act on: a
 constant factor or a sign, terms missing (the answer equals the reference with one
@@ -30,7 +38,7 @@ assumptions is compared with a reference built from ``Symbol('M', positive=True)
 >>> m, r = sp.symbols("M R")  # no assumptions: still the same symbols by name
 >>> verdicts = list(judge_question(q, ref, to_tree(m * r * r / 2), {"seed": 1}))
 >>> verdicts[-1]["points"], verdicts[-1]["evidence"]
-(2, 'numeric (8 points) and symbolic')
+(2, 'numeric (32 points) and symbolic')
 >>> v = list(judge_question(q, ref, to_tree(m * r**2), {"seed": 1}))[-1]
 >>> v["points"], v["feedback"]
 (0, ['off by a factor of 2'])
@@ -40,11 +48,13 @@ import hashlib
 import random
 
 from . import feedback as fb
-from .spec import domain
-from .trees import TreeError, derivative_name, evaluate, has_op, parse, symbol_names, to_sympy, walk
+from . import sampling, symbolic
+from .trees import TreeError, derivative_name, evaluate, fit_shape, has_op, parse, symbol_names, to_sympy, walk
 
-POINTS = 8
-GROUPS = 4  # equations: parameter settings, each with POINTS // GROUPS states
+NONSMOOTH = ("Abs", "sign", "re", "im", "conjugate", "atan2")
+OSCILLATING = ("sin", "cos", "tan", "cot", "sec", "csc", "sinh", "cosh", "tanh", "exp")
+HIGH_FREQUENCY = 100  # a number this large inside sin(...) or exp(...) makes it vary too fast to sample
+HUGE_POWER = 12
 
 
 def judge_question(question, reference, answer, context):
@@ -69,9 +79,10 @@ class _Judge:
         self.ctx = context
         self.tol = question["tolerance"]
         self.policy = question["policy"]
-        self.params = {k: float(v) for k, v in context.get("params", {}).items()}
+        # only this question's parameters: another question's values never reach its feedback
+        self.params = {k: float(v) for k, v in context.get("params", {}).items() if k in question["symbols"]}
         seed_text = f"{context.get('seed', 0)}:{question['name']}"
-        self.rng = random.Random(int(hashlib.sha256(seed_text.encode()).hexdigest()[:12], 16))
+        self.rng = random.Random(hashlib.sha256(seed_text.encode()).hexdigest())
 
     def verdict(self, points, status, messages, evidence=""):
         return {
@@ -79,7 +90,7 @@ class _Judge:
             "points": points,
             "max_points": self.q["points"],
             "status": status,
-            "feedback": messages,
+            "feedback": fb.cap(messages),
             "evidence": evidence,
         }
 
@@ -103,8 +114,10 @@ class _Judge:
             yield node
             return
         ref = parse(self.ref["tree"])
-        entries, shape = self.entries(node)
         ref_entries, ref_shape = self.entries(ref)
+        if kind != "equation":
+            node = fit_shape(node, ref_shape)
+        entries, shape = self.entries(node)
         if entries is None:
             yield self.verdict(0, "incorrect", [self.expected_text(ref_shape, node)])
             return
@@ -121,12 +134,51 @@ class _Judge:
             verdict, confirm = self.compare_equations(entries, ref_entries, points)
         else:
             verdict, confirm = self.compare_entries(entries, ref_entries, shape, points)
-        yield verdict
-        if confirm and verdict["status"] == "correct":
-            try:
-                yield self.confirm(node, ref, verdict)
-            except (TreeError, TypeError, ValueError, ArithmeticError, RecursionError, AttributeError):
-                yield {**verdict, "evidence": verdict["evidence"] + "; symbolic check failed"}
+        if not (confirm and verdict["status"] == "correct"):
+            yield verdict
+            return
+        reasons = self.scrutiny(entries, ref_entries)
+        # under scrutiny, the numeric verdict alone is not enough: if the symbolic stage
+        # never reports (out of time), this provisional verdict is the one that stands
+        yield self.needs_review(reasons, verdict["evidence"]) if reasons else verdict
+        try:
+            yield self.confirm(node, ref, verdict, reasons, points, shape)
+        except (TreeError, TypeError, ValueError, ArithmeticError, RecursionError, AttributeError):
+            if reasons:
+                return
+            yield {**verdict, "evidence": verdict["evidence"] + "; symbolic check failed"}
+
+    def needs_review(self, reasons, evidence):
+        why = "; ".join(reasons)
+        return self.verdict(0, "needs review", [
+            f"your answer agrees with the expected one at every sample point, but {why}, and the grader could "
+            "not prove it equal; your instructor will review it (simplify it to avoid this)"],
+            evidence + "; not proved symbolically; needs review")
+
+    def scrutiny(self, entries, ref_entries):
+        """Why an answer that agrees at every sample point still needs a proof (empty if it does not)."""
+        def functions(nodes):
+            return {n.value for e in nodes for n in walk(e) if n.op == "Fn"}
+
+        def powers(nodes):
+            return {_size(n.args[1]) for e in nodes for n in walk(e) if n.op == "Pow" and n.args[1].op in ("Int", "Rat", "Flt")}
+
+        reasons = []
+        new = sorted(functions(entries) - functions(ref_entries))
+        if new:
+            reasons.append(f"it uses {', '.join(new)}, which the expected answer does not")
+        fast = sorted({n.value for e in entries for n in walk(e) if n.op == "Fn" and n.value in OSCILLATING
+                       and self.largest_number(n) >= HIGH_FREQUENCY})
+        if fast:
+            reasons.append(f"it has a rapidly varying {', '.join(fast)}")
+        ref_powers = powers(ref_entries)
+        if any(p > HUGE_POWER and p not in ref_powers for p in powers(entries)):
+            reasons.append(f"it raises something to a power above {HUGE_POWER}")
+        return reasons
+
+    @staticmethod
+    def largest_number(node):
+        return max((_size(n) for n in walk(node) if n.op in ("Int", "Rat", "Flt")), default=0.0)
 
     def screen(self, node):
         if node.op == "Unanswered":
@@ -157,7 +209,10 @@ class _Judge:
     # -- shapes and symbols -----------------------------------------------------
 
     def entries(self, node):
-        """Flatten an answer into scalar entries and a shape; (None, None) if it has no such form."""
+        """Flatten an answer into scalar entries and a shape; (None, None) if it has no such form.
+
+        Call :func:`~dynlib.grading.trees.fit_shape` first, so that a list of lists or a 1x1
+        matrix is already in the reference's form."""
         if node.op == "Mat":
             return list(node.args), node.value
         if node.op == "List":
@@ -202,25 +257,8 @@ class _Judge:
     # -- sampling ---------------------------------------------------------------
 
     def sample_points(self):
-        """POINTS environments in GROUPS groups; inside a group the 'positive' constants are fixed."""
-        groups = []
-        for _ in range(GROUPS):
-            constants = {n: self.draw(d) for n, d in self.q["symbols"].items() if d == "positive"}
-            for _ in range(POINTS // GROUPS):
-                env = dict(constants)
-                for name, dom in self.q["symbols"].items():
-                    if dom == "function":
-                        for order in range(3):
-                            env[derivative_name(name, order)] = self.draw(dom)
-                    elif dom != "positive":
-                        env[name] = self.draw(dom)
-                env.update(self.params)
-                groups.append(env)
-        return groups
-
-    def draw(self, dom):
-        lo, hi = domain(dom)
-        return round(self.rng.uniform(lo, hi), 4)
+        """Environments over the whole domain, in groups with the 'positive' constants fixed."""
+        return sampling.sample_points(self.q["symbols"], self.params, self.rng)
 
     def values(self, node, points):
         out = []
@@ -255,15 +293,16 @@ class _Judge:
         if mistake:
             return mistake, False
         messages = self.diagnose(entries, ans_vals, ref_vals, ref_entries, shape, points, scales, ok)
-        fraction = self.entry_fraction(ok, ref_vals) if self.policy["partial"] == "entries" else 0
+        nonzero = [any(abs(v) > self.tol["atol"] for v in r) for r in ref_vals]
+        fraction = self.entry_fraction(ok, nonzero) if self.policy["partial"] == "entries" else 0
         points_awarded = round(self.q["points"] * fraction, 4)
         status = "partial" if points_awarded > 0 else "incorrect"
         return self.verdict(points_awarded, status, messages, evidence), False
 
-    def entry_fraction(self, ok, ref_vals):
+    @staticmethod
+    def entry_fraction(ok, nonzero):
         """Credit per entry, earned on the entries that are not zero in the reference; the zero
         entries only take credit away when wrong (a matrix of zeros earns nothing)."""
-        nonzero = [any(abs(v) > self.tol["atol"] for v in r) for r in ref_vals]
         hits = [good for good, nz in zip(ok, nonzero) if nz]
         zeros = [good for good, nz in zip(ok, nonzero) if not nz]
         if not hits:
@@ -306,9 +345,19 @@ class _Judge:
         text = "not equivalent to the expected answer"
         if self.policy["counterexample"]:
             bad = next(i for i in range(len(points)) if not self.close(a[i], r[i], scales[i]))
-            value = "undefined" if a[bad] is None else fb.format_value(a[bad])
-            text += f"; at {fb.format_point(points[bad])} your answer is {value}, which differs from the expected value"
+            text += self.counterexample(points[bad], a[bad], ref_entry)
         return text
+
+    def counterexample(self, env, value, ref_entry, answer_entry=None):
+        """'; at M = 2.1, R = 0.3 your answer is 5' over the names the entry uses, nothing else."""
+        names = symbol_names(ref_entry) | self.derivative_names(ref_entry)
+        if answer_entry is not None:
+            names |= symbol_names(answer_entry) | self.derivative_names(answer_entry)
+        names |= {n for n in env if n.rstrip("'") in names}
+        shown = {k: v for k, v in env.items() if k in names}
+        text = "undefined" if value is None else fb.format_value(value)
+        where = f"at {fb.format_point(shown)} " if shown else ""
+        return f"; {where}your answer is {text}, which differs from the expected value"
 
     def common_factor(self, ans_vals, ref_vals, scales):
         """A real constant c with answer = c * reference everywhere, or None."""
@@ -388,7 +437,7 @@ class _Judge:
 
     def group_ratio_ok(self, a, r, points):
         """answer = c * reference with c non-zero and constant inside each group of points."""
-        size = POINTS // GROUPS
+        size = sampling.STATES
         for start in range(0, len(points), size):
             ratios = []
             for i in range(start, min(start + size, len(points))):
@@ -433,7 +482,8 @@ class _Judge:
 
     # -- symbolic confirmation ------------------------------------------------------------
 
-    def confirm(self, node, ref, numeric):
+    def confirm(self, node, ref, numeric, reasons, points, shape):
+        """The verdict after the symbolic stage, for an answer that passed the numeric one."""
         import sympy as sp
 
         table = self.sympy_symbols()
@@ -441,23 +491,48 @@ class _Judge:
         subs = {table[k]: sp.nsimplify(v) for k, v in self.ctx.get("params", {}).items() if k in table}
         if subs:
             r = r.subs(subs)
+        evidence = numeric["evidence"]
+        far = sampling.far_points(self.q["symbols"], self.params, self.rng)
         if self.q["kind"] == "equation":
-            proved = self._proportional(a, r)
+            found = {"outcome": "proved" if self._proportional(a, r) else "undecided"}
         else:
-            diff = sp.Matrix(a) - sp.Matrix(r) if isinstance(a, (sp.MatrixBase, list)) else a - r
-            proved = self._is_zero(diff)
-        evidence = numeric["evidence"] + (" and symbolic" if proved else "; symbolic check inconclusive")
-        if not proved and self.policy["proof_required"]:
+            flat = lambda x: list(x) if isinstance(x, (sp.MatrixBase, list)) else [x]  # noqa: E731
+            found = symbolic.compare(flat(a), flat(r), self.tol, far + points[: sampling.STATES * 2])
+        outcome = found["outcome"]
+        if outcome == "proved":
+            return {**numeric, "evidence": evidence + " and symbolic"}
+        if outcome == "differs":
+            return self.differs(found, node, ref, shape, evidence)
+        if self.policy["proof_required"]:
             return self.verdict(0, "unproven", ["your answer agrees at every sample point but could not be proved "
-                                                "equal symbolically; simplify it"], evidence)
-        return {**numeric, "evidence": evidence}
+                                                "equal symbolically; simplify it"], evidence + "; not proved")
+        if outcome == "within tolerance":
+            return {**numeric, "evidence": evidence + " and symbolic (equal within the tolerance)"}
+        if reasons:
+            return self.needs_review(reasons, evidence)
+        extra = "" if self.q["kind"] == "equation" else f", equal in high precision at {len(far)} far points"
+        return {**numeric, "evidence": evidence + "; symbolic check inconclusive" + extra}
+
+    def differs(self, found, node, ref, shape, evidence):
+        """An answer equal at the sample points whose difference does not vanish somewhere else."""
+        index = found["entry"]
+        entries, _ = self.entries(node)
+        ref_entries, _ = self.entries(ref)
+        where = "" if not shape else f"entry ({index // shape[1] + 1}, {index % shape[1] + 1}): "
+        text = where + "not equivalent to the expected answer on the whole domain of its symbols"
+        if self.policy["counterexample"]:
+            text += self.counterexample(found["point"], found["value"], ref_entries[index], entries[index])
+        ok = [o != "differs" for o in found["outcomes"]]
+        fraction = 0
+        if self.policy["partial"] == "entries" and shape:
+            fraction = self.entry_fraction(ok, [not self.is_zero_tree(e) for e in ref_entries])
+        awarded = round(self.q["points"] * fraction, 4)
+        return self.verdict(awarded, "partial" if awarded else "incorrect", [text],
+                            evidence + "; symbolic: the difference does not vanish")
 
     @staticmethod
-    def _is_zero(diff):
-        import sympy as sp
-
-        items = list(diff) if isinstance(diff, sp.MatrixBase) else [diff]
-        return all(sp.simplify(sp.expand(d.doit())) == 0 for d in items)
+    def is_zero_tree(node):
+        return node.op == "Int" and int(node.value) == 0
 
     def _proportional(self, a, r):
         import sympy as sp
@@ -557,3 +632,12 @@ class _Judge:
         awarded = round(self.q["points"] * fraction, 4)
         summary = f"{passed} of {total} hidden test inputs correct"
         return self.verdict(awarded, "partial" if awarded else "incorrect", [summary, *messages[:2]], "numeric")
+
+
+def _size(number_node):
+    """|value| of a number node (infinite when it does not fit a float; 0 for NaN)."""
+    try:
+        size = abs(evaluate(number_node, {}))
+    except ArithmeticError:
+        return float("inf")
+    return size if size == size else 0.0

@@ -59,13 +59,15 @@ def to_tree(obj, _budget=None):
         return ["Flt", repr(float(obj))]
     if isinstance(obj, (list, tuple)):
         return ["List", *[to_tree(x, budget) for x in obj]]
-    numpy_tree = _numpy_tree(obj)
+    numpy_tree = _numpy_tree(obj, budget)
     if numpy_tree is not None:
         return numpy_tree
     return _sympy_tree(obj, budget)
 
 
-def _numpy_tree(obj):
+def _numpy_tree(obj, budget):
+    """The tree of a NumPy number or array (None for anything else). An array of objects
+    (SymPy expressions, say) becomes what it holds: a Matrix when 2-D, a list when 1-D."""
     try:
         import numpy as np
     except ImportError:
@@ -77,7 +79,11 @@ def _numpy_tree(obj):
     if obj.size > MAX_NODES:
         raise ValueError(f"array too large (more than {MAX_NODES} numbers)")
     if obj.dtype == object:
-        return None
+        if obj.ndim == 0:
+            return to_tree(obj.item(), budget)
+        if obj.ndim == 2:
+            return ["Mat", *obj.shape, *[to_tree(x, budget) for x in obj.ravel().tolist()]]
+        return ["List", *[to_tree(x, budget) for x in obj.tolist()]]
     if obj.ndim == 0:
         return ["Flt", repr(float(obj))]
     values = np.asarray(obj, dtype=float).ravel().tolist()

@@ -153,6 +153,42 @@ def _parse_array(shape, values):
     return Node("Arr", value=(tuple(shape), tuple(clean)))
 
 
+def fit_shape(node, shape):
+    """The answer in the form of a reference of ``shape``, when it is the same thing written another way.
+
+    For a scalar (``shape == ()``): a 1x1 Matrix, a one-element list or a one-element
+    array becomes its element. For a matrix ``(rows, cols)``: a list of ``rows`` lists of
+    ``cols`` entries, a flat list for a column or a row, or a numeric array of that shape
+    (size-one axes aside) becomes a ``Mat``. Anything else is returned unchanged, for the
+    judge to say what it is.
+
+    >>> fit_shape(parse(["List", ["List", ["Int", "1"], ["Int", "2"]], ["List", ["Int", "3"], ["Int", "4"]]]), (2, 2)).value
+    (2, 2)
+    >>> fit_shape(parse(["Mat", 1, 1, ["Sym", "M"]]), ()).value
+    'M'
+    """
+    if shape == ():
+        while (node.op == "Mat" and tuple(node.value) == (1, 1)) or (node.op == "List" and len(node.args) == 1):
+            node = node.args[0]
+        if node.op == "Arr" and len(node.value[1]) == 1:
+            return Node("Flt", value=repr(node.value[1][0]))
+        return node
+    rows, cols = shape
+    if node.op == "List" and len(node.args) == rows and all(
+            a.op == "List" and len(a.args) == cols and not any(_is_container(x) for x in a.args) for a in node.args):
+        return Node("Mat", tuple(x for a in node.args for x in a.args), value=(rows, cols))
+    if node.op == "List" and 1 in (rows, cols) and len(node.args) == rows * cols \
+            and not any(_is_container(x) for x in node.args):
+        return Node("Mat", node.args, value=(rows, cols))
+    if node.op == "Arr" and tuple(n for n in node.value[0] if n != 1) == tuple(n for n in shape if n != 1):
+        return Node("Mat", tuple(Node("Flt", value=repr(x)) for x in node.value[1]), value=(rows, cols))
+    return node
+
+
+def _is_container(node):
+    return node.op in ("Mat", "List", "Arr")
+
+
 def walk(node):
     """Yield every node of the tree, root first."""
     stack = [node]

@@ -1,0 +1,112 @@
+"""The judge's symbolic stage: prove an answer equal, or find where it is not.
+
+Run only on answers that already agree with the reference at every sample point. Entry
+by entry, the difference ``answer - reference`` is simplified:
+
+- it simplifies to 0: **proved**;
+- with the answer's decimal numbers read as the nearest simple fractions (within the
+  question's ``rtol``) it simplifies to 0, or it is a constant multiple of the reference
+  no larger than ``rtol``: **within tolerance** (``0.5004*M*R**2`` against ``M*R**2/2`` with
+  ``rtol = 1e-3``);
+- otherwise the (simplified) difference is evaluated in 40-digit arithmetic at points
+  far out in the domain as well as at sample points: where it exceeds the tolerance, or,
+  for an answer without decimal numbers, where it is clearly not zero (relative size above
+  1e-25, far above the rounding of a true zero), the answer **differs** there;
+- else **undecided**: the judge decides what that means (:mod:`dynlib.grading.judge`).
+
+>>> import sympy as sp
+>>> M, R = sp.symbols("M R", positive=True)
+>>> tol = {"rtol": 1e-7, "atol": 1e-10}
+>>> compare([M * R**2 * (sp.sin(M)**2 + sp.cos(M)**2) / 2], [M * R**2 / 2], tol, [])["outcome"]
+'proved'
+>>> found = compare([M * R**2 / 2 + (M / 10**4)**50], [M * R**2 / 2], tol, [{"M": 1e6, "R": 1.0}])
+>>> found["outcome"], found["entry"], found["point"]
+('differs', 0, {'M': 1000000.0, 'R': 1.0})
+"""
+
+import sympy as sp
+from sympy.core.function import AppliedUndef
+
+from .trees import derivative_name
+
+DIGITS = 40
+EXACT_ZERO = 1e-25  # relative size below which a 40-digit value of an exact difference counts as 0
+
+
+def compare(answers, references, tol, points):
+    """Outcome for lists of SymPy scalars: {"outcome", "entry", "point", "value", "outcomes"}.
+
+    ``outcome`` is "proved", "within tolerance", "differs" or "undecided" (the weakest over
+    the entries); for "differs", ``entry`` is the first entry that differs, ``point`` where,
+    ``value`` the answer's value there; ``outcomes`` lists every entry's outcome.
+    """
+    outcomes, found = [], None
+    for index, (a, r) in enumerate(zip(answers, references)):
+        outcome, where = _compare_one(a, r, tol, points)
+        outcomes.append(outcome)
+        if outcome == "differs" and found is None:
+            found = {"entry": index, **where}
+    for outcome in ("differs", "undecided", "within tolerance"):
+        if outcome in outcomes:
+            return {"outcome": outcome, "outcomes": outcomes, **(found if outcome == "differs" else {})}
+    return {"outcome": "proved", "outcomes": outcomes}
+
+
+def _compare_one(a, r, tol, points):
+    exact = not a.has(sp.Float) and not r.has(sp.Float)
+    diff = _simplified(a - r)
+    if diff == 0:
+        return "proved", None
+    if not exact and _simplified(_rationalize(a, tol["rtol"]) - r) == 0:
+        return "within tolerance", None
+    as_symbols = _functions_as_symbols(diff, r)
+    for env in points:
+        d, ref = (_at(e, env) for e in as_symbols)
+        if d is None or ref is None:
+            continue
+        if abs(d) > tol["atol"] + tol["rtol"] * abs(ref) or (exact and abs(d) > EXACT_ZERO * (abs(ref) + abs(d))):
+            return "differs", {"point": env, "value": ref + d}
+    if not exact and r != 0:
+        ratio = _simplified(diff / r)
+        if ratio.is_number and abs(complex(ratio.evalf(DIGITS))) <= tol["rtol"]:
+            return "within tolerance", None
+    return "undecided", None
+
+
+def _simplified(expr):
+    expr = sp.expand(expr.doit())
+    return expr if expr == 0 else sp.simplify(expr)
+
+
+def _rationalize(expr, rtol):
+    """The expression with each decimal number replaced by the simplest fraction within rtol."""
+    floats = expr.atoms(sp.Float)
+    return expr.xreplace({f: sp.nsimplify(f, tolerance=rtol * max(1.0, abs(float(f))), rational=True)
+                          for f in floats})
+
+
+def _functions_as_symbols(*exprs):
+    """The expressions with q(t) and its time derivatives replaced by symbols q, q', q''."""
+    out = []
+    for expr in exprs:
+        derivatives = {d: sp.Symbol(derivative_name(d.expr.func.__name__, d.variable_count[0][1]))
+                       for d in expr.atoms(sp.Derivative)
+                       if isinstance(d.expr, AppliedUndef) and len(d.variable_count) == 1}
+        expr = expr.xreplace(derivatives)
+        expr = expr.xreplace({f: sp.Symbol(f.func.__name__) for f in expr.atoms(AppliedUndef)})
+        out.append(expr)
+    return out
+
+
+def _at(expr, env):
+    """The value of ``expr`` at ``env`` (name -> float) in high precision, or None if undefined."""
+    subs = {s: sp.Float(env[s.name], DIGITS) for s in expr.free_symbols if s.name in env}
+    if len(subs) != len(expr.free_symbols):
+        return None
+    try:
+        value = complex(expr.evalf(DIGITS, subs=subs))
+    except (TypeError, ValueError, ArithmeticError):
+        return None
+    if value != value or abs(value) == float("inf"):
+        return None
+    return value
