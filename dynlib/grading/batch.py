@@ -17,12 +17,12 @@ import datetime
 import hashlib
 import json
 import os
-import random
 import subprocess
 import sys
 import time
 
 from . import GRADER_VERSION
+from .keyed import batch_salt, probe_indices, student_seed
 from .limits import judge_submission
 from .results import gradebook_csv, gradescope, load_results, versions, write_atomic, write_json
 from .runner import DEFAULTS as RUN_DEFAULTS
@@ -62,7 +62,7 @@ class Batch:
         self.out = os.path.abspath(out)
         self.jobs = max(1, jobs)
         self.limits = limits or {}
-        self.seed = seed if seed is not None else int(self.key_sha[:8], 16)
+        self.seed = batch_salt(self.key, seed)  # refuses a key without a secret
         self.log = log
         self.spec = self.key["spec"]
         for sub in ("submissions", "gradescope", ".work"):
@@ -72,13 +72,12 @@ class Batch:
     # -- which probes, which job -----------------------------------------------------------
 
     def probes(self, student):
-        """Indices into each function question's hidden pool, drawn per student and seed."""
+        """Indices into each function question's hidden pool, from the key's secret and the student id."""
         chosen = {}
         for q in self.spec["questions"]:
             if q["kind"] == "function":
                 pool = len(self.key["references"][q["name"]]["probes"])
-                rng = random.Random(f"{self.seed}:{student}:{q['name']}")
-                chosen[q["name"]] = sorted(rng.sample(range(pool), min(q.get("probes", PROBES), pool)))
+                chosen[q["name"]] = probe_indices(self.key, student, self.seed, q["name"], pool, q.get("probes", PROBES))
         return chosen
 
     def job(self, student, path):
@@ -150,7 +149,8 @@ class Batch:
         questions = self.spec["questions"]
         params = {}
         if run["status"] == "ok":
-            verdicts, params = judge_submission(self.key, run["payload"], student, self.seed, probes, self.limits)
+            verdicts, params = judge_submission(self.key, run["payload"], student,
+                                                student_seed(self.key, student, self.seed), probes, self.limits)
             status = "graded"
         else:
             verdicts = [{"question": q["name"], "points": 0, "max_points": q["points"], "status": run["status"],

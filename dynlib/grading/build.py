@@ -11,15 +11,16 @@ Source layout (``exercises/src/``): ``<id>.ipynb`` with solutions, ``<id>.yaml``
   (``dynlib/grading/public/``), so a downloaded notebook finds its ``check`` anywhere.
 
 The key is made by running the source notebook in the same sandbox as a submission
-and reading its answers: what the solution computes *is* the reference. Function
-questions get a pool of hidden inputs (seeded by the exercise id) with the solution's
-outputs. Keys are written with mode 0600 into a 0700 folder.
+and reading its answers: what the solution computes *is* the reference. Each key gets a
+fresh random secret (:mod:`dynlib.grading.keyed`); function questions get a pool of
+:data:`POOL` hidden inputs drawn from it, unrounded, with the solution's outputs, so the
+pool differs at every build and cannot be rebuilt without the key. Keys are written with
+mode 0600 into a 0700 folder.
 """
 
 import copy
 import json
 import os
-import random
 import re
 import tempfile
 
@@ -27,11 +28,13 @@ import nbformat
 import yaml
 
 from . import GRADER_VERSION
+from .keyed import new_secret, pool_rng
 from .runner import run
 from .spec import parse_spec, public_path, public_spec
 
 BEGIN, END = "# BEGIN SOLUTION", "# END SOLUTION"
-POOL = 40
+POOL = 256
+KEY_FORMAT = 2  # 2: keys carry a secret; format 1 keys are refused by the batch
 
 
 def student_source(source, question_names, stubs):
@@ -87,20 +90,30 @@ def student_notebook(nb, spec):
     return out
 
 
-def probe_pool(spec, question):
-    """The hidden inputs for a function question, the same every build."""
-    rng = random.Random(f"{spec['id']}:{question['name']}")
-    return [[[round(rng.uniform(a.get("min", -1), a.get("max", 1)), 4) for _ in range(a["shape"][0])]
+def probe_pool(spec, question, secret):
+    """The hidden inputs for a function question: ``pool`` (default POOL) draws, uniform over
+    each argument's [min, max], from a generator seeded by the key's secret.
+
+    >>> q = {"name": "f", "args": [{"name": "q", "shape": [2], "min": -1, "max": 1}]}
+    >>> pool = probe_pool({"id": "ex"}, q, "ab" * 32)
+    >>> len(pool), len(pool[0][0]), pool == probe_pool({"id": "ex"}, q, "cd" * 32)
+    (256, 2, False)
+    """
+    rng = pool_rng(secret, spec["id"], question["name"])
+    return [[[rng.uniform(a.get("min", -1), a.get("max", 1)) for _ in range(a["shape"][0])]
              for a in question["args"]] for _ in range(question.get("pool", POOL))]
 
 
-def build_key(spec, source_path, limits=None):
-    """Run the solution notebook and return the key dict (raise ValueError if a reference fails)."""
+def build_key(spec, source_path, limits=None, secret=None):
+    """Run the solution notebook and return the key dict (raise ValueError if a reference fails).
+
+    ``secret`` (hex text) is drawn fresh unless given (tests give one to compare builds)."""
     from .serialize import to_tree
 
+    secret = secret or new_secret()
     names = [q["name"] for q in spec["questions"] if q["kind"] != "function"]
     names += [m["from"] for q in spec["questions"] for m in q["mistakes"] if "from" in m]
-    pools = {q["name"]: probe_pool(spec, q) for q in spec["questions"] if q["kind"] == "function"}
+    pools = {q["name"]: probe_pool(spec, q, secret) for q in spec["questions"] if q["kind"] == "function"}
     folder = os.path.dirname(os.path.abspath(source_path))
     with open(os.path.join(folder, f"{spec['id']}.yaml"), encoding="utf-8") as handle:
         spec_text = handle.read()
@@ -134,8 +147,9 @@ def build_key(spec, source_path, limits=None):
             ref["mistakes"].append({"tree": tree, "feedback": mistake["feedback"], "points": mistake.get("points", 0)})
         references[name] = ref
     return {
-        "format": 1,
+        "format": KEY_FORMAT,
         "id": spec["id"],
+        "secret": secret,
         "spec": spec,
         "references": references,
         "source_dir": folder,

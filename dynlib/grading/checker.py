@@ -22,7 +22,7 @@ import random
 from . import feedback as fb
 from .serialize import pack
 from .spec import parse_spec, public_path, public_spec, student_params
-from .trees import TreeError, derivative_name, evaluate, has_op, parse, symbol_names
+from .trees import TreeError, derivative_name, evaluate, fit_shape, has_op, parse, symbol_names
 
 PLACEHOLDER_ID = "your-id"
 
@@ -115,6 +115,10 @@ def public_checks(question, tree):
         return _numeric_checks(question, node)
     problems = []
     shape = question.get("shape")
+    if kind == "expr":
+        node = fit_shape(node, ())
+    elif kind == "matrix" and shape:
+        node = fit_shape(node, tuple(shape))
     if kind == "matrix":
         if node.op != "Mat":
             return [(False, f"expected a {shape[0]}x{shape[1]} SymPy Matrix, got {_describe(node)}")]

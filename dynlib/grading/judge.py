@@ -622,7 +622,8 @@ class _Judge:
                     passed += 1
                     continue
             if not messages and self.policy["counterexample"]:
-                inputs = ", ".join(f"{a['name']}={v}" for a, v in zip(self.q["args"], pool["args"]))
+                inputs = ", ".join(f"{a['name']}=[{', '.join(f'{x:.6g}' for x in v)}]"
+                                   for a, v in zip(self.q["args"], pool["args"]))
                 message += f" (for {inputs})"
             messages.append(message)
         total = len(probes)

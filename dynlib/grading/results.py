@@ -66,7 +66,8 @@ def gradebook_row(result):
         row[verdict["question"]] = verdict["points"]
     row["total"] = result["score"]
     row["max"] = result["max_score"]
-    row["status"] = result["status"]
+    review = [v["question"] for v in result.get("questions", []) if v.get("status") == "needs review"]
+    row["status"] = result["status"] + (f"; needs review: {' '.join(review)}" if review else "")
     return row
 
 
