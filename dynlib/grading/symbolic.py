@@ -25,7 +25,8 @@ by entry, the difference ``answer - reference`` is simplified:
 """
 
 import sympy as sp
-from sympy.core.function import AppliedUndef
+import sympy.physics.units  # noqa: F401  (simplify imports it on first use, which takes seconds: paid
+from sympy.core.function import AppliedUndef  # here once, in the grading process, not in every judge fork)
 
 from .trees import derivative_name
 
