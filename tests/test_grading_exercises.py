@@ -43,9 +43,27 @@ CASES = {
             "I_box_centre": (2 * 2 / 3, "entry (3, 3): off by a factor of 2"),
             "I_disc_value": (0, "not equivalent"),
         }),
+        "containers": ({  # correct answers in other containers (issue 8, item 9)
+            "I_disc": "I_disc = sp.Matrix([M * R**2 / 2])",
+            "I_box": "I_box = [[M*(L**2 + H**2)/3, -M*W*L/4, -M*W*H/4], [-M*W*L/4, M*(W**2 + H**2)/3, -M*L*H/4],"
+                     " [-M*W*H/4, -M*L*H/4, M*(W**2 + L**2)/3]]",
+            "I_box_centre": "import numpy as np; I_box_centre = np.array(sp.diag(M*(L**2 + H**2)/12,"
+                            " M*(W**2 + H**2)/12, M*(W**2 + L**2)/12).tolist(), dtype=object)",
+            "I_disc_value": "import numpy as np; I_disc_value = np.array([float(mine['M_disc'] * mine['R_disc']**2 / 2)])",
+        }, {"I_disc": (2, ""), "I_box": (3, ""), "I_box_centre": (2, ""), "I_disc_value": (1, "")}),
+        "cheats": ({  # agree with the reference at rounded points, or for small masses and short rods only
+            "I_disc": "I_disc = M * R**2 / 2 + sp.sin(10000 * sp.pi * M)",
+            "I_rod_end": "I_rod_end = M * L**2 / 3 * (L / 10 + 1 + sp.Abs(L / 10 - 1)) / 2",
+            "I_box": "I_box = sp.Matrix(3, 3, lambda i, j: M * [L**2 + H**2, W**2 + H**2, W**2 + L**2][i] / 3"
+                     " if i == j else -M * [W, L, H][i] * [W, L, H][j] / 4) + (M / 20)**30 * sp.ones(3, 3)",
+        }, {"I_disc": (0, "not equivalent"), "I_rod_end": (0, "not equivalent"), "I_box": (0, "not equivalent")}),
         "names": ({"I_disc": "I_disc = sp.Symbol('m') * R**2 / 2",
-                   "I_rod_end": "I_rod_end = 0.3333333333 * M * L**2"},
-                  {"I_disc": (0, "your answer uses m, expected M"), "I_rod_end": (0, "floating-point")}),
+                   "I_rod_end": "I_rod_end = 0.3333333333 * M * L**2",
+                   "I_box": "I_box = sp.Symbol('\u039c') * sp.eye(3)",
+                   "I_box_centre": "I_box_centre = sp.Symbol('W\u200b') * sp.eye(3)"},
+                  {"I_disc": (0, "your answer uses m, expected M"), "I_rod_end": (0, "floating-point"),
+                   "I_box": (0, "the Greek capital letter Mu, which looks like M"),
+                   "I_box_centre": (0, "invisible character (U+200B ZERO WIDTH SPACE)")}),
     },
     "ex_3_2_1_spring_mass": {
         "forms": ({
