@@ -158,6 +158,9 @@ def _execute(job, limits, sources, result):
     if boxed:  # no network in the box: talk over Unix sockets in its folder
         km.transport = "ipc"
         km.ip = os.path.join(folder, "ipc")
+        # Interrupt a cell by a message the kernel turns into SIGINT to itself: a SIGINT to the
+        # process group would reach bwrap too, and end the whole box.
+        km.kernel_spec.interrupt_mode = "message"
     client = _capped_client_class(limits)(
         nb, km=km, timeout=limits["cell_seconds"], allow_errors=True, interrupt_on_timeout=True,
         shutdown_kernel="immediate",
