@@ -58,7 +58,7 @@ def find_submissions(folder):
             inside = sorted(n for n in os.listdir(path) if n.endswith(".ipynb") and not n.startswith("."))
             found.setdefault(name, []).extend(os.path.join(path, n) for n in inside
                                               if os.path.isfile(os.path.join(path, n)))
-    return sorted(found.items())
+    return sorted((student, sorted(paths)) for student, paths in found.items())
 
 
 def files_hash(paths):
