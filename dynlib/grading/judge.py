@@ -51,7 +51,6 @@ from . import feedback as fb
 from . import sampling, symbolic
 from .trees import TreeError, derivative_name, evaluate, fit_shape, has_op, parse, symbol_names, to_sympy, walk
 
-NONSMOOTH = ("Abs", "sign", "re", "im", "conjugate", "atan2")
 OSCILLATING = ("sin", "cos", "tan", "cot", "sec", "csc", "sinh", "cosh", "tanh", "exp")
 HIGH_FREQUENCY = 100  # a number this large inside sin(...) or exp(...) makes it vary too fast to sample
 HUGE_POWER = 12
@@ -144,9 +143,11 @@ class _Judge:
         try:
             yield self.confirm(node, ref, verdict, reasons, points, shape)
         except (TreeError, TypeError, ValueError, ArithmeticError, RecursionError, AttributeError):
-            if reasons:
-                return
-            yield {**verdict, "evidence": verdict["evidence"] + "; symbolic check failed"}
+            if self.policy["proof_required"]:
+                yield self.verdict(0, "unproven", ["your answer agrees at every sample point but could not be "
+                                                   "proved equal symbolically; simplify it"], verdict["evidence"])
+            elif not reasons:  # under scrutiny, the provisional 'needs review' stands
+                yield {**verdict, "evidence": verdict["evidence"] + "; symbolic check failed"}
 
     def needs_review(self, reasons, evidence):
         why = "; ".join(reasons)
