@@ -1,6 +1,6 @@
 # Robot Dynamics, executable. Two commands do everything on a fresh machine:
 #   make book   set up .venv and build the HTML book into _build/html
-#   make test   set up .venv and run every test (library, notebooks, book build, browser)
+#   make test   set up .venv and run every test (library, notebooks, book build, browser, JupyterLab)
 # Also: make lab, make notebooks, make bench, make exercises, make book-instructor, make grade.
 
 PYTHON ?= python3
@@ -10,7 +10,7 @@ JB     := $(VENV)/bin/jupyter-book
 STAMP  := $(VENV)/.installed
 JOBS   ?= 2
 
-.PHONY: book test test-lib test-notebooks test-book test-browser lab notebooks bench chromium clean
+.PHONY: book test test-lib test-notebooks test-book test-browser test-live lab notebooks bench chromium clean
 
 $(STAMP): requirements.txt pyproject.toml
 	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info < (3, 11) and "Python 3.11 or newer is needed (set PYTHON=...)")'
@@ -23,10 +23,13 @@ book: $(STAMP)
 	$(JB) build --quiet .
 	@echo "The book is in _build/html/index.html"
 
-test: test-lib test-notebooks test-book test-browser
+test: test-lib test-notebooks test-book test-browser test-live
+
+# Tests that need the built book (test-book builds it) are left to the later targets.
+AFTER_BOOK := tests/test_book_pages.py tests/test_lab.py tests/test_run_elsewhere.py
 
 test-lib: $(STAMP)
-	$(PY) -m pytest -n $(JOBS) -q tests dynlib --ignore=tests/test_book_pages.py
+	$(PY) -m pytest -n $(JOBS) -q tests dynlib $(addprefix --ignore=,$(AFTER_BOOK))
 
 test-notebooks: $(STAMP)
 	$(PY) -m pytest -n $(JOBS) --dist loadfile -q -p no:cacheprovider --nbval chapters exercises/src
@@ -38,6 +41,11 @@ test-book: $(STAMP)
 test-browser: $(STAMP) chromium
 	$(PY) -m pytest -q tests/test_book_pages.py
 
+# The notebooks live: in JupyterLab (headless Chromium), and in a new virtual environment
+# made only from the book's wheel and requirements.
+test-live: $(STAMP) chromium
+	$(PY) -m pytest -q tests/test_lab.py tests/test_run_elsewhere.py
+
 # Debian's Chromium for the browser check; installed when missing and we may (root + apt).
 chromium:
 	@command -v chromium >/dev/null 2>&1 || { \
@@ -46,8 +54,11 @@ chromium:
 	      || echo "could not install chromium: the browser check will be skipped"; \
 	  else echo "chromium is missing and cannot be installed here (needs root and apt): the browser check will be skipped"; fi; }
 
+# JupyterLab on the whole repository, opened at chapters/: the exercises are reachable too, so
+# the chapters' links to ../exercises/ work. Jupyter refuses root unless told (CI, containers).
 lab: $(STAMP)
-	$(VENV)/bin/jupyter lab chapters
+	$(VENV)/bin/jupyter lab --ServerApp.root_dir="$(CURDIR)" --LabApp.default_url=/lab/tree/chapters \
+	  $$([ "$$(id -u)" = 0 ] && echo --allow-root)
 
 # Re-run every chapter notebook and store its outputs (after changing dynlib or a chapter).
 notebooks: $(STAMP)

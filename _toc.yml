@@ -5,6 +5,7 @@ parts:
   - caption: Front matter
     chapters:
       - file: book/notation
+      - file: book/run_yourself
   - caption: 3.1 Moment of inertia of a rigid body · 刚体的转动惯量
     chapters:
       - file: chapters/3_1_1_moment_of_inertia

@@ -10,9 +10,15 @@ With ``reference="x"`` the first angle is measured from the +x axis instead (the
 habit of section 3.3): x_k = sum l_i cos(...), y_k = sum l_i sin(...). Lengths in m,
 angles in rad, the base at the origin, y up.
 
-Animations are returned as :class:`AnimationHTML`, self-contained HTML (frames embedded as
-32-colour PNG, player script inline) that plays in a static page with no kernel and no
-network, and is byte-for-byte the same on every run so that nbval can compare it.
+Animations are returned as :class:`AnimationHTML`, self-contained HTML that plays with no
+kernel and no network, and is byte-for-byte the same on every run so that nbval can compare
+it. It plays in two ways, because JupyterLab sanitizes the HTML of an untrusted notebook
+(every freshly cloned or downloaded one): scripts, inline event handlers and ``<script>``
+contents are dropped, ``<img>`` with a ``data:`` source is kept. So the HTML is an animated
+GIF, which plays anywhere, followed by a script that, where scripts run (the HTML book, a
+trusted notebook), replaces it with Matplotlib's player (play, pause, step, speed, a frame
+slider), whose markup waits in an inert ``<script type="text/html">``. Frames are 32-colour
+images.
 """
 
 import base64
@@ -167,7 +173,7 @@ class AnimationHTML:
     Attributes
     ----------
     html : str
-        The markup: an ``<img>`` player with frames embedded as base64 PNG.
+        The markup: an animated GIF and the player that replaces it where scripts run.
     frames : int
         Number of frames.
     """
@@ -222,6 +228,37 @@ def _finish_html(html):
     (uuid,) = uuids
     digest = hashlib.sha256(html.replace(uuid, "").encode()).hexdigest()[:16]
     return html.replace(uuid, "dynlib" + digest)
+
+
+# Where scripts run, swap the GIF for the player: its markup is parsed, then its scripts are
+# re-created, since scripts inserted as markup never run.
+_UPGRADE = r"""<script>
+(function (box) {
+  var markup = box.querySelector('script[type="text/html"]').textContent.replace(/<\\\/script>/g, "<\/script>");
+  var player = document.createElement("div");
+  player.innerHTML = markup;
+  box.replaceChildren(player);
+  player.querySelectorAll("script").forEach(function (inert) {
+    var script = document.createElement("script");
+    script.textContent = inert.textContent;
+    inert.replaceWith(script);
+  });
+})(document.currentScript.parentElement);
+</script>"""
+
+
+def _gif_or_player(player, interval_ms):
+    """The player's markup behind an animated GIF of the same frames (see the module docstring)."""
+    frames = [Image.open(io.BytesIO(base64.b64decode(data))) for data in
+              re.findall(r'data:image/png;base64,([A-Za-z0-9+/=]*)"', player)]
+    buffer = io.BytesIO()
+    frames[0].save(buffer, "gif", save_all=True, append_images=frames[1:], duration=round(interval_ms), loop=0)
+    gif = base64.b64encode(buffer.getvalue()).decode("ascii")
+    key = re.search(r'id="_anim_img(\w+)"', player).group(1)
+    inert = player.replace("</script>", "<\\/script>")
+    return (f'<div class="dynlib-animation" id="dynlib-animation-{key}">\n'
+            f'<img src="data:image/gif;base64,{gif}" alt="animation">\n'
+            f'<script type="text/html">{inert}</script>\n{_UPGRADE}\n</div>\n')
 
 
 def _check_trajectory(t, q, n):
@@ -315,7 +352,7 @@ def _render(animation, fps):
         path = Path(folder) / "animation.html"
         # No "Software" entry: the PNG frames then carry no version string or URL.
         animation.save(str(path), writer=writer, savefig_kwargs={"metadata": {"Software": None}})
-        return _finish_html(path.read_text())
+        return _gif_or_player(_finish_html(path.read_text()), 1000.0 / fps)
 
 
 def animate_pendulum(t, theta, length, frames=60, trace=False, dpi=60, size=3.2):

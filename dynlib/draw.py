@@ -277,32 +277,24 @@ _BOX_SLIDERS = (("W", 0.3, 0.05, 1.0), ("L", 0.5, 0.05, 1.0), ("H", 0.2, 0.05, 1
 def box_explorer(mass=1.0):
     """An interactive :func:`box_frame_figure`: sliders for the edges and the frame's origin.
 
-    Returns ``(widget, figure)``: an ``ipywidgets.HBox`` holding the six sliders (``W``,
-    ``L``, ``H`` in m; ``x0``, ``y0``, ``z0``, the origin of {A} in the box's corner
-    coordinates) beside an ``ipywidgets.Image`` that is redrawn whenever a slider moves, and
-    a new figure of the default state (a 0.3 x 0.5 x 0.2 m box, origin at its corner), as
-    :func:`dynlib.notebook.show_interactive` wants them.
+    Returns a :func:`dynlib.notebook.live_figure` (show it with
+    :func:`dynlib.notebook.show_interactive`): six sliders (``W``, ``L``, ``H`` in m; ``x0``,
+    ``y0``, ``z0``, the origin of {A} in the box's corner coordinates) beside the picture,
+    redrawn whenever a slider moves; by default a 0.3 x 0.5 x 0.2 m box, origin at its corner.
 
-    >>> widget, figure = box_explorer()
-    >>> [slider.description for slider in widget.children[0].children]
+    >>> explorer = box_explorer()
+    >>> list(explorer.controls)
     ['W', 'L', 'H', 'x0', 'y0', 'z0']
-    >>> plt.close(figure)
     """
     import ipywidgets as widgets
 
+    from dynlib.notebook import live_figure
+
     mass = _positive(mass, "mass")
-    sliders = [widgets.FloatSlider(value=value, min=low, max=high, step=0.01, description=name)
-               for name, value, low, high in _BOX_SLIDERS]
-    image = widgets.Image(format="png")
+    sliders = {name: widgets.FloatSlider(value=value, min=low, max=high, step=0.01, description=name)
+               for name, value, low, high in _BOX_SLIDERS}
 
-    def state():
-        w, l, h, *origin = (slider.value for slider in sliders)
-        return box_frame_figure(w, l, h, origin, mass)
+    def state(W, L, H, x0, y0, z0):
+        return box_frame_figure(W, L, H, (x0, y0, z0), mass)
 
-    def redraw(change=None):
-        image.value = figure_png(state())
-
-    for slider in sliders:
-        slider.observe(redraw, names="value")
-    redraw()
-    return widgets.HBox([widgets.VBox(sliders), image]), state()
+    return live_figure(state, sliders)

@@ -6,6 +6,12 @@ stable order, NumPy prints a fixed number of digits, Matplotlib draws PNGs at a 
 size and resolution with no timestamp.
 """
 
+import base64
+import io
+import itertools
+import uuid
+
+import ipywidgets
 import matplotlib
 import numpy as np
 import sympy as sp
@@ -61,29 +67,116 @@ def show(name, expr):
     display(Math(f"{name} = {vlatex(expr)}"))
 
 
-def show_interactive(widget, figure):
-    """Display a live widget in Jupyter, with a still picture of it for the HTML book.
+def live_figure(draw, controls):
+    """A live figure: ``controls`` beside the picture ``draw`` makes of their values.
 
-    The output carries two representations: the widget view, which Jupyter renders and
-    keeps live, and a PNG of ``figure`` (the widget's default state), which the HTML book
-    shows instead, since a static page has no kernel to drive the sliders.
+    The picture is an ``ipywidgets.Image`` holding a PNG. It is drawn once now and again,
+    in the kernel, whenever a control's value changes (an observer, not
+    ``ipywidgets.interactive``, whose output only shows what the callback displays). So
+    the widget shows a figure as soon as its cell runs, and it is what
+    :func:`show_interactive` displays.
 
     Parameters
     ----------
-    widget : ipywidgets.Widget
-        The interactive control, e.g. made with ``ipywidgets.interactive``.
-    figure : matplotlib.figure.Figure
-        The figure drawn for the widget's default values. It is closed after use.
-    """
-    import base64
-    import io
+    draw : callable
+        Called as ``draw(**values)`` with one keyword per control; returns a Matplotlib
+        figure (rendered to PNG, then closed) or any object with a ``_repr_png_`` method
+        (e.g. :class:`dynlib.plots.ArmMotionPlot`, cheaper to redraw).
+    controls : dict of str to ipywidgets.ValueWidget
+        The sliders (or other value widgets), by the keyword ``draw`` takes.
 
+    Returns
+    -------
+    LiveFigure
+        An ``ipywidgets.HBox`` of the controls and the picture, with ``controls`` (the
+        dict) and ``image`` (the ``ipywidgets.Image``) as attributes. Its model id is the
+        same on every fresh run of a notebook, so that stored outputs do not churn.
+
+    Examples
+    --------
+    >>> import ipywidgets
+    >>> from matplotlib.figure import Figure
+    >>> def square(side):
+    ...     figure = Figure(figsize=(1, 1))
+    ...     figure.add_subplot().fill([0, side, side, 0], [0, 0, side, side])
+    ...     return figure
+    >>> live = live_figure(square, {"side": ipywidgets.FloatSlider(value=1.0)})
+    >>> first = bytes(live.image.value)
+    >>> first[:4]
+    b'\\x89PNG'
+    >>> live.controls["side"].value = 0.5
+    >>> bytes(live.image.value) != first
+    True
+    """
+    if not callable(draw):
+        raise ValueError(f"draw: expected a function of the controls' values, got {draw!r}")
+    if not isinstance(controls, dict) or not controls:
+        raise ValueError("controls: expected a non-empty dict of keyword name to ipywidgets control")
+    for name, control in controls.items():
+        if not isinstance(control, ipywidgets.ValueWidget):
+            raise ValueError(f"controls[{name!r}]: expected an ipywidgets control with a value, got {control!r}")
+    return LiveFigure(draw, controls)
+
+
+def _png(picture):
+    """PNG bytes of a Matplotlib figure (closed afterwards) or of an object with ``_repr_png_``."""
     import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
+
+    if isinstance(picture, Figure):
+        buffer = io.BytesIO()
+        picture.savefig(buffer, format="png", bbox_inches="tight", metadata={"Software": None})
+        plt.close(picture)
+        return buffer.getvalue()
+    if hasattr(picture, "_repr_png_"):
+        return picture._repr_png_()
+    raise ValueError(f"draw: expected it to return a Matplotlib figure or an object with _repr_png_, got {picture!r}")
+
+
+_model_ids = itertools.count(1)
+
+
+def _next_model_id():
+    """A model id that is the same for the k-th live figure of every fresh kernel."""
+    return uuid.uuid5(uuid.NAMESPACE_URL, f"dynlib:live-figure:{next(_model_ids)}").hex
+
+
+class LiveFigure(ipywidgets.HBox):
+    """Controls and the PNG picture they drive; made by :func:`live_figure`."""
+
+    def __init__(self, draw, controls):
+        self.controls = dict(controls)
+        self.image = ipywidgets.Image(format="png")
+        self._draw = draw
+        self.redraw()
+        for control in self.controls.values():
+            control.observe(self.redraw, names="value")
+        super().__init__([ipywidgets.VBox(list(self.controls.values())), self.image],
+                         layout=ipywidgets.Layout(flex_flow="row wrap", align_items="flex-start"),
+                         model_id=_next_model_id())
+
+    def redraw(self, change=None):
+        """Draw the controls' current values into the picture."""
+        self.image.value = _png(self._draw(**{name: c.value for name, c in self.controls.items()}))
+
+
+def show_interactive(live):
+    """Display a :func:`live_figure`: live in Jupyter, a still picture in the HTML book.
+
+    The output carries two representations: the widget view, which Jupyter renders and
+    keeps live, and the PNG the widget shows now (its default state), which the HTML book
+    shows instead, since a static page has no kernel to drive the controls.
+
+    Parameters
+    ----------
+    live : LiveFigure
+        Made by :func:`live_figure` (an ``ipywidgets.interactive`` is refused: built with
+        its defaults it draws nothing live when its callback returns a figure).
+    """
     from IPython.display import display
 
-    buffer = io.BytesIO()
-    figure.savefig(buffer, format="png", bbox_inches="tight", metadata={"Software": None})
-    plt.close(figure)
-    bundle = dict(widget._repr_mimebundle_())
-    bundle["image/png"] = base64.b64encode(buffer.getvalue()).decode("ascii")
+    if not isinstance(live, LiveFigure):
+        raise ValueError(f"live: expected a widget made by dynlib.notebook.live_figure, got {type(live).__name__}")
+    bundle = dict(live._repr_mimebundle_())
+    bundle["image/png"] = base64.b64encode(live.image.value).decode("ascii")
     display(bundle, raw=True)

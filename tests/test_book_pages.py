@@ -92,3 +92,17 @@ def test_check_detects_an_animation_that_does_not_play(tmp_path):
     (report,) = browser_check.check_book(tmp_path, pages=["frozen.html"])
     assert report.animations == 1
     assert any("does not play" in problem for problem in report.problems), report.problems
+
+
+def test_check_detects_an_animation_that_does_not_pause(tmp_path):
+    if browser_check.find_chromium() is None:
+        pytest.skip("Chromium is not installed")
+    (tmp_path / "runaway.html").write_text(
+        '<html><body><main><img id="_anim_imgX" src="data:image/gif;base64,R0lGODlhAQABAAAAACw=">'
+        '<button onclick="animX.play_animation()">play</button><button onclick="animX.pause_animation()">'
+        "pause</button><script>var animX = {play_animation() { let k = 0; setInterval(() => "
+        "document.getElementById('_anim_imgX').setAttribute('src', 'data:,' + k++), 50); },"
+        " pause_animation() {}};</script></main></body></html>"
+    )
+    (report,) = browser_check.check_book(tmp_path, pages=["runaway.html"])
+    assert any("does not pause" in problem for problem in report.problems), report.problems

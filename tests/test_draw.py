@@ -114,17 +114,21 @@ def test_box_tensor_about_the_corner_is_example_3_2():
     assert tensor[1, 2] == pytest.approx(-m * l * h / 4)
 
 
-def test_box_explorer_redraws_the_state_its_sliders_show():
-    widget, default = draw.box_explorer()
-    sliders, image = widget.children[0].children, widget.children[1]
-    assert [s.value for s in sliders] == [0.3, 0.5, 0.2, 0.0, 0.0, 0.0]
+def test_box_explorer_default_figure_shows_the_corner_tensor_and_principal_axes():
+    default = draw.box_frame_figure(0.3, 0.5, 0.2, (0.0, 0.0, 0.0), 1.0)
     assert len([line for line in default.axes[0].lines if line.get_gid().startswith("principal")]) == 3
     assert "[[ 0.0967 -0.0375" in default.texts[0].get_text()  # (0.5^2 + 0.2^2) / 3, -0.3 * 0.5 / 4 for M = 1
     plt.close(default)
-    before = image.value
+
+
+def test_box_explorer_redraws_the_state_its_sliders_show():
+    explorer = draw.box_explorer()
+    sliders = list(explorer.controls.values())
+    assert [s.value for s in sliders] == [0.3, 0.5, 0.2, 0.0, 0.0, 0.0]
+    assert explorer.children[0].children == tuple(sliders) and explorer.children[1] is explorer.image
+    assert explorer.image.value == draw.figure_png(draw.box_frame_figure(0.3, 0.5, 0.2, (0.0, 0.0, 0.0)))
     sliders[3].value = 0.15
-    assert image.value != before
-    assert image.value == draw.figure_png(draw.box_frame_figure(0.3, 0.5, 0.2, (0.15, 0.0, 0.0)))
+    assert explorer.image.value == draw.figure_png(draw.box_frame_figure(0.3, 0.5, 0.2, (0.15, 0.0, 0.0)))
 
 
 @pytest.mark.parametrize("call, message", [

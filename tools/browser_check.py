@@ -65,7 +65,8 @@ class PageReport:
 
 
 def _check_animations(page, report):
-    """Press Play on every embedded animation (matplotlib's player) and see the frame change."""
+    """Press Play on every embedded animation (matplotlib's player) and see the frame change,
+    then Pause and see it stay."""
     for image in page.locator('img[id^="_anim_img"]').all():
         key = image.get_attribute("id").removeprefix("_anim_img")
         before = image.get_attribute("src")
@@ -73,9 +74,13 @@ def _check_animations(page, report):
         page.wait_for_timeout(500)
         after = image.get_attribute("src")
         page.locator(f'button[onclick="anim{key}.pause_animation()"]').click()
+        paused = image.get_attribute("src")
+        page.wait_for_timeout(500)
         report.animations += 1
         if after == before:
             report.problems.append(f"animation {key} does not play: its frame did not change after Play")
+        elif image.get_attribute("src") != paused:
+            report.problems.append(f"animation {key} does not pause: its frame still changes after Pause")
 
 
 def find_chromium():

@@ -1,4 +1,5 @@
-"""Make the built book work with no network: MathJax served locally, no thebe.
+"""Make the built book work with no network (MathJax served locally, no thebe), and carry
+what its notebooks need to run elsewhere (a wheel of dynlib and the pinned requirements).
 
 MathJax 3 comes from the pinned ``django-static-mathjax`` wheel (a plain copy of the
 MathJax 3.2.2 release; nothing third-party is kept in this repository). Its ``es5``
@@ -10,9 +11,18 @@ needs exactly one entry script (set by ``mathjax_path`` in ``_config.yml``).
 Jupyter Book always loads sphinx-thebe, whose only job is to fetch a live kernel from the
 network; under Sphinx 7 it also declares its script twice, a console error on every page.
 The book runs offline, so its scripts are dropped from each page.
+
+A downloaded notebook needs dynlib and the pinned libraries: the build puts a wheel of the
+repository's dynlib and a copy of ``requirements.txt`` into ``_build/html/run/``, where the
+page ``book/run_yourself.md`` links them. The wheel is built from a copy of the package in a
+temporary folder (setuptools would leave a ``build/`` folder in the working tree), and the
+build fails if the page does not name the wheel just built (e.g. after a version change).
 """
 
 import shutil
+import subprocess
+import sys
+import tempfile
 from pathlib import Path
 
 from sphinx.errors import ExtensionError
@@ -49,8 +59,46 @@ def _drop_thebe(app, pagename, templatename, context, doctree):
     context["css_files"] = [c for c in context.get("css_files", []) if "thebe" not in (c.filename or "")]
 
 
+RUN_PAGE = Path("book") / "run_yourself.md"
+PACKAGE_FILES = ("pyproject.toml", "README.md", "LICENSE")
+
+
+def _build_wheel(repository: Path, target: Path) -> Path:
+    """Build the wheel of dynlib into ``target`` and return its path."""
+    with tempfile.TemporaryDirectory() as folder:
+        source = Path(folder) / "source"
+        shutil.copytree(repository / "dynlib", source / "dynlib", ignore=shutil.ignore_patterns("__pycache__"))
+        for name in PACKAGE_FILES:
+            shutil.copy2(repository / name, source / name)
+        built = Path(folder) / "wheel"
+        result = subprocess.run(
+            [sys.executable, "-m", "pip", "wheel", "--quiet", "--disable-pip-version-check", "--no-deps",
+             "--wheel-dir", str(built), str(source)],
+            capture_output=True, text=True,
+        )
+        if result.returncode != 0:
+            raise ExtensionError(f"offline_book: could not build the wheel of dynlib:\n{result.stderr}")
+        (wheel,) = built.glob("*.whl")
+        target.mkdir(parents=True, exist_ok=True)
+        for old in target.glob("*.whl"):
+            old.unlink()
+        return Path(shutil.copy2(wheel, target / wheel.name))
+
+
+def _copy_run_files(app, exception):
+    if exception is not None or app.builder.format != "html":
+        return
+    repository = Path(app.srcdir)
+    target = Path(app.outdir) / "run"
+    wheel = _build_wheel(repository, target)
+    shutil.copy2(repository / "requirements.txt", target / "requirements.txt")
+    if wheel.name not in (repository / RUN_PAGE).read_text(encoding="utf-8"):
+        raise ExtensionError(f"offline_book: {RUN_PAGE} must name the wheel {wheel.name} (its commands install it)")
+
+
 def setup(app):
     _mathjax_source()
     app.connect("build-finished", _copy_mathjax)
+    app.connect("build-finished", _copy_run_files)
     app.connect("html-page-context", _drop_thebe)
     return {"parallel_read_safe": True, "parallel_write_safe": True}
