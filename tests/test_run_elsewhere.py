@@ -42,9 +42,7 @@ def offered_notebooks():
     for page in HTML.rglob("*.html"):
         if "_static" in page.parts:
             continue
-        for href in re.findall(r'href="([^"]+\.ipynb)"[^>]*download|download[^>]*href="([^"]+\.ipynb)"',
-                               page.read_text(encoding="utf-8")):
-            link = next(h for h in href if h)
+        for link in re.findall(r'<a href="([^"]+\.ipynb)"[^>]*btn-download-source-button', page.read_text(encoding="utf-8")):
             found.add((page.parent / link).resolve().relative_to(HTML.resolve()).as_posix())
     return sorted(found)
 

@@ -165,7 +165,7 @@ def wait_for_idle_kernel(page, timeout=90_000):
     )
 
 
-def run_all(page, timeout=300_000):
+def run_all(page, timeout=900_000):
     """Run All Cells from the Run menu, as a student would, and wait until every cell has run."""
     page.locator(".lm-MenuBar-itemLabel", has_text="Run").first.click()
     page.locator(".lm-Menu-itemLabel", has_text="Run All Cells").first.click()

@@ -1,0 +1,112 @@
+"""Tests of dynlib.notebook's live figures: drawn at once, redrawn on every move, displayed
+with a still picture for the book, and with model ids that do not churn between runs."""
+
+import base64
+import io
+import subprocess
+import sys
+
+import ipywidgets
+import matplotlib
+
+matplotlib.use("Agg")
+
+import pytest  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+from PIL import Image  # noqa: E402
+
+from dynlib import notebook  # noqa: E402
+
+WIDGET = "application/vnd.jupyter.widget-view+json"
+
+
+def bar(height, colour="C0"):
+    figure = Figure(figsize=(2, 2), dpi=50)
+    axes = figure.add_subplot()
+    axes.bar([0], [height], color=colour)
+    axes.set_ylim(0, 10)
+    return figure
+
+
+def bar_height_in_pixels(png):
+    """Rows of the picture holding the bar's colour C0 (#1f77b4): grows with the bar."""
+    image = Image.open(io.BytesIO(bytes(png))).convert("RGB")
+    width, height = image.size
+    pixels = image.load()
+    return sum(any(pixels[x, y] == (31, 119, 180) for x in range(width)) for y in range(height))
+
+
+def test_live_figure_draws_at_once_and_redraws_on_every_move():
+    calls = []
+
+    def draw(height, colour):
+        calls.append((height, colour))
+        return bar(height, colour)
+
+    controls = {"height": ipywidgets.FloatSlider(value=2.0, min=0, max=10),
+                "colour": ipywidgets.Dropdown(options=["C0", "C1"], value="C0")}
+    live = notebook.live_figure(draw, controls)
+    assert calls == [(2.0, "C0")]
+    low = bar_height_in_pixels(live.image.value)
+    controls["height"].value = 6.0
+    assert calls[-1] == (6.0, "C0")
+    assert bar_height_in_pixels(live.image.value) > 2 * low  # the picture follows the slider
+    controls["colour"].value = "C1"
+    assert calls[-1] == (6.0, "C1") and bar_height_in_pixels(live.image.value) == 0
+    assert live.children == (live.children[0], live.image)
+    assert list(live.children[0].children) == list(controls.values())
+
+
+def test_live_figure_takes_objects_that_draw_their_own_png():
+    class Picture:
+        def __init__(self, value):
+            self.value = value
+
+        def _repr_png_(self):
+            buffer = io.BytesIO()
+            bar(self.value).savefig(buffer, format="png")
+            return buffer.getvalue()
+
+    slider = ipywidgets.IntSlider(value=3, max=10)
+    live = notebook.live_figure(Picture, {"value": slider})
+    assert bytes(live.image.value) == Picture(3)._repr_png_()
+    slider.value = 4
+    assert bytes(live.image.value) == Picture(4)._repr_png_()
+
+
+def test_show_interactive_carries_the_widget_view_and_its_current_picture(monkeypatch):
+    shown = []
+    monkeypatch.setattr("IPython.display.display", lambda bundle, raw: shown.append((bundle, raw)))
+    live = notebook.live_figure(bar, {"height": ipywidgets.FloatSlider(value=5.0, max=10)})
+    notebook.show_interactive(live)
+    ((bundle, raw),) = shown
+    assert raw is True
+    assert bundle[WIDGET]["model_id"] == live.model_id
+    assert base64.b64decode(bundle["image/png"]) == bytes(live.image.value)
+
+
+def test_show_interactive_refuses_what_is_not_a_live_figure():
+    with pytest.raises(ValueError, match="made by dynlib.notebook.live_figure, got interactive"):
+        notebook.show_interactive(ipywidgets.interactive(lambda x=1: None))
+
+
+@pytest.mark.parametrize("draw, controls, message", [
+    ("not callable", {"x": ipywidgets.FloatSlider()}, "draw: expected a function"),
+    (bar, {}, "controls: expected a non-empty dict"),
+    (bar, [ipywidgets.FloatSlider()], "controls: expected a non-empty dict"),
+    (bar, {"height": 3.0}, r"controls\['height'\]: expected an ipywidgets control"),
+    (lambda height: "a picture", {"height": ipywidgets.FloatSlider()}, "draw: expected it to return a Matplotlib figure"),
+])
+def test_bad_arguments_raise_value_error(draw, controls, message):
+    with pytest.raises(ValueError, match=message):
+        notebook.live_figure(draw, controls)
+
+
+def test_model_ids_are_the_same_in_every_fresh_kernel_and_never_repeat_within_one():
+    script = ("import ipywidgets; from matplotlib.figure import Figure; from dynlib import notebook\n"
+              "draw = lambda x: Figure(figsize=(1, 1))\n"
+              "print(*[notebook.live_figure(draw, {'x': ipywidgets.FloatSlider()}).model_id for _ in range(3)])")
+    runs = [subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True).stdout.split()
+            for _ in range(2)]
+    assert runs[0] == runs[1]
+    assert len(set(runs[0])) == 3
