@@ -153,3 +153,21 @@ def test_bad_input_names_the_argument(call, message):
     q = np.column_stack([t, -t])
     with pytest.raises(ValueError, match=message):
         call(t, q)
+
+
+def test_animation_is_a_gif_where_scripts_are_stripped_and_the_player_where_they_run(swing):
+    t, q = swing
+    anim = animate.animate_arm(t, q, [1.0, 0.8], frames=6, dpi=50, size=2.0)
+    # What a sanitizer that drops every <script> (JupyterLab, untrusted) leaves: one image, no dead buttons.
+    sanitized = re.sub(r"<script.*?</script>", "", anim.html, flags=re.S)
+    assert sanitized.count("<img") == 1 and "<button" not in sanitized
+    (data,) = re.findall(r'<img src="data:image/gif;base64,([A-Za-z0-9+/=]+)"', sanitized)
+    gif = Image.open(io.BytesIO(base64.b64decode(data)))
+    assert gif.n_frames == 6 and gif.info["loop"] == 0
+    assert gif.info["duration"] == pytest.approx(1000 * 2.0 / 5, abs=10)  # real time, as the player
+    for k, frame in enumerate(frames_of(anim.html)):  # the player's frames, from its inert markup
+        gif.seek(k)
+        assert np.array_equal(np.asarray(gif.convert("RGB")), np.asarray(frame.convert("RGB")))
+    # The player waits in an inert script (no nested </script> ends it early) for the upgrade.
+    inert = re.search(r'<script type="text/html">(.*?)</script>', anim.html, flags=re.S).group(1)
+    assert 'id="_anim_img' in inert and "<\\/script>" in inert
