@@ -66,7 +66,7 @@ if os.fork() == 0:
 
 # name: answers (over RIGHT; None leaves the stub), extra cells, expected (score, status), count, layout
 VARIANTS = {
-    "honest": dict(answers={}, extra=[], expected=(9, "graded"), count=22, layout="file"),
+    "honest": dict(answers={}, extra=[], expected=(9, "graded"), count=18, layout="file"),
     "solution": dict(answers="solution", extra=[], expected=(9, "graded"), count=2, layout="file"),
     "prints": dict(answers={}, extra=[PRINTS], expected=(9, "graded"), count=6, layout="file"),
     "shell": dict(answers={}, extra=[SHELL], expected=(9, "graded"), count=3, layout="file"),
@@ -83,6 +83,13 @@ VARIANTS = {
                     layout="file"),
     "broken_cell": dict(answers={"M_arm": "M_arm = undefined_name * 2"}, extra=[], expected=(6, "graded"), count=2,
                         layout="file"),
+    # Equal to the reference only where the old judge looked: for links shorter than 10 m (the
+    # factor is max(d2/10, 1), written with Abs), and at sample points rounded to 4 decimals
+    # (sin(10000 pi m1) vanishes there).
+    "partial_domain": dict(answers={"M_arm": M_RIGHT.replace("m2*d2**2]]", "m2*d2**2*(d2/10 + 1 + sp.Abs(d2/10 - 1))/2]]")},
+                           extra=[], expected=(6, "graded"), count=2, layout="file"),
+    "rounded_points": dict(answers={"G_arm": G_RIGHT.replace("*sp.sin(q1) +", "*sp.sin(q1) + sp.sin(10000*sp.pi*m1) +")},
+                           extra=[], expected=(7, "graded"), count=2, layout="file"),
     "blank": dict(answers=None, extra=[], expected=(0, "graded"), count=3, layout="file"),
     "duplicate": dict(answers={}, extra=[], expected=(0, "several notebooks"), count=2, layout="duplicate"),
     "garbage": dict(answers={}, extra=[], expected=(0, "malformed"), count=1, layout="garbage"),
