@@ -113,11 +113,13 @@ def _check_region(region):
     return limits
 
 
-def check_inertia(tensor, name="inertia"):
+def check_inertia(tensor: object, name: str = "inertia", triangle: bool = True) -> sp.Matrix:
     """Check that ``tensor`` can be the inertia tensor of a rigid body; return it as a Matrix.
 
     A physical tensor is a real symmetric 3x3 matrix whose principal moments are non-negative
-    and obey the triangle inequality (each is at most the sum of the other two). Zero
+    and obey the triangle inequality (each is at most the sum of the other two); with
+    ``triangle=False`` the inequality is not checked (published data that break it are still
+    usable in the equations of motion, which need only symmetry and semi-definiteness). Zero
     principal moments are allowed, because the usual idealisations have them: a point mass
     has the zero tensor about itself, a slender rod has no moment about its own axis.
 
@@ -131,6 +133,8 @@ def check_inertia(tensor, name="inertia"):
     tensor : 3x3 matrix-like (SymPy Matrix, NumPy array, nested lists)
     name : str
         What to call the argument in the error message.
+    triangle : bool
+        Whether to check the triangle inequality.
 
     Raises
     ------
@@ -147,31 +151,33 @@ def check_inertia(tensor, name="inertia"):
     Traceback (most recent call last):
     ...
     ValueError: inertia violates the triangle inequality of principal moments: 3 > 1 + 1
+    >>> check_inertia([[1, 0, 0], [0, 1, 0], [0, 0, 3]], triangle=False)[2, 2]
+    3
     """
     matrix = _symmetric(_matrix(tensor, (3, 3), name), name)
     if _is_numeric(matrix):
-        _check_numeric_moments(np.linalg.eigvalsh(np.array(matrix.evalf(), dtype=float)), name)
+        _check_numeric_moments(np.linalg.eigvalsh(np.array(matrix.evalf(), dtype=float)), name, triangle)
     else:
-        _check_symbolic_moments(matrix, name)
+        _check_symbolic_moments(matrix, name, triangle)
     return matrix
 
 
-def _check_numeric_moments(moments, name):
+def _check_numeric_moments(moments, name, triangle):
     low, mid, high = np.sort(moments)
     tol = _TOL * max(abs(high), abs(low))
     if low < -tol:
         raise ValueError(f"{name} is not positive semi-definite: it has the negative principal moment {low:.6g}")
-    if high > low + mid + tol:
+    if triangle and high > low + mid + tol:
         raise ValueError(f"{name} violates the triangle inequality of principal moments: "
                          f"{high:.6g} > {low:.6g} + {mid:.6g}")
 
 
-def _check_symbolic_moments(matrix, name):
+def _check_symbolic_moments(matrix, name, triangle):
     labels = ("I_xx", "I_yy", "I_zz")
     for k in range(3):
         if sp.simplify(matrix[k, k]).is_negative:
             raise ValueError(f"{name} is not positive semi-definite: {labels[k]} = {matrix[k, k]} is negative")
-    for k in range(3):
+    for k in range(3 if triangle else 0):
         i, j = (k + 1) % 3, (k + 2) % 3
         if sp.simplify(matrix[i, i] + matrix[j, j] - matrix[k, k]).is_negative:
             raise ValueError(f"{name} violates the triangle inequality: {labels[i]} + {labels[j]} < {labels[k]}")
@@ -605,7 +611,7 @@ def rotate_inertia(tensor, rotation):
 # --- the pseudo-inertia matrix (used in section 3.3) --------------------------------------
 
 
-def pseudo_inertia(mass, com, inertia):
+def pseudo_inertia(mass: object, com: object, inertia: object, triangle: bool = True) -> sp.Matrix:
     """The 4x4 pseudo-inertia matrix ``J = integral of r r^T dm``, ``r = [x, y, z, 1]^T``.
 
     Built from the mass ``m``, the centre of mass ``c`` and the tensor ``C_I`` about the centre
@@ -622,6 +628,7 @@ def pseudo_inertia(mass, com, inertia):
     com : 3-vector, centre of mass in the body frame
     inertia : 3x3 tensor ABOUT THE CENTRE OF MASS, in the body frame's axes (the convention
         of (3.7); a point mass has the zero tensor)
+    triangle : whether the tensor must obey the triangle inequality (:func:`check_inertia`)
 
     >>> m, a = sp.symbols("m a", positive=True)
     >>> pseudo_inertia(m, (a, 0, 0), sp.zeros(3))
@@ -633,7 +640,7 @@ def pseudo_inertia(mass, com, inertia):
     """
     mass = _positive(mass, "mass")
     c = _vector3(com, "com")
-    inertia = check_inertia(inertia)
+    inertia = check_inertia(inertia, triangle=triangle)
     spread = inertia.trace() / 2 * sp.eye(3) - inertia + mass * c * c.T
     top = spread.row_join(mass * c)
     return top.col_join((mass * c.T).row_join(sp.Matrix([[mass]]))).applyfunc(sp.simplify)

@@ -3,14 +3,15 @@
 Three steps, each returning plain SymPy objects a notebook can display:
 
 1. :func:`lagrange_equations` takes the energies ``K``, ``P``, an optional Rayleigh
-   dissipation function ``D`` and the applied forces (as virtual work ``W`` or as
+   dissipation function (the chapter's ``D``, here the argument ``dissipation``) and the applied forces (as virtual work ``W`` or as
    generalized forces) over generalized coordinates ``q_i(t)`` and returns every
    intermediate quantity of (3.9)-(3.10) in a :class:`LagrangeResult`.
-2. :func:`linear_form` (spring-mass-damper: ``M qdd + C qd + K q = f``) or
+2. :func:`linear_form` (spring-mass-damper: mass, damping and stiffness matrices) or
    :func:`manipulator_form` (``M(q) qdd + C(q, qd) qd + G(q) = tau`` and the chapter's
    coefficients ``D_ij``, ``D_ijk``, ``D_i``) rearrange the equations.
 3. :func:`numeric_model` substitutes numbers for the parameters and generates, once,
-   fast numeric functions (:class:`NumericModel`) for simulation and inverse dynamics;
+   fast numeric functions (:class:`NumericModel`, a :class:`dynlib.generated.GeneratedModel`)
+   for simulation and inverse dynamics;
    parameters named in ``free`` stay arguments, bound later by
    :meth:`NumericModel.with_parameters` (one model for every position of a slider).
 
@@ -18,20 +19,25 @@ Sign convention (the chapter's, section 3.2.1), for every coordinate ``q_i``::
 
     d/dt dK/dqd_i - dK/dq_i + dD/dqd_i + dP/dq_i = dW/dq_i          (= Q_i)
 
-which, with ``L = K - P`` (3.9) and ``P`` independent of the velocities, is
-``d/dt dL/dqd_i - dL/dq_i + dD/dqd_i = Q_i``: (3.10) extended by dissipation.
+with ``D`` the dissipation function, which, with ``L = K - P`` (3.9) and ``P``
+independent of the velocities, is ``d/dt dL/dqd_i - dL/dq_i + dD/dqd_i = Q_i``: (3.10)
+extended by dissipation. In code the dissipation function is always called
+``dissipation``: the name ``D`` belongs to the chapter's inertia coefficients ``D_ij``.
 ``Q_i`` is the generalized force (a force for a linear coordinate, a torque for an
 angle); the chapter calls it ``F_i``, ``tau_i`` or ``T_i``.
 """
 
 import copy
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Mapping, NamedTuple
+from typing import NamedTuple
 
-import numpy as np
 import sympy as sp
 from sympy.core.function import AppliedUndef
 from sympy.physics.mechanics import dynamicsymbols
+
+from dynlib import checks
+from dynlib.generated import GeneratedFunction, GeneratedModel
 
 #: The time symbol every coordinate depends on (SymPy mechanics' own, so that
 #: ``sympy.physics.vector.vlatex`` prints time derivatives as dots).
@@ -42,7 +48,7 @@ t = dynamicsymbols._t
 CLOSED_FORM_MAX_N = 3
 
 
-def coordinates(names):
+def coordinates(names: str) -> tuple:
     """Generalized coordinates: undefined functions of the time :data:`t`.
 
     Parameters
@@ -74,8 +80,10 @@ class LagrangeResult:
     ----------
     q, qd, qdd : tuple
         The coordinates ``q_i(t)`` and their first and second time derivatives.
-    K, P, D : sympy.Expr
-        Kinetic energy, potential energy, Rayleigh dissipation function (0 if none).
+    K, P : sympy.Expr
+        Kinetic energy, potential energy.
+    dissipation : sympy.Expr
+        The Rayleigh dissipation function (the chapter's ``D``; 0 if none).
     W : sympy.Expr or None
         Virtual work of the applied forces, or ``None`` if the generalized forces
         were given directly.
@@ -83,7 +91,7 @@ class LagrangeResult:
         The Lagrangian ``K - P`` (3.9).
     dL_dqd, ddt_dL_dqd, dL_dq : sympy.Matrix
         ``dL/dqd_i``, its time derivative ``d/dt dL/dqd_i``, and ``dL/dq_i``.
-    dK_dq, dP_dq, dD_dqd : sympy.Matrix
+    dK_dq, dP_dq, ddissipation_dqd : sympy.Matrix
         The chapter's separate terms ``dK/dq_i``, ``dP/dq_i``, ``dD/dqd_i``
         (``dL/dqd_i = dK/dqd_i`` because ``P`` does not depend on velocities).
     Q : sympy.Matrix
@@ -92,6 +100,10 @@ class LagrangeResult:
         ``d/dt dL/dqd_i - dL/dq_i + dD/dqd_i``, expanded.
     equations : tuple of sympy.Eq
         ``Eq(lhs_i, Q_i)``, one per coordinate.
+
+    >>> x, = coordinates("x")
+    >>> lagrange_equations(x.diff(t)**2 / 2, 0, [x]).L
+    Derivative(x(t), t)**2/2
     """
 
     q: tuple
@@ -99,7 +111,7 @@ class LagrangeResult:
     qdd: tuple
     K: sp.Expr
     P: sp.Expr
-    D: sp.Expr
+    dissipation: sp.Expr
     W: object
     L: sp.Expr
     dL_dqd: sp.Matrix
@@ -107,7 +119,7 @@ class LagrangeResult:
     dL_dq: sp.Matrix
     dK_dq: sp.Matrix
     dP_dq: sp.Matrix
-    dD_dqd: sp.Matrix
+    ddissipation_dqd: sp.Matrix
     Q: sp.Matrix
     lhs: sp.Matrix
     equations: tuple
@@ -134,7 +146,8 @@ def _velocities_in(expr, qd):
     return [v for v in qd if expr.has(v)]
 
 
-def lagrange_equations(K, P, q, *, D=0, W=None, forces=None):
+def lagrange_equations(K: object, P: object, q: object, *, dissipation: object = 0, W: object = None,
+                       forces: Sequence | None = None) -> LagrangeResult:
     """Lagrange's equations (3.10), with dissipation, and every intermediate step.
 
     For each coordinate ``q_i`` (the chapter's form, section 3.2.1)::
@@ -149,8 +162,9 @@ def lagrange_equations(K, P, q, *, D=0, W=None, forces=None):
         Potential energy; it must not depend on velocities.
     q : sequence of ``q_i(t)`` (see :func:`coordinates`), or one of them
         The generalized coordinates, in the order of the equations.
-    D : sympy expression, optional
-        Rayleigh dissipation function, e.g. ``c * xd**2 / 2`` for a damper ``c``.
+    dissipation : sympy expression, optional
+        Rayleigh dissipation function (the chapter's ``D``), e.g. ``c * xd**2 / 2`` for a
+        damper ``c``.
     W : sympy expression, optional
         Work of the applied forces written as a function of the coordinates, e.g.
         ``F*x1 - F*x0`` (each force times the displacement of its point of
@@ -182,7 +196,7 @@ def lagrange_equations(K, P, q, *, D=0, W=None, forces=None):
     n = len(q)
     qd = tuple(qi.diff(t) for qi in q)
     qdd = tuple(qi.diff(t, 2) for qi in q)
-    K, P, D = (sp.sympify(e) for e in (K, P, D))
+    K, P, dissipation = (sp.sympify(e) for e in (K, P, dissipation))
     moving = _velocities_in(P, qd)
     if moving:
         raise ValueError(f"P: the potential energy must not depend on velocities; it contains {moving}")
@@ -207,30 +221,38 @@ def lagrange_equations(K, P, q, *, D=0, W=None, forces=None):
     dL_dq = sp.Matrix([L.diff(qi) for qi in q])
     dK_dq = sp.Matrix([K.diff(qi) for qi in q])
     dP_dq = sp.Matrix([P.diff(qi) for qi in q])
-    dD_dqd = sp.Matrix([D.diff(v) for v in qd])
-    lhs = (ddt_dL_dqd - dL_dq + dD_dqd).applyfunc(sp.expand)
+    ddissipation_dqd = sp.Matrix([dissipation.diff(v) for v in qd])
+    lhs = (ddt_dL_dqd - dL_dq + ddissipation_dqd).applyfunc(sp.expand)
     equations = tuple(sp.Eq(lhs[i], Q[i]) for i in range(n))
     return LagrangeResult(
-        q=q, qd=qd, qdd=qdd, K=K, P=P, D=D, W=W, L=L,
+        q=q, qd=qd, qdd=qdd, K=K, P=P, dissipation=dissipation, W=W, L=L,
         dL_dqd=dL_dqd, ddt_dL_dqd=ddt_dL_dqd, dL_dq=dL_dq,
-        dK_dq=dK_dq, dP_dq=dP_dq, dD_dqd=dD_dqd,
+        dK_dq=dK_dq, dP_dq=dP_dq, ddissipation_dqd=ddissipation_dqd,
         Q=Q, lhs=lhs, equations=equations,
     )
 
 
 class LinearForm(NamedTuple):
-    """``M qdd + C qd + K q = f`` for a linear system; unpack as ``M, C, K, f``."""
+    """``mass qdd + damping qd + stiffness q = force`` for a linear system.
 
-    M: sp.Matrix
-    C: sp.Matrix
-    K: sp.Matrix
-    f: sp.Matrix
+    Unpacks as the textbook's ``M, C, K, f`` (``K`` there the stiffness, not the kinetic
+    energy; the field names say which).
+
+    >>> LinearForm(sp.eye(1), sp.zeros(1), 2 * sp.eye(1), sp.zeros(1, 1)).stiffness
+    Matrix([[2]])
+    """
+
+    mass: sp.Matrix
+    damping: sp.Matrix
+    stiffness: sp.Matrix
+    force: sp.Matrix
 
 
-def linear_form(result):
+def linear_form(result: LagrangeResult) -> LinearForm:
     """Mass, damping and stiffness matrices of a linear system.
 
-    Rearranges ``result.lhs = result.Q`` as ``M qdd + C qd + K q = f``, where ``f``
+    Rearranges ``result.lhs = result.Q`` as ``M qdd + C qd + K q = f`` (mass, damping,
+    stiffness, force), where ``f``
     collects every term free of the coordinates (applied forces, and gravity when
     the potential energy has a term linear in a coordinate).
 
@@ -240,7 +262,7 @@ def linear_form(result):
 
     Returns
     -------
-    LinearForm ``(M, C, K, f)``: ``n x n``, ``n x n``, ``n x n`` and ``n x 1`` matrices.
+    LinearForm ``(mass, damping, stiffness, force)``: ``n x n``, ``n x n``, ``n x n`` and ``n x 1``.
 
     Raises
     ------
@@ -251,9 +273,9 @@ def linear_form(result):
     >>> x, = coordinates("x")
     >>> m, c, k, F, g = sp.symbols("m c k F g")
     >>> xd = x.diff(t)
-    >>> r = lagrange_equations(m*xd**2/2, k*x**2/2 - m*g*x, [x], D=c*xd**2/2, W=F*x)
+    >>> r = lagrange_equations(m*xd**2/2, k*x**2/2 - m*g*x, [x], dissipation=c*xd**2/2, W=F*x)
     >>> linear_form(r)
-    LinearForm(M=Matrix([[m]]), C=Matrix([[c]]), K=Matrix([[k]]), f=Matrix([[F + g*m]]))
+    LinearForm(mass=Matrix([[m]]), damping=Matrix([[c]]), stiffness=Matrix([[k]]), force=Matrix([[F + g*m]]))
     """
     residual = result.lhs - result.Q
     states = (result.qdd, result.qd, result.q)
@@ -266,8 +288,8 @@ def linear_form(result):
                     raise ValueError(f"equation of {result.q[i]} is not linear in {result.q[j]}, its "
                                      f"velocity or acceleration: coefficient {block[i, j]}")
     at_rest = residual.xreplace({v: 0 for v in every})
-    M, C, K = blocks
-    return LinearForm(M=M, C=C, K=K, f=(-at_rest).applyfunc(sp.expand))
+    mass, damping, stiffness = blocks
+    return LinearForm(mass=mass, damping=damping, stiffness=stiffness, force=(-at_rest).applyfunc(sp.expand))
 
 
 @dataclass(frozen=True)
@@ -297,11 +319,16 @@ class ManipulatorForm:
     G : sympy.Matrix, ``n x 1``
         ``G_i = dP/dq_i``: gravity (and spring) forces; the chapter's ``D_i``.
     R : sympy.Matrix, ``n x 1``
-        ``R_i = dD/dqd_i``: dissipative forces (zero without a dissipation function).
+        ``R_i = dD/dqd_i``: dissipative forces of the dissipation function ``D`` (zero
+        without one).
     tau : sympy.Matrix, ``n x 1``
         The generalized forces ``Q_i``.
     K, P : sympy.Expr
         Kinetic and potential energy (kept for energy checks).
+
+    >>> theta, = coordinates("theta")
+    >>> manipulator_form(lagrange_equations(theta.diff(t)**2 / 2, 0, [theta])).M
+    Matrix([[1]])
     """
 
     q: tuple
@@ -322,7 +349,7 @@ def _is_zero(expr):
     return expr == 0 or sp.simplify(expr) == 0
 
 
-def manipulator_form(result):
+def manipulator_form(result: LagrangeResult) -> ManipulatorForm:
     """Split Lagrange's equations into the matrix and the chapter's coefficient forms.
 
     Matrix form ``M(q) qdd + C(q, qd) qd + G(q) + R(q, qd) = tau``; coefficient form
@@ -368,7 +395,7 @@ def manipulator_form(result):
     )
     C = sp.Matrix(n, n, lambda i, j: sp.expand(sum(christoffel[i][j, k] * qd[k] for k in range(n))))
     G = result.dP_dq.applyfunc(sp.expand)
-    R = result.dD_dqd.applyfunc(sp.expand)
+    R = result.ddissipation_dqd.applyfunc(sp.expand)
     rest = result.lhs - (M * sp.Matrix(qdd) + C * sp.Matrix(qd) + G + R)
     for i in range(n):
         if not _is_zero(rest[i]):
@@ -378,7 +405,7 @@ def manipulator_form(result):
                            tau=result.Q, K=result.K, P=result.P)
 
 
-def chapter_coefficients(form):
+def chapter_coefficients(form: ManipulatorForm) -> dict:
     """The chapter's coefficients by their printed names, one-based: ``"D11"``, ``"D112"``, ``"D1"``.
 
     ``"Dij"`` is ``M[i-1, j-1]``, ``"Dijk"`` is ``form.christoffel[i-1][j-1, k-1]``
@@ -401,16 +428,6 @@ def chapter_coefficients(form):
         out.update({f"D{i+1}{j+1}{k+1}": form.christoffel[i][j, k] for j in range(n) for k in range(n)})
         out[f"D{i+1}"] = form.G[i]
     return out
-
-
-def _finite(label, value):
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        number = float("nan")
-    if not np.isfinite(number):
-        raise ValueError(f"{label} = {value!r}, expected a finite number")
-    return number
 
 
 def _resolve_free(free, needed):
@@ -441,66 +458,35 @@ def _resolve_parameters(params, needed, free=()):
         if symbol is None or (not isinstance(key, str) and key != symbol):
             raise ValueError(f"params: {key!r} is not a parameter of the model; its parameters are "
                              f"{sorted(by_name)}")
-        values[symbol] = _finite(f"params: {key}", value)
+        values[symbol] = checks.finite_number(f"params: {key}", value)
     missing = sorted(s.name for s in needed if s not in values and s.name not in free_names)
     if missing:
         raise ValueError(f"params: no value for the parameter(s) {missing} (give them, or list them in free)")
     return values
 
 
-def _stacked(exprs, args, shape):
-    """One function evaluating every entry of ``exprs``, broadcast over the args, as ``shape``.
-
-    One state (scalar args) goes through the ``math`` module, which is several times
-    faster than NumPy on scalars; that is the integrator's case.
-    """
-    flat = sp.lambdify(args, list(exprs), modules="numpy", cse=True)
-    scalar = sp.lambdify(args, list(exprs), modules="math", cse=True)
-
-    def evaluate(*arrays):
-        if all(np.ndim(a) == 0 for a in arrays):
-            return np.array(scalar(*(float(a) for a in arrays))).reshape(shape)
-        batch = np.broadcast(*arrays).shape if arrays else ()
-        values = [np.broadcast_to(np.asarray(v, dtype=float), batch) for v in flat(*arrays)]
-        return np.stack(values, axis=-1).reshape(batch + shape)
-
-    return evaluate
-
-
-class NumericModel:
+class NumericModel(GeneratedModel):
     """Numeric functions of a :class:`ManipulatorForm`, generated once by :func:`numeric_model`.
 
-    Every method takes ``q`` (and ``qd``, ``qdd``, ``tau``) as arrays of shape ``(n,)`` for
-    one state, or ``(N, n)`` for ``N`` states at once, and returns arrays with the same
-    leading shape:
-
-    - ``mass_matrix(q)`` -> ``(n, n)`` or ``(N, n, n)``: ``M(q)``
-    - ``coriolis_matrix(q, qd)`` -> ``(n, n)`` or ``(N, n, n)``: ``C(q, qd)``
-    - ``gravity(q)`` -> ``(n,)`` or ``(N, n)``: ``G(q)``
-    - ``velocity_terms(q, qd)`` -> ``C(q, qd) qd``, the centripetal and Coriolis forces;
-      ``gravity_terms(q)`` is ``gravity(q)`` (the names :class:`dynlib.chain.SerialChain`
-      uses, so that :func:`dynlib.simulate.torque_split` takes either)
-    - ``bias(q, qd)`` -> ``C(q, qd) qd + G(q) + R(q, qd)``
-    - ``inverse_dynamics(q, qd, qdd)`` -> ``tau = M qdd + bias``
-    - ``acceleration(q, qd, tau)`` -> ``qdd`` solving ``M qdd = tau - bias``
-      (forward dynamics; closed form for ``n <= CLOSED_FORM_MAX_N``)
-    - ``energy(q, qd)`` -> ``()`` or ``(N,)``: ``K + P``; ``kinetic_energy``,
-      ``potential_energy`` separately.
+    A :class:`dynlib.generated.GeneratedModel` (so every method takes ``(n,)`` arrays for one
+    state or ``(N, n)`` for N states: ``mass_matrix``, ``velocity_terms`` (``C qd``),
+    ``gravity_terms`` (``G``), ``bias`` (``C qd + G + R``), ``inverse_dynamics``,
+    ``acceleration`` (closed form for ``n <= CLOSED_FORM_MAX_N``), ``energy``,
+    ``kinetic_energy``, ``potential_energy``), with :meth:`coriolis_matrix` ``C(q, qd)``.
 
     Attributes ``n`` (number of coordinates), ``names`` (coordinate names),
     ``parameters`` (symbol -> value, for every parameter that has a value) and ``free``
-    (names of the parameters left free) describe the model. This is the model protocol
-    that :func:`dynlib.simulate.forward_dynamics` uses.
+    (names of the parameters left free) describe the model.
 
     Free parameters are arguments of the generated functions. A model with free
     parameters answers no question until :meth:`with_parameters` gives them values; it
     returns a new model that shares the generated functions, so binding new values
-    (a slider move) costs microseconds, not a new code generation.
+    (a slider move) costs microseconds, not a new code generation. Example in
+    :func:`numeric_model`.
     """
 
-    def __init__(self, form, values, free=()):
+    def __init__(self, form: ManipulatorForm, values: Mapping, free: Sequence = ()) -> None:
         n = len(form.q)
-        self.n = n
         self.names = tuple(qi.func.__name__ for qi in form.q)
         self.parameters = dict(values)
         self.free = tuple(s.name for s in free)
@@ -508,25 +494,14 @@ class NumericModel:
         self._bound = None if free else ()
         q = sp.symbols(f"q0:{n}", cls=sp.Dummy)
         qd = sp.symbols(f"qd0:{n}", cls=sp.Dummy)
-        tau = sp.symbols(f"tau0:{n}", cls=sp.Dummy)
         swap = {**dict(zip(form.qd, qd)), **dict(zip(form.q, q))}
         swap.update({s: sp.Float(v) for s, v in values.items()})
         M, C, G, R, K, P = (sp.sympify(e).xreplace(swap) for e in (form.M, form.C, form.G, form.R, form.K, form.P))
-        bias = C * sp.Matrix(qd) + G + R
-        p = self._free_symbols
-        self._M = _stacked(M, (*q, *p), (n, n))
-        self._C = _stacked(C, (*q, *qd, *p), (n, n))
-        self._Cqd = _stacked(C * sp.Matrix(qd), (*q, *qd, *p), (n,))
-        self._G = _stacked(G, (*q, *p), (n,))
-        self._bias = _stacked(bias, (*q, *qd, *p), (n,))
-        self._K = _stacked(sp.Matrix([K]), (*q, *qd, *p), ())
-        self._P = _stacked(sp.Matrix([P]), (*q, *p), ())
-        self._closed_form = None
-        if n <= CLOSED_FORM_MAX_N:
-            qdd = (M.adjugate() * (sp.Matrix(tau) - bias)) / M.det()
-            self._closed_form = sp.lambdify((*q, *qd, *tau, *p), list(qdd), modules="math", cse=True)
+        super().__init__(q, qd, M, C * sp.Matrix(qd), G, K, P, dissipation_terms=R, parameters=self._free_symbols,
+                         solve_symbolically=n <= CLOSED_FORM_MAX_N)
+        self._C = GeneratedFunction(C, (*q, *qd, *self._free_symbols), (n, n))
 
-    def with_parameters(self, **values):
+    def with_parameters(self, **values: float) -> "NumericModel":
         """The same model with values (SI units) for its free parameters, as keyword arguments.
 
         Every free parameter needs a value; the model itself is left unchanged. See
@@ -546,76 +521,35 @@ class NumericModel:
         if missing:
             raise ValueError(f"with_parameters: no value for the free parameter(s) {missing}")
         bound = copy.copy(self)
-        bound._bound = tuple(_finite(f"with_parameters: {name}", values[name]) for name in self.free)
+        bound._bound = tuple(checks.finite_number(f"with_parameters: {name}", values[name]) for name in self.free)
         bound.parameters = {**self.parameters, **dict(zip(self._free_symbols, bound._bound))}
         return bound
 
-    def _values(self):
+    def _values(self) -> tuple:
         if self._bound is None:
             calls = ", ".join(f"{name}=..." for name in self.free)
             raise ValueError(f"model: the free parameters {list(self.free)} have no values; "
                              f"use model.with_parameters({calls})")
         return self._bound
 
-    def _columns(self, **arrays):
-        """Check ``(n,)`` or ``(N, n)`` arrays of one shape; return their columns, then the parameter values."""
-        columns, shape = [], None
-        for name, value in arrays.items():
-            a = np.asarray(value, dtype=float)
-            if a.ndim not in (1, 2) or a.shape[-1] != self.n or (shape is not None and a.shape != shape):
-                raise ValueError(f"{name}: expected shape ({self.n},) or (N, {self.n}), the same for "
-                                 f"{', '.join(arrays)}, got {a.shape}")
-            shape = a.shape
-            columns.extend(np.moveaxis(a, -1, 0))
-        return [*columns, *self._values()]
+    def coriolis_matrix(self, q: object, qd: object) -> object:
+        """``C(q, qd)``, ``(n, n)`` or ``(N, n, n)``, with ``C_ij = sum_k D_ijk qd_k``.
 
-    def mass_matrix(self, q):
-        return self._M(*self._columns(q=q))
-
-    def coriolis_matrix(self, q, qd):
+        >>> import numpy as np
+        >>> from dynlib import models
+        >>> arm = numeric_model(models.two_link_arm(), {"m1": 1, "m2": 1, "d1": 1, "d2": 1, "g": 9.81})
+        >>> arm.coriolis_matrix([0.0, np.pi / 2], [1.0, 0.0]).round(12) + 0.0
+        array([[ 0., -1.],
+               [ 1.,  0.]])
+        """
         return self._C(*self._columns(q=q, qd=qd))
-
-    def gravity(self, q):
-        return self._G(*self._columns(q=q))
-
-    def velocity_terms(self, q, qd):
-        return self._Cqd(*self._columns(q=q, qd=qd))
-
-    def gravity_terms(self, q):
-        return self.gravity(q)
-
-    def bias(self, q, qd):
-        return self._bias(*self._columns(q=q, qd=qd))
-
-    def inverse_dynamics(self, q, qd, qdd):
-        self._columns(q=q, qd=qd, qdd=qdd)
-        return np.einsum("...ij,...j->...i", self.mass_matrix(q), np.asarray(qdd, dtype=float)) + self.bias(q, qd)
-
-    def acceleration(self, q, qd, tau):
-        if self._closed_form is not None and np.ndim(q) == 1:
-            # the integrator's call, once per step: kept free of NumPy overhead
-            if not len(q) == len(qd) == len(tau) == self.n:
-                raise ValueError(f"q, qd, tau: expected {self.n} values each, got {len(q)}, {len(qd)}, {len(tau)}")
-            return np.array(self._closed_form(*np.concatenate((q, qd, tau)).tolist(), *self._values()))
-        self._columns(q=q, qd=qd, tau=tau)
-        rhs = np.asarray(tau, dtype=float) - self.bias(q, qd)
-        return np.linalg.solve(self.mass_matrix(q), rhs[..., None])[..., 0]
-
-    def kinetic_energy(self, q, qd):
-        return self._K(*self._columns(q=q, qd=qd))
-
-    def potential_energy(self, q):
-        return self._P(*self._columns(q=q))
-
-    def energy(self, q, qd):
-        return self.kinetic_energy(q, qd) + self.potential_energy(q)
 
     def __repr__(self):
         free = f", free {list(self.free)}" if self.free else ""
         return f"<NumericModel of {list(self.names)}{free}>"
 
 
-def numeric_model(form, params, free=()):
+def numeric_model(form: ManipulatorForm | LagrangeResult, params: Mapping, free: Sequence = ()) -> NumericModel:
     """Generate the numeric functions of a system once, with the parameters substituted.
 
     Parameters
@@ -643,6 +577,7 @@ def numeric_model(form, params, free=()):
         both given and free, a value is not finite, or the model depends explicitly
         on time.
 
+    >>> import numpy as np
     >>> theta, = coordinates("theta")
     >>> m, l, g = sp.symbols("m l g")
     >>> r = lagrange_equations(m*l**2*theta.diff(t)**2/2, -m*g*l*sp.cos(theta), [theta])

@@ -74,7 +74,7 @@ def spring_mass_damper(free_support=False):
     K = M1 * x1.diff(t) ** 2 / 2 + M0 * x0.diff(t) ** 2 / 2
     P = k * (x1 - x0) ** 2 / 2 - M1 * g * x1 - M0 * g * x0
     D = c * (x1.diff(t) - x0.diff(t)) ** 2 / 2
-    return lagrange_equations(K, P, q, D=D, W=F * x1 - F * x0)
+    return lagrange_equations(K, P, q, dissipation=D, W=F * x1 - F * x0)
 
 
 def pendulum_position(theta, l):

@@ -6,13 +6,15 @@
   consensus among model parameters reported for the PUMA 560 robot", Proc. IEEE ICRA 1994,
   pp. 1608-1613 (itself drawing on Armstrong, Khatib and Burdick 1986).
 - :func:`puma560_arm`: its first three links and joints, the positioning arm (a 3-DOF arm).
-- :func:`two_link_arm`: the two-link arm of section 3.2.2 (the chapter's own example).
+- :func:`two_link_chain`: the two-link arm of section 3.2.2 (the chapter's own example) as a
+  chain (:func:`dynlib.models.two_link_arm` is the same arm derived by Lagrange's equations).
 - :func:`stanford_arm`: the Stanford arm (revolute, revolute, prismatic, then a wrist), as in
   the same Toolbox's ``models/DH/Stanford.py``, which cites R. P. Paul, *Robot
   Manipulators*, MIT Press 1981, Tables 6.5 and 6.6 for the dynamic data.
 
-All in SI units and the standard DH convention of :mod:`dynlib.chain`; gravity is
-``(0, 0, -9.81)``, the base z axis pointing up. The Toolbox lists a tensor about the centre of
+All in SI units and the standard DH convention of :mod:`dynlib.description`; the published
+arms have gravity ``(0, 0, -9.81)``, the base z axis pointing up (the two-link chain keeps
+the chapter's frame, gravity along its base x axis). The Toolbox lists a tensor about the centre of
 mass as ``[I_xx, I_yy, I_zz, I_xy, I_yz, I_xz]``; all published products are zero. The
 actuator inertia ``I_ai`` is the motor's ``J_m`` reflected through the gear ratio ``G``,
 ``I_ai = G**2 J_m``.
@@ -126,7 +128,7 @@ def stanford_arm():
     return SerialChain(links, gravity=GRAVITY)
 
 
-def two_link_arm():
+def two_link_chain() -> SerialChain:
     """The two-link arm of section 3.2.2 (Fig 3-7) as a chain: point masses at the link ends.
 
     Symbols ``m1, m2, d1, d2, g`` (no assumptions, as in :mod:`dynlib.models`). The base
@@ -135,7 +137,7 @@ def two_link_arm():
     ``(d1 sin theta1 + d2 sin(theta1 + theta2), -d1 cos theta1 - d2 cos(theta1 + theta2))``
     in the chapter's (right, up) coordinates; gravity is ``(g, 0, 0)`` in base coordinates.
 
-    >>> arm = two_link_arm()
+    >>> arm = two_link_chain()
     >>> sp.trigsimp(arm.D()[1, 1])
     d2**2*m2
     """

@@ -1,42 +1,60 @@
 """Forward and inverse dynamics, numerically, for any model of ``M(q) qdd + bias(q, qd) = tau``.
 
-The two problems the chapter opens with:
+The two problems the chapter opens with, named as in the Modern Robotics library:
 
 - :func:`inverse_dynamics`: given samples of ``q, qd, qdd`` along a trajectory, the
   generalized forces ``tau`` that produce it (:func:`torque_split` gives its inertia,
-  centripetal/Coriolis and gravity parts);
-- :func:`forward_dynamics`: given the forces (and an initial state), the motion, by
-  integrating ``M(q) qdd = tau(t, q, qd) - b qd - bias(q, qd)``
+  velocity and gravity terms);
+- :func:`forward_dynamics`: given the state and the forces, the accelerations ``qdd``;
+  :func:`forward_dynamics_trajectory`: given the forces (and an initial state), the motion,
+  by integrating ``M(q) qdd = tau(t, q, qd) - b qd - bias(q, qd)``
   (:func:`simulated_period` measures the period of a swing from it).
 
-A *model* is any object with
-
-- ``mass_matrix(q)`` -> ``(n, n)`` array ``M(q)``, and
-- ``bias(q, qd)`` -> ``(n,)`` array: every term of the equations that is not
-  ``M qdd`` (Coriolis, centripetal, gravity, model dissipation), so that
-  ``M qdd + bias = tau``;
-
-and optionally
-
-- ``acceleration(q, qd, tau)`` -> ``(n,)`` array ``qdd`` (a faster forward dynamics;
-  used instead of solving with ``mass_matrix`` and ``bias`` when present),
-- ``inverse_dynamics(q, qd, qdd)`` vectorized over ``(N, n)`` arrays,
-- ``energy(q, qd)`` -> total energy ``K + P``, vectorized over ``(N, n)`` arrays.
-
-:class:`dynlib.lagrange.NumericModel` has all of them; the serial chains of
-:mod:`dynlib.chain` bring their own. Units are SI, angles in radians.
+A *model* is anything with the attributes of
+:class:`dynlib.generated.NumericModelProtocol` (``n``, ``mass_matrix``, ``bias``,
+``acceleration``, ``inverse_dynamics``, ``energy``): the models of
+:func:`dynlib.lagrange.numeric_model`, a chain's :meth:`dynlib.chain.SerialChain.compile`,
+or a subclass of :class:`dynlib.generated.MatrixModel`. Units are SI, angles in radians.
 """
 
 from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 from scipy.integrate import odeint
 
-#: Default relative and absolute tolerances of :func:`forward_dynamics`. Tight enough
+from dynlib import checks
+from dynlib.generated import MatrixModel, NumericModelProtocol
+
+__all__ = ["DEFAULT_ATOL", "DEFAULT_RTOL", "MatrixModel", "NumericModelProtocol", "TorqueSplitModel", "Trajectory",
+           "forward_dynamics", "forward_dynamics_trajectory", "inverse_dynamics", "simulated_period", "torque_split"]
+
+#: Default relative and absolute tolerances of :func:`forward_dynamics_trajectory`. Tight enough
 #: that the energy of an undamped pendulum or two-link arm drifts by less than 1e-6
 #: (relative) over 10 s; LSODA keeps the cost low at such tolerances.
 DEFAULT_RTOL = 1e-10
 DEFAULT_ATOL = 1e-10
+
+
+@runtime_checkable
+class TorqueSplitModel(NumericModelProtocol, Protocol):
+    """A numeric model that also gives ``velocity_terms(q, qd)`` (``C qd``) and ``gravity_terms(q)`` (``G``).
+
+    >>> isinstance(object(), TorqueSplitModel)
+    False
+    """
+
+    def velocity_terms(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray: ...
+
+    def gravity_terms(self, q: np.ndarray) -> np.ndarray: ...
+
+
+def _model(model, protocol=NumericModelProtocol):
+    if not isinstance(model, protocol):
+        wanted = ", ".join(name for name in protocol.__annotations__) + ", " + ", ".join(
+            name for name in dir(protocol) if not name.startswith("_") and callable(getattr(protocol, name)))
+        raise ValueError(f"model: expected a numeric model with {wanted}, got {type(model).__name__}")
+    return model
 
 
 @dataclass(frozen=True)
@@ -49,54 +67,18 @@ class Trajectory:
         Sample times, s.
     q, qd : ndarray, shape (N, n)
         Coordinates and velocities at those times.
-    energy : ndarray, shape (N,), or None
-        Total energy ``K + P`` at those times, if the model supplies ``energy``;
-        it is conserved when no forces act and there is no damping.
+    energy : ndarray, shape (N,)
+        Total energy ``K + P`` at those times; it is conserved when no forces act and
+        there is no damping.
+
+    >>> Trajectory(t=np.zeros(2), q=np.zeros((2, 1)), qd=np.zeros((2, 1)), energy=np.zeros(2)).q.shape
+    (2, 1)
     """
 
     t: np.ndarray
     q: np.ndarray
     qd: np.ndarray
-    energy: object = None
-
-
-def _vector(name, value, n):
-    array = np.asarray(value, dtype=float)
-    if array.ndim == 0 and n == 1:
-        array = array.reshape(1)
-    if array.shape != (n,):
-        raise ValueError(f"{name}: expected {n} values (one per coordinate), got shape {array.shape}")
-    if not np.all(np.isfinite(array)):
-        raise ValueError(f"{name}: expected finite values, got {array}")
-    return array
-
-
-def _positive(name, value):
-    if not (np.isscalar(value) and np.isfinite(value) and value > 0):
-        raise ValueError(f"{name}: expected a finite number > 0, got {value!r}")
-    return float(value)
-
-
-def _times(t):
-    times = np.asarray(t, dtype=float)
-    if times.ndim != 1 or times.size < 2:
-        raise ValueError(f"t: expected a 1-D array of at least 2 sample times, got shape {times.shape}")
-    if not np.all(np.isfinite(times)) or np.any(np.diff(times) <= 0):
-        raise ValueError("t: expected finite, strictly increasing sample times")
-    return times
-
-
-def _accelerator(model, n):
-    """The model's forward dynamics ``qdd = f(q, qd, tau)``."""
-    if hasattr(model, "acceleration"):
-        return model.acceleration
-    if not (hasattr(model, "mass_matrix") and hasattr(model, "bias")):
-        raise ValueError("model: expected an object with mass_matrix(q) and bias(q, qd), or acceleration(q, qd, tau)")
-
-    def acceleration(q, qd, tau):
-        return np.linalg.solve(model.mass_matrix(q), tau - model.bias(q, qd))
-
-    return acceleration
+    energy: np.ndarray
 
 
 def _applied_forces(tau, damping, n):
@@ -108,13 +90,15 @@ def _applied_forces(tau, damping, n):
         if b is None:
             return tau
         return lambda time, q, qd: np.asarray(tau(time, q, qd), dtype=float) - b * qd
-    constant = np.zeros(n) if tau is None else _vector("tau", tau, n)
+    constant = np.zeros(n) if tau is None else checks.vector("tau", tau, n)
     if b is None:
         return lambda time, q, qd: constant
     return lambda time, q, qd: constant - b * qd
 
 
-def forward_dynamics(model, q0, qd0, t, *, tau=None, damping=None, rtol=DEFAULT_RTOL, atol=DEFAULT_ATOL):
+def forward_dynamics_trajectory(model: NumericModelProtocol, q0: object, qd0: object, t: object, *, tau: object = None,
+                                damping: object = None, rtol: float = DEFAULT_RTOL,
+                                atol: float = DEFAULT_ATOL) -> Trajectory:
     """Simulate ``M(q) qdd + bias(q, qd) = tau(t, q, qd) - b qd`` from an initial state.
 
     Integrated with LSODA (``scipy.integrate.odeint``), which switches between
@@ -123,8 +107,8 @@ def forward_dynamics(model, q0, qd0, t, *, tau=None, damping=None, rtol=DEFAULT_
 
     Parameters
     ----------
-    model : object
-        See the module docstring: ``mass_matrix`` and ``bias``, or ``acceleration``.
+    model : NumericModelProtocol
+        See the module docstring; its ``acceleration`` is called once per step.
     q0, qd0 : array_like, shape (n,)
         Initial coordinates and velocities at ``t[0]``.
     t : array_like, shape (N,)
@@ -139,34 +123,34 @@ def forward_dynamics(model, q0, qd0, t, *, tau=None, damping=None, rtol=DEFAULT_
     Returns
     -------
     Trajectory
-        ``t``, ``q``, ``qd`` and, if the model has ``energy``, ``energy``.
+        ``t``, ``q``, ``qd`` and ``energy``.
 
     Raises
     ------
     ValueError
-        Initial state of the wrong size or not finite, bad sample times, a tolerance
-        that is not > 0, a ``tau`` callback returning the wrong size.
+        Not a numeric model, initial state of the wrong size or not finite, bad sample times,
+        a tolerance that is not > 0, a ``tau`` callback returning the wrong size.
     RuntimeError
         If the integrator fails (e.g. the motion blows up).
 
     Example: a unit mass on a unit spring (``qdd = -q``) swings as ``cos t``.
 
-    >>> class Spring:
-    ...     def mass_matrix(self, q): return np.eye(1)
-    ...     def bias(self, q, qd): return q
-    >>> path = forward_dynamics(Spring(), [1.0], [0.0], np.linspace(0, np.pi, 3))
+    >>> class Spring(MatrixModel):  # a unit mass on a spring of stiffness k: qdd = -k q
+    ...     n = 1
+    ...     def __init__(self, k): self.k = k
+    ...     def mass_matrix(self, q): return np.ones(np.shape(q) + (1,))
+    ...     def bias(self, q, qd): return self.k * np.asarray(q, dtype=float)
+    ...     def energy(self, q, qd): return (self.k * np.sum(np.square(q), -1) + np.sum(np.square(qd), -1)) / 2
+    >>> path = forward_dynamics_trajectory(Spring(k=1.0), [1.0], [0.0], np.linspace(0, np.pi, 3))
     >>> np.round(path.q[:, 0], 8)
     array([ 1.,  0., -1.])
     """
-    q0 = np.atleast_1d(np.asarray(q0, dtype=float))
-    n = q0.size
-    q0 = _vector("q0", q0, n)
-    qd0 = _vector("qd0", qd0, n)
-    if hasattr(model, "n") and model.n != n:
-        raise ValueError(f"q0: the model has {model.n} coordinates, got {n} initial values")
-    times = _times(t)
-    rtol, atol = _positive("rtol", rtol), _positive("atol", atol)
-    accelerate = _accelerator(model, n)
+    model = _model(model)
+    n = model.n
+    q0, qd0 = checks.vector("q0", q0, n), checks.vector("qd0", qd0, n)
+    times = checks.sample_times("t", t)
+    rtol, atol = checks.positive_number("rtol", rtol), checks.positive_number("atol", atol)
+    accelerate = model.acceleration
     applied = _applied_forces(tau, damping, n)
     first = np.asarray(applied(times[0], q0, qd0), dtype=float)
     if first.shape != (n,):
@@ -179,20 +163,35 @@ def forward_dynamics(model, q0, qd0, t, *, tau=None, damping=None, rtol=DEFAULT_
     states, info = odeint(rate, np.concatenate((q0, qd0)), times, rtol=rtol, atol=atol,
                           full_output=True, mxstep=1_000_000)
     if info["message"] != "Integration successful.":
-        raise RuntimeError(f"forward_dynamics: the integrator failed: {info['message']}")
+        raise RuntimeError(f"forward_dynamics_trajectory: the integrator failed: {info['message']}")
     q, qd = states[:, :n], states[:, n:]
-    energy = model.energy(q, qd) if hasattr(model, "energy") else None
-    return Trajectory(t=times, q=q, qd=qd, energy=energy)
+    return Trajectory(t=times, q=q, qd=qd, energy=model.energy(q, qd))
 
 
-def inverse_dynamics(model, q, qd, qdd):
+def forward_dynamics(model: NumericModelProtocol, q: object, qd: object, tau: object) -> np.ndarray:
+    """The accelerations ``qdd`` solving ``M(q) qdd + bias(q, qd) = tau``, for one state.
+
+    >>> class Spring(MatrixModel):  # a unit mass on a spring of stiffness k: qdd = -k q
+    ...     n = 1
+    ...     def __init__(self, k): self.k = k
+    ...     def mass_matrix(self, q): return np.ones(np.shape(q) + (1,))
+    ...     def bias(self, q, qd): return self.k * np.asarray(q, dtype=float)
+    ...     def energy(self, q, qd): return (self.k * np.sum(np.square(q), -1) + np.sum(np.square(qd), -1)) / 2
+    >>> forward_dynamics(Spring(k=4.0), [0.5], [0.0], [1.0])
+    array([-1.])
+    """
+    model = _model(model)
+    n = model.n
+    return model.acceleration(checks.vector("q", q, n), checks.vector("qd", qd, n), checks.vector("tau", tau, n))
+
+
+def inverse_dynamics(model: NumericModelProtocol, q: object, qd: object, qdd: object) -> np.ndarray:
     """The generalized forces ``tau = M(q) qdd + bias(q, qd)`` along sampled motion.
 
     Parameters
     ----------
-    model : object
-        See the module docstring; its own vectorized ``inverse_dynamics`` is used if
-        it has one, else ``mass_matrix`` and ``bias`` sample by sample.
+    model : NumericModelProtocol
+        See the module docstring; its own ``inverse_dynamics`` is called.
     q, qd, qdd : array_like, shape (N, n) (or (n,) for one sample)
         Coordinates, velocities, accelerations.
 
@@ -203,31 +202,27 @@ def inverse_dynamics(model, q, qd, qdd):
     Raises
     ------
     ValueError
-        If the three arrays differ in shape or hold non-finite values.
+        If the model is not a numeric model, or the three arrays differ in shape or hold
+        non-finite values.
 
-    >>> class Spring:
-    ...     def mass_matrix(self, q): return 2.0 * np.eye(1)
-    ...     def bias(self, q, qd): return 3.0 * q
-    >>> inverse_dynamics(Spring(), [[1.0], [0.0]], [[0.0], [0.0]], [[0.0], [1.0]])
+    >>> class Spring(MatrixModel):  # a unit mass on a spring of stiffness k: qdd = -k q
+    ...     n = 1
+    ...     def __init__(self, k): self.k = k
+    ...     def mass_matrix(self, q): return np.ones(np.shape(q) + (1,))
+    ...     def bias(self, q, qd): return self.k * np.asarray(q, dtype=float)
+    ...     def energy(self, q, qd): return (self.k * np.sum(np.square(q), -1) + np.sum(np.square(qd), -1)) / 2
+    >>> inverse_dynamics(Spring(k=3.0), [[1.0], [0.0]], [[0.0], [0.0]], [[0.0], [1.0]])
     array([[3.],
-           [2.]])
+           [1.]])
     """
-    arrays = [np.asarray(a, dtype=float) for a in (q, qd, qdd)]
-    for name, a in zip(("q", "qd", "qdd"), arrays):
-        if a.shape != arrays[0].shape or a.ndim not in (1, 2):
-            raise ValueError(f"{name}: expected shape (N, n) or (n,) equal for q, qd, qdd, got "
-                             f"{[x.shape for x in arrays]}")
-        if not np.all(np.isfinite(a)):
-            raise ValueError(f"{name}: expected finite values")
-    if hasattr(model, "inverse_dynamics"):
-        return model.inverse_dynamics(*arrays)
-    q, qd, qdd = (np.atleast_2d(a) for a in arrays)
-    tau = np.array([model.mass_matrix(a) @ c + model.bias(a, b) for a, b, c in zip(q, qd, qdd)])
-    return tau if arrays[0].ndim == 2 else tau[0]
+    model = _model(model)
+    (q, qd, qdd), one = checks.states(model.n, q=q, qd=qd, qdd=qdd)
+    tau = model.inverse_dynamics(q, qd, qdd)
+    return tau[0] if one else tau
 
 
-def torque_split(model, q, qd, qdd):
-    """The three parts of ``tau = M(q) qdd + C(q, qd) qd + G(q)`` along sampled motion.
+def torque_split(model: TorqueSplitModel, q: object, qd: object, qdd: object) -> tuple[np.ndarray, ...]:
+    """The inertia, velocity and gravity terms of ``tau = M(q) qdd + C(q, qd) qd + G(q)`` along sampled motion.
 
     They are the chapter's three kinds of coefficient at work: inertia (``D_ij``),
     centripetal and Coriolis (``D_ijk``), gravity (``D_i``); :func:`dynlib.plots.plot_torque_split`
@@ -235,48 +230,48 @@ def torque_split(model, q, qd, qdd):
 
     Parameters
     ----------
-    model : object
-        With ``mass_matrix(q)``, ``velocity_terms(q, qd)`` (``C qd``) and ``gravity_terms(q)``
-        (``G``), vectorized over ``(N, n)`` arrays, as :class:`dynlib.lagrange.NumericModel`
-        and :class:`dynlib.chain.SerialChain` are.
+    model : TorqueSplitModel
+        A numeric model with ``velocity_terms(q, qd)`` (``C qd``) and ``gravity_terms(q)``
+        (``G``), vectorized over ``(N, n)`` arrays, as the models of
+        :func:`dynlib.lagrange.numeric_model` and :meth:`dynlib.chain.SerialChain.compile` are.
     q, qd, qdd : array_like, shape (N, n) (or (n,) for one sample)
         Coordinates, velocities, accelerations.
 
     Returns
     -------
-    (inertia, velocity, gravity) : three ndarrays shaped like ``q``, in N m (or N).
+    (inertia_terms, velocity_terms, gravity_terms) : three ndarrays shaped like ``q``, N m (or N).
 
     Raises
     ------
     ValueError
-        If the arrays differ in shape or the model lacks one of the three methods.
+        If the arrays differ in shape or the model lacks one of the methods.
 
-    >>> class Spring:  # M = 2, C qd = 0.5 qd, G = 3 q
+    >>> class Damped(MatrixModel):  # M = 2, C qd = 0.5 qd, G = 3 q
+    ...     n = 1
     ...     def mass_matrix(self, q): return 2.0 * np.ones(np.shape(q) + (1,))
     ...     def velocity_terms(self, q, qd): return 0.5 * np.asarray(qd)
     ...     def gravity_terms(self, q): return 3.0 * np.asarray(q)
-    >>> torque_split(Spring(), [[1.0], [0.0]], [[0.0], [2.0]], [[1.0], [0.0]])
+    ...     def bias(self, q, qd): return self.velocity_terms(q, qd) + self.gravity_terms(q)
+    ...     def energy(self, q, qd): return 0.0
+    >>> torque_split(Damped(), [[1.0], [0.0]], [[0.0], [2.0]], [[1.0], [0.0]])
     (array([[2.],
            [0.]]), array([[0.],
            [1.]]), array([[3.],
            [0.]]))
     """
-    missing = [name for name in ("mass_matrix", "velocity_terms", "gravity_terms") if not hasattr(model, name)]
-    if missing:
-        raise ValueError(f"model: expected mass_matrix(q), velocity_terms(q, qd) and gravity_terms(q); "
-                         f"it lacks {missing}")
-    q, qd, qdd = (np.asarray(a, dtype=float) for a in (q, qd, qdd))
-    if not q.shape == qd.shape == qdd.shape or q.ndim not in (1, 2):
-        raise ValueError(f"q, qd, qdd: expected equal shapes (N, n) or (n,), got {q.shape}, {qd.shape}, {qdd.shape}")
-    inertia = np.einsum("...ij,...j->...i", model.mass_matrix(q), qdd)
-    return inertia, model.velocity_terms(q, qd), model.gravity_terms(q)
+    model = _model(model, TorqueSplitModel)
+    (q, qd, qdd), one = checks.states(model.n, q=q, qd=qd, qdd=qdd)
+    parts = (np.einsum("...ij,...j->...i", model.mass_matrix(q), qdd), model.velocity_terms(q, qd),
+             model.gravity_terms(q))
+    return tuple(part[0] for part in parts) if one else parts
 
 
-def simulated_period(model, amplitude, duration, *, samples=3001, **options):
+def simulated_period(model: NumericModelProtocol, amplitude: float, duration: float, *, samples: int = 3001,
+                     **options: object) -> float:
     """Period of a one-coordinate oscillator, measured from a simulated swing.
 
     The system is released at rest from ``q = amplitude`` and simulated for
-    ``duration`` seconds with :func:`forward_dynamics`. Released at rest, it reaches the
+    ``duration`` seconds with :func:`forward_dynamics_trajectory`. Released at rest, it reaches the
     other turning point, where the velocity is zero again, after half a period, for
     any conservative one-coordinate system (the motion retraces itself), so the
     period is twice the first zero of the velocity after the start. The zero is
@@ -286,7 +281,7 @@ def simulated_period(model, amplitude, duration, *, samples=3001, **options):
 
     Parameters
     ----------
-    model : object
+    model : NumericModelProtocol
         A model of one coordinate (see the module docstring), e.g. the simple pendulum.
     amplitude : float
         Release coordinate (rad for an angle), away from any rest position.
@@ -295,7 +290,7 @@ def simulated_period(model, amplitude, duration, *, samples=3001, **options):
     samples : int
         Number of evenly spaced samples over ``duration``.
     **options
-        Passed on to :func:`forward_dynamics` (``tau``, ``rtol``, ``atol``); damping
+        Passed on to :func:`forward_dynamics_trajectory` (``tau``, ``rtol``, ``atol``); damping
         makes the motion no longer periodic and is refused.
 
     Returns
@@ -311,20 +306,24 @@ def simulated_period(model, amplitude, duration, *, samples=3001, **options):
 
     Example: a unit mass on a spring of stiffness 4 (``qdd = -4 q``) has period ``pi``.
 
-    >>> class Spring:
-    ...     def mass_matrix(self, q): return np.eye(1)
-    ...     def bias(self, q, qd): return 4.0 * q
-    >>> round(simulated_period(Spring(), 0.1, duration=2.0) / np.pi, 8)
+    >>> class Spring(MatrixModel):  # a unit mass on a spring of stiffness k: qdd = -k q
+    ...     n = 1
+    ...     def __init__(self, k): self.k = k
+    ...     def mass_matrix(self, q): return np.ones(np.shape(q) + (1,))
+    ...     def bias(self, q, qd): return self.k * np.asarray(q, dtype=float)
+    ...     def energy(self, q, qd): return (self.k * np.sum(np.square(q), -1) + np.sum(np.square(qd), -1)) / 2
+    >>> round(simulated_period(Spring(k=4.0), 0.1, duration=2.0) / np.pi, 8)
     1.0
     """
     if "damping" in options:
         raise ValueError("damping: a damped swing has no period; simulated_period takes no damping")
-    if getattr(model, "n", 1) != 1:
+    model = _model(model)
+    if model.n != 1:
         raise ValueError(f"model: expected one coordinate, the model has {model.n}")
     if int(samples) != samples or samples < 3:
         raise ValueError(f"samples: expected an integer of at least 3, got {samples}")
-    times = np.linspace(0.0, _positive("duration", duration), int(samples))
-    speed = forward_dynamics(model, [amplitude], [0.0], times, **options).qd[:, 0]
+    times = np.linspace(0.0, checks.positive_number("duration", duration), int(samples))
+    speed = forward_dynamics_trajectory(model, [amplitude], [0.0], times, **options).qd[:, 0]
     sign = np.sign(speed[1])
     if sign == 0:
         raise ValueError(f"amplitude: released at rest from {amplitude}, the system does not move")

@@ -1,0 +1,326 @@
+"""Section 3.3.1: the chapter's Lagrange-Euler trace form, step by step, with one-based indices.
+
+The five steps of the chapter, symbolically (every index one-based, as printed):
+
+1. velocities through ``U_ij = dT_i/dq_j = A_1 ... A_{j-1} Q_j A_j ... A_i``
+   (:func:`U`, :func:`point_velocity`);
+2. kinetic energy ``K_i = 1/2 sum_j sum_k Trace(U_ij J_i U_ik^T) qd_j qd_k`` with the
+   pseudo-inertia ``J_i`` (:func:`kinetic_energy`);
+3. potential energy ``P = -sum_i m_i g^T T_i r_i`` (:func:`potential_energy`);
+4. the Lagrangian ``L = K - P`` (:func:`lagrangian`);
+5. the equations ``tau_i = sum_k D_ik qdd_k + sum_k sum_m h_ikm qd_k qd_m + c_i`` with
+   the coefficients :func:`inertia_coefficients` (``D_ik``), :func:`velocity_coefficients`
+   (``h_ikm``) and :func:`gravity_coefficients` (``c_i``).
+
+:func:`trace_terms` evaluates the same coefficients numerically for a batch of states
+(zero-based array axes), by the same traces. All functions take a
+:class:`dynlib.description.ChainDescription`.
+"""
+
+import numpy as np
+import sympy as sp
+
+from dynlib import checks
+from dynlib.description import PRISMATIC, REVOLUTE, ChainDescription, Link  # noqa: F401  (Link: for the doctests)
+from dynlib.kinematics import batch_transforms, frame_transform, link_index, link_transform
+
+# Q_j of the chapter's method: dA_j/dq_j = Q_j A_j for the two joint types.
+_Q = {
+    REVOLUTE: sp.ImmutableMatrix([[0, -1, 0, 0], [1, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]]),
+    PRISMATIC: sp.ImmutableMatrix([[0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 1], [0, 0, 0, 0]]),
+}
+
+
+def Q(chain: ChainDescription, j: int) -> sp.Matrix:
+    """The chapter's ``Q_j``: ``dA_j/dq_j = Q_j A_j``.
+
+    A prismatic joint moves along z, so its ``Q`` picks the translation entry:
+
+    >>> Q(ChainDescription.build([Link(dh=(0, 0, 0, 0), joint="prismatic")]), 1)
+    Matrix([
+    [0, 0, 0, 0],
+    [0, 0, 0, 0],
+    [0, 0, 0, 1],
+    [0, 0, 0, 0]])
+    """
+    return sp.Matrix(_Q[chain.links[link_index(chain, j, "j") - 1].joint])
+
+
+def _span(chain, j, i):
+    """``A_j A_{j+1} ... A_i`` (identity if j > i)."""
+    out = sp.eye(4)
+    for k in range(j, i + 1):
+        out = out * link_transform(chain, k)
+    return out
+
+
+def U(chain: ChainDescription, i: int, j: int) -> sp.Matrix:
+    """``U_ij = dT_i/dq_j = A_1 ... A_{j-1} Q_j A_j ... A_i`` for ``j <= i``, zero for ``j > i``.
+
+    >>> U(ChainDescription.build([Link(dh=(0, 0, 1, 0))]), 1, 1)
+    Matrix([
+    [-sin(q_1), -cos(q_1), 0, -sin(q_1)],
+    [ cos(q_1), -sin(q_1), 0,  cos(q_1)],
+    [        0,         0, 0,         0],
+    [        0,         0, 0,         0]])
+    """
+    i, j = link_index(chain, i), link_index(chain, j, "j")
+    if j > i:
+        return sp.zeros(4)
+    return chain.remember(("U", i, j), lambda: frame_transform(chain, j - 1) * Q(chain, j) * _span(chain, j, i))
+
+
+def U2(chain: ChainDescription, i: int, j: int, k: int) -> sp.Matrix:
+    """``U_ijk = d^2 T_i / dq_j dq_k`` (symmetric in j, k; zero if j or k exceeds i).
+
+    Turning a unit link twice over moves its tip back towards the axis:
+
+    >>> U2(ChainDescription.build([Link(dh=(0, 0, 1, 0))]), 1, 1, 1)[:2, 3].T
+    Matrix([[-cos(q_1), -sin(q_1)]])
+    """
+    i, j, k = link_index(chain, i), link_index(chain, j, "j"), link_index(chain, k, "k")
+    if max(j, k) > i:
+        return sp.zeros(4)
+    a, b = min(j, k), max(j, k)
+    return chain.remember(("U2", i, a, b), lambda: (
+        frame_transform(chain, a - 1) * Q(chain, a) * _span(chain, a, b - 1) * Q(chain, b) * _span(chain, b, i)))
+
+
+def pseudo_inertia(chain: ChainDescription, i: int) -> sp.Matrix:
+    """Link i's 4x4 pseudo-inertia ``J_i = integral of r r^T dm`` in frame i (the chapter's ``I_i``).
+
+    Computed once per link by :func:`dynlib.inertia.pseudo_inertia`. A point mass halfway
+    along the link (frame 1 is at its far end): the last column is ``m c`` and ``m``.
+
+    >>> m, l = sp.symbols("m l")
+    >>> pseudo_inertia(ChainDescription.build([Link(dh=(0, 0, l, 0), mass=m, com=(-l / 2, 0, 0))]), 1)[:, 3].T
+    Matrix([[-l*m/2, 0, 0, m]])
+    """
+    return sp.Matrix(chain.links[link_index(chain, i) - 1].pseudo_inertia)
+
+
+def point_velocity(chain: ChainDescription, i: int, r: object) -> sp.Matrix:
+    """Step 1: base-frame velocity ``v = (sum_j U_ij qd_j) r`` of the point ``r`` of link i.
+
+    ``r`` is the point's position in frame i (3 values, or 4 homogeneous); returns the
+    homogeneous 4x1 velocity (fourth entry 0).
+
+    >>> point_velocity(ChainDescription.build([Link(dh=(0, 0, 1, 0))]), 1, (0, 0, 0)).T
+    Matrix([[-qdot_1*sin(q_1), qdot_1*cos(q_1), 0, 0]])
+    """
+    i = link_index(chain, i)
+    r = sp.Matrix(r)
+    r = r.col_join(sp.Matrix([1])) if r.shape == (3, 1) else r
+    return sum((U(chain, i, j) * chain.qd[j - 1] for j in range(1, i + 1)), sp.zeros(4)) * r
+
+
+def _trace(chain, X, i, Y):
+    """``Trace(X J_i Y^T)``."""
+    return (X * pseudo_inertia(chain, i) * Y.T).trace()
+
+
+def kinetic_energy(chain: ChainDescription, i: int | None = None) -> sp.Expr:
+    """Step 2: ``K_i = 1/2 sum_j sum_k Trace(U_ij J_i U_ik^T) qd_j qd_k`` of link i, or (no i)
+    the whole chain's with its actuators, ``K_t = sum_i K_i + 1/2 sum_i I_ai qd_i**2``.
+
+    >>> m, l, Ia = sp.symbols("m l I_a")
+    >>> sp.trigsimp(kinetic_energy(ChainDescription.build([Link(dh=(0, 0, l, 0), mass=m, actuator_inertia=Ia)])))
+    I_a*qdot_1**2/2 + l**2*m*qdot_1**2/2
+    """
+    if i is None:
+        actuators = sum(link.actuator_inertia * v**2 for link, v in zip(chain.links, chain.qd)) / 2
+        return sum(kinetic_energy(chain, i) for i in range(1, chain.n + 1)) + actuators
+    i = link_index(chain, i)
+    return sum(_trace(chain, U(chain, i, j), i, U(chain, i, k)) * chain.qd[j - 1] * chain.qd[k - 1]
+               for j in range(1, i + 1) for k in range(1, i + 1)) / 2
+
+
+def _g_row(chain):
+    return sp.Matrix(chain.gravity).col_join(sp.Matrix([0])).T
+
+
+def _mass_moment(chain, i):
+    return sp.Matrix(pseudo_inertia(chain, i)[:, 3])
+
+
+def potential_energy(chain: ChainDescription) -> sp.Expr:
+    """Step 3: ``P = -sum_i m_i g^T T_i r_i`` (zero at the base origin), ``g^T = [g_x, g_y, g_z, 0]``.
+
+    >>> m, l, g = sp.symbols("m l g")
+    >>> potential_energy(ChainDescription.build([Link(dh=(0, 0, l, 0), mass=m)], gravity=(0, -g, 0)))
+    g*l*m*sin(q_1)
+    """
+    return -sum((_g_row(chain) * frame_transform(chain, i) * _mass_moment(chain, i))[0] for i in range(1, chain.n + 1))
+
+
+def lagrangian(chain: ChainDescription) -> sp.Expr:
+    """Step 4, the Lagrangian ``L = K_t - P``.
+
+    >>> m, l, g = sp.symbols("m l g")
+    >>> sp.trigsimp(lagrangian(ChainDescription.build([Link(dh=(0, 0, l, 0), mass=m)], gravity=(g, 0, 0))))
+    l*m*(g*cos(q_1) + l*qdot_1**2/2)
+    """
+    return kinetic_energy(chain) - potential_energy(chain)
+
+
+def time_derivative(chain: ChainDescription, expr: sp.Expr) -> sp.Expr:
+    """``d/dt`` of an expression in ``q, qd`` by the chain rule: ``sum dE/dq qd + dE/dqd qdd``.
+
+    >>> chain = ChainDescription.build([Link(dh=(0, 0, 1, 0))])
+    >>> time_derivative(chain, chain.qd[0] * sp.cos(chain.q[0]))
+    qddot_1*cos(q_1) - qdot_1**2*sin(q_1)
+    """
+    return sum(sp.diff(expr, a) * b for a, b in zip(chain.q + chain.qd, chain.qd + chain.qdd))
+
+
+def lagrange_equations(chain: ChainDescription) -> sp.Matrix:
+    """Step 5 done literally: ``d/dt dL/dqd_i - dL/dq_i`` for each joint, an n x 1 matrix.
+
+    >>> m, l, g = sp.symbols("m l g")
+    >>> sp.simplify(lagrange_equations(ChainDescription.build([Link(dh=(0, 0, l, 0), mass=m)], gravity=(g, 0, 0))))
+    Matrix([[l*m*(g*sin(q_1) + l*qddot_1)]])
+    """
+    L = lagrangian(chain)
+    return sp.Matrix([time_derivative(chain, sp.diff(L, v)) - sp.diff(L, x) for x, v in zip(chain.q, chain.qd)])
+
+
+def inertia_coefficients(chain: ChainDescription) -> sp.Matrix:
+    """``D_ik = sum_{j=max(i,k)}^n Trace(U_jk J_j U_ji^T) + delta_ik I_ai``, an n x n matrix.
+
+    Two unit point masses on unit links: ``D_11 = 3 + 2 cos(q_2)``, as in section 3.2.2.
+
+    >>> two = ChainDescription.build([Link(dh=(0, 0, 1, 0)), Link(dh=(0, 0, 1, 0))])
+    >>> sp.trigsimp(inertia_coefficients(two))
+    Matrix([
+    [2*cos(q_2) + 3, cos(q_2) + 1],
+    [  cos(q_2) + 1,            1]])
+    """
+    n = chain.n
+
+    def entry(i, k):
+        links = sum(_trace(chain, U(chain, j, k + 1), j, U(chain, j, i + 1)) for j in range(max(i, k) + 1, n + 1))
+        return links + (chain.links[i].actuator_inertia if i == k else 0)
+    return sp.Matrix(n, n, entry)
+
+
+def velocity_coefficients(chain: ChainDescription) -> list[sp.Matrix]:
+    """``H[i-1][k-1, m-1] = h_ikm = sum_{j=max(i,k,m)}^n Trace(U_jkm J_j U_ji^T)``.
+
+    A list of n symmetric n x n matrices, one per joint; the velocity term of joint i is
+    ``h_i = qd^T H[i-1] qd``.
+
+    >>> two = ChainDescription.build([Link(dh=(0, 0, 1, 0)), Link(dh=(0, 0, 1, 0))])
+    >>> sp.trigsimp(velocity_coefficients(two)[1])
+    Matrix([
+    [sin(q_2), 0],
+    [       0, 0]])
+    """
+    n = chain.n
+    return [sp.Matrix(n, n, lambda k, m: sum(
+        _trace(chain, U2(chain, j, k + 1, m + 1), j, U(chain, j, i)) for j in range(max(i, k + 1, m + 1), n + 1)))
+        for i in range(1, n + 1)]
+
+
+def gravity_coefficients(chain: ChainDescription) -> sp.Matrix:
+    """``c_i = -sum_{j=i}^n m_j g^T U_ji r_j``, an n x 1 matrix.
+
+    With gravity along the base x axis, the pendulum's angle is measured from the downward
+    vertical:
+
+    >>> m, l, g = sp.symbols("m l g")
+    >>> gravity_coefficients(ChainDescription.build([Link(dh=(0, 0, l, 0), mass=m)], gravity=(g, 0, 0)))
+    Matrix([[g*l*m*sin(q_1)]])
+    """
+    return sp.Matrix([-sum((_g_row(chain) * U(chain, j, i) * _mass_moment(chain, j))[0] for j in range(i, chain.n + 1))
+                      for i in range(1, chain.n + 1)])
+
+
+def equations(chain: ChainDescription) -> sp.Matrix:
+    """``tau = D qdd + h + c``, an n x 1 matrix in ``q, qd, qdd``.
+
+    >>> m, l, g = sp.symbols("m l g")
+    >>> sp.trigsimp(equations(ChainDescription.build([Link(dh=(0, 0, l, 0), mass=m)], gravity=(g, 0, 0))))
+    Matrix([[l*m*(g*sin(q_1) + l*qddot_1)]])
+    """
+    qd = sp.Matrix(chain.qd)
+    velocity = sp.Matrix([(qd.T * Hi * qd)[0] for Hi in velocity_coefficients(chain)])
+    return inertia_coefficients(chain) * sp.Matrix(chain.qdd) + velocity + gravity_coefficients(chain)
+
+
+# --- numerically, for a batch of states ---------------------------------------------------
+
+#: States per block in the numeric trace form, whose U_ijk array grows as N n^3.
+BLOCK = 256
+
+
+def _pseudo_inertias(chain):
+    return chain.remember("J numeric", lambda: np.array(
+        [np.array(link.pseudo_inertia, dtype=float) for link in chain.links]))
+
+
+def _U_arrays(chain, q):
+    """``U[:, j, k] = U_{j+1, k+1}`` and ``U2[:, j, k, m]``, zero where a derivative index exceeds j."""
+    T = batch_transforms(chain, q)
+    n = chain.n
+    Qs = np.array([np.array(_Q[link.joint], dtype=float) for link in chain.links])
+    # dT_j/dq_k = Delta_k T_j with Delta_k = T_{k-1} Q_k T_{k-1}^{-1}: the chapter's U_jk.
+    Delta = T[:, :-1] @ Qs @ np.linalg.inv(T[:, :-1])
+    below = np.tril(np.ones((n, n)))  # below[j, k] = 1 when k <= j
+    U_ = np.einsum("nkab,njbc->njkac", Delta, T[:, 1:]) * below[None, :, :, None, None]
+    first = np.minimum.outer(np.arange(n), np.arange(n))
+    last = np.maximum.outer(np.arange(n), np.arange(n))
+    pairs = Delta[:, first] @ Delta[:, last]                 # Delta_min(k,m) Delta_max(k,m)
+    mask = (last[None, :, :] <= np.arange(n)[:, None, None]).astype(float)
+    U2_ = np.einsum("nkmab,njbc->njkmac", pairs, T[:, 1:]) * mask[None, :, :, :, None, None]
+    return U_, U2_
+
+
+def trace_terms(chain: ChainDescription, q: object) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The chapter's coefficients numerically, by the trace form: ``D, H, c`` for states ``q``.
+
+    ``D[:, i, k] = D_ik``, ``H[:, i, k, m] = h_ikm``, ``c[:, i] = c_i`` (zero-based axes),
+    with ``q`` of shape (N, n) (or (n,)); shapes (N, n, n), (N, n, n, n), (N, n).
+
+    >>> two = ChainDescription.build([Link(dh=(0, 0, 1, 0)), Link(dh=(0, 0, 1, 0))])
+    >>> D, H, c = trace_terms(two, [[0.0, np.pi / 2]])
+    >>> float(H[0, 0, 1, 1].round(12)), float(H[0, 1, 0, 0].round(12))  # h_122, h_211
+    (-1.0, 1.0)
+    """
+    (q,), _ = checks.states(chain.n, q=q)
+    U_, U2_ = _U_arrays(chain, q)
+    J = _pseudo_inertias(chain)
+    p, g = chain.numeric_parameters
+    D = np.einsum("njkab,jbc,njiac->nik", U_, J, U_, optimize=True) + np.diag(p.actuator)
+    H = np.einsum("njkmab,jbc,njiac->nikm", U2_, J, U_, optimize=True)
+    moments = J[:, :, 3]  # m_j [r_j; 1]
+    c = -np.einsum("a,njiab,jb->ni", np.append(g, 0.0), U_, moments, optimize=True)
+    return D, H, c
+
+
+def _blocks(*arrays):
+    return zip(*(np.array_split(a, max(1, len(a) // BLOCK)) for a in arrays))
+
+
+def trace_inverse_dynamics(chain: ChainDescription, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
+    """``tau_i = sum_k D_ik qdd_k + sum_km h_ikm qd_k qd_m + c_i`` by the trace form; (N, n) arrays.
+
+    >>> slider = ChainDescription.build([Link(dh=(0, 0, 0, 0), joint="P", mass=2.0)], gravity=(0, 0, -9.81))
+    >>> trace_inverse_dynamics(slider, np.zeros((1, 1)), np.zeros((1, 1)), np.ones((1, 1)))
+    array([[21.62]])
+    """
+    parts = []
+    for q_, qd_, qdd_ in _blocks(q, qd, qdd):
+        D, H, c = trace_terms(chain, q_)
+        parts.append(np.einsum("nik,nk->ni", D, qdd_) + np.einsum("nikm,nk,nm->ni", H, qd_, qd_) + c)
+    return np.concatenate(parts)
+
+
+def trace_mass_matrix(chain: ChainDescription, q: np.ndarray) -> np.ndarray:
+    """``D(q)`` by the trace form for states of shape (N, n); (N, n, n).
+
+    >>> two = ChainDescription.build([Link(dh=(0, 0, 1, 0)), Link(dh=(0, 0, 1, 0))])
+    >>> trace_mass_matrix(two, np.array([[0.0, np.pi / 2]])).round(12)[0]
+    array([[3., 1.],
+           [1., 1.]])
+    """
+    return np.concatenate([trace_terms(chain, block)[0] for (block,) in _blocks(q)])
