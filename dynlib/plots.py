@@ -57,7 +57,7 @@ def _joint_axes(n):
     return fig, axes[:, 0]
 
 
-def plot_torque_split(t, inertia, velocity, gravity, joint_names=None):
+def plot_torque_split(t, inertia_terms, velocity_terms, gravity_terms, joint_names=None):
     """Plot the joint torques along a trajectory, split into their three physical terms.
 
     For ``M(q) qdd + C(q, qd) qd + G(q) = tau`` (the chapter's D_ij, D_ijk, D_i form)
@@ -69,7 +69,7 @@ def plot_torque_split(t, inertia, velocity, gravity, joint_names=None):
     ----------
     t : array_like, shape (N,)
         Times in s.
-    inertia, velocity, gravity : array_like, shape (N, n) or (N,)
+    inertia_terms, velocity_terms, gravity_terms : array_like, shape (N, n) or (N,)
         The three torque terms at those times, one column per joint, in N m.
     joint_names : sequence of str, optional
         Panel titles; default "joint 1", "joint 2", ...
@@ -91,17 +91,17 @@ def plot_torque_split(t, inertia, velocity, gravity, joint_names=None):
     >>> plt.close(fig)
     """
     t = _check_times(t)
-    inertia = _check_samples("inertia", inertia, t.size)
-    n = inertia.shape[1]
-    velocity = _check_samples("velocity", velocity, t.size, n)
-    gravity = _check_samples("gravity", gravity, t.size, n)
+    inertia_terms = _check_samples("inertia_terms", inertia_terms, t.size)
+    n = inertia_terms.shape[1]
+    velocity_terms = _check_samples("velocity_terms", velocity_terms, t.size, n)
+    gravity_terms = _check_samples("gravity_terms", gravity_terms, t.size, n)
     names = _check_names(joint_names, n)
-    total = inertia + velocity + gravity
+    total = inertia_terms + velocity_terms + gravity_terms
     fig, axes = _joint_axes(n)
     terms = [
-        ("inertia  M qdd", inertia, dict(color="C0")),
-        ("centripetal/Coriolis  C qd", velocity, dict(color="C1")),
-        ("gravity  G", gravity, dict(color="C2")),
+        ("inertia  M qdd", inertia_terms, dict(color="C0")),
+        ("centripetal/Coriolis  C qd", velocity_terms, dict(color="C1")),
+        ("gravity  G", gravity_terms, dict(color="C2")),
         ("total  tau", total, dict(color="black", lw=2.2)),
     ]
     for j, ax in enumerate(axes):
@@ -115,19 +115,19 @@ def plot_torque_split(t, inertia, velocity, gravity, joint_names=None):
     return fig
 
 
-def torque_shares(inertia, velocity, gravity):
+def torque_shares(inertia_terms, velocity_terms, gravity_terms):
     """Share of each term in the joint torques: its RMS over the sum of the three RMS.
 
     Parameters
     ----------
-    inertia, velocity, gravity : array_like, shape (N, n) or (N,)
+    inertia_terms, velocity_terms, gravity_terms : array_like, shape (N, n) or (N,)
         The terms ``M qdd``, ``C qd``, ``G`` sampled along a trajectory (uniform samples,
         so that the RMS is a time average).
 
     Returns
     -------
     numpy.ndarray, shape (n, 3)
-        Row j: the shares of inertia, centripetal/Coriolis and gravity at joint j; each
+        Row j: the shares of the inertia, velocity and gravity terms at joint j; each
         row sums to 1.
 
     Examples
@@ -135,14 +135,14 @@ def torque_shares(inertia, velocity, gravity):
     >>> torque_shares([1.0, -1.0], [0.0, 0.0], [3.0, 3.0])
     array([[0.25, 0.  , 0.75]])
     """
-    inertia = _check_samples("inertia", inertia)
-    rows, joints = inertia.shape
-    velocity = _check_samples("velocity", velocity, rows, joints)
-    gravity = _check_samples("gravity", gravity, rows, joints)
-    rms = np.column_stack([np.sqrt(np.mean(term**2, axis=0)) for term in (inertia, velocity, gravity)])
+    inertia_terms = _check_samples("inertia_terms", inertia_terms)
+    rows, joints = inertia_terms.shape
+    velocity_terms = _check_samples("velocity_terms", velocity_terms, rows, joints)
+    gravity_terms = _check_samples("gravity_terms", gravity_terms, rows, joints)
+    rms = np.column_stack([np.sqrt(np.mean(term**2, axis=0)) for term in (inertia_terms, velocity_terms, gravity_terms)])
     sums = rms.sum(axis=1, keepdims=True)
     if np.any(sums == 0):
-        raise ValueError("inertia, velocity, gravity: all three terms are zero at some joint; shares undefined")
+        raise ValueError("inertia_terms, velocity_terms, gravity_terms: all three terms are zero at some joint; shares undefined")
     return rms / sums
 
 

@@ -51,8 +51,8 @@ class TorqueSplitModel(NumericModelProtocol, Protocol):
 
 def _model(model, protocol=NumericModelProtocol):
     if not isinstance(model, protocol):
-        wanted = ", ".join(name for name in protocol.__annotations__) + ", " + ", ".join(
-            name for name in dir(protocol) if not name.startswith("_") and callable(getattr(protocol, name)))
+        methods = [name for name in dir(protocol) if not name.startswith("_") and callable(getattr(protocol, name))]
+        wanted = ", ".join(["n", *methods])
         raise ValueError(f"model: expected a numeric model with {wanted}, got {type(model).__name__}")
     return model
 

@@ -7,19 +7,9 @@ import pytest
 import sympy as sp
 
 from dynlib import inertia, lagrange, models, robots
-from dynlib.chain import Link, SerialChain, dh_transform
+from dynlib.chain import Link, SerialChain
+from dynlib.kinematics import dh_transform
 
-
-def random_chain(seed, n=5, prismatic=(2,)):
-    """n links: random DH rows, off-axis centres of mass, full tensors, actuator inertia, any gravity.
-
-    Shared by test_rnea.py and test_pinocchio_crosscheck.py.
-    """
-    return robots.random_arm(n, seed=seed, prismatic=prismatic)
-
-
-def random_states(seed, n, N=8):
-    return np.random.default_rng(seed).uniform(-2, 2, size=(3, N, n))
 
 
 CHAINS = [(0, 5, (2,)), (1, 6, ()), (2, 4, (0, 3)), (3, 3, (1,)), (4, 7, (6,))]
@@ -29,7 +19,7 @@ CHAINS = [(0, 5, (2,)), (1, 6, ()), (2, 4, (0, 3)), (3, 3, (1,)), (4, 7, (6,))]
 
 
 @pytest.mark.parametrize("seed, n, prismatic", CHAINS)
-def test_trace_form_agrees_with_newton_euler(seed, n, prismatic):
+def test_trace_form_agrees_with_newton_euler(seed, n, prismatic, random_chain, random_states):
     chain = random_chain(seed, n, prismatic)
     q, qd, qdd = random_states(seed + 100, n)
     by_rnea = chain.inverse_dynamics(q, qd, qdd, method="rnea")
@@ -39,14 +29,14 @@ def test_trace_form_agrees_with_newton_euler(seed, n, prismatic):
 
 
 @pytest.mark.parametrize("seed, n, prismatic", CHAINS[:3])
-def test_mass_matrix_trace_agrees_with_newton_euler(seed, n, prismatic):
+def test_mass_matrix_trace_agrees_with_newton_euler(seed, n, prismatic, random_chain, random_states):
     chain = random_chain(seed, n, prismatic)
     q, _, _ = random_states(seed, n)
     assert np.max(np.abs(chain.mass_matrix(q) - chain.mass_matrix(q, method="trace"))) < 1e-10
 
 
 @pytest.mark.parametrize("seed, n, prismatic", CHAINS[:2])
-def test_compiled_closed_form_agrees_with_newton_euler(seed, n, prismatic):
+def test_compiled_closed_form_agrees_with_newton_euler(seed, n, prismatic, random_chain, random_states):
     chain = random_chain(seed, n, prismatic)
     q, qd, qdd = random_states(seed + 7, n)
     tau = chain.inverse_dynamics(q, qd, qdd)
@@ -56,18 +46,18 @@ def test_compiled_closed_form_agrees_with_newton_euler(seed, n, prismatic):
     assert np.max(np.abs(one - tau[0])) < 1e-10
 
 
-def test_symbolic_steps_agree_with_numeric_trace_form():
+def test_symbolic_steps_agree_with_numeric_trace_form(random_chain, random_states):
     chain = random_chain(5, n=3, prismatic=(1,))
     q, qd, _ = random_states(5, 3, N=1)
     at = dict(zip(chain.q, q[0])) | dict(zip(chain.qd, qd[0]))
     D, H, c = chain.trace_terms(q)
     assert np.allclose(np.array(chain.D().subs(at), dtype=float), D[0], atol=1e-12)
     assert np.allclose(np.array(chain.c().subs(at), dtype=float)[:, 0], c[0], atol=1e-12)
-    for i, Hi in enumerate(chain.h()):
+    for i, Hi in enumerate(chain.H()):
         assert np.allclose(np.array(Hi.subs(at), dtype=float), H[0, i], atol=1e-12)
 
 
-def test_U_through_Q_matrices_equals_derivative_of_T():
+def test_U_through_Q_matrices_equals_derivative_of_T(random_chain):
     chain = random_chain(6, n=3, prismatic=(1,))
     at = dict(zip(chain.q, (0.3, -0.7, 1.1)))
     for i in range(1, 4):
@@ -79,19 +69,12 @@ def test_U_through_Q_matrices_equals_derivative_of_T():
                 assert np.allclose(np.array((chain.U2(i, j, k) - second).subs(at), dtype=float), 0, atol=1e-12)
 
 
-def test_lagrange_route_gives_the_trace_form_equations():
+def test_lagrange_route_gives_the_trace_form_equations(random_chain):
     """Differentiating L literally (step 5) gives tau = D qdd + h + c."""
     chain = random_chain(8, n=2, prismatic=(1,))
     values = dict(zip(chain.q + chain.qd + chain.qdd, (0.4, 0.2, -1.0, 0.5, 0.3, -2.0)))
     literal = np.array(chain.lagrange_equations().subs(values), dtype=float)[:, 0]
     assert np.allclose(literal, np.array(chain.equations().subs(values), dtype=float)[:, 0], atol=1e-12)
-
-
-def test_pseudo_inertia_matches_dynlib_inertia():
-    tensor = np.array(random_chain(9).links[0].inertia, dtype=float)
-    chain = SerialChain([Link(dh=(0, 0, 1, 0), mass=2.5, com=(0.1, -0.2, 0.3), inertia=tensor)])
-    expected = inertia.pseudo_inertia(2.5, (0.1, -0.2, 0.3), tensor)
-    assert np.allclose(np.array(chain.pseudo_inertia(1), dtype=float), np.array(expected, dtype=float), atol=1e-12)
 
 
 def test_dh_transform_is_the_chapter_product():
@@ -106,11 +89,11 @@ def test_dh_transform_is_the_chapter_product():
 
 
 def test_two_link_chain_reproduces_section_3_2_2_exactly():
-    chain = robots.two_link_arm()
+    chain = robots.two_link_chain()
     form = lagrange.manipulator_form(models.two_link_arm())
     theta = dict(zip(chain.q, form.q)) | dict(zip(chain.qd, form.qd))
     qd = sp.Matrix(form.qd)
-    velocity = sp.Matrix([(qd.T * Hi * qd)[0] for Hi in chain.h()])
+    velocity = sp.Matrix([(qd.T * Hi * qd)[0] for Hi in chain.H()])
     assert sp.simplify(chain.D().xreplace(theta) - form.M) == sp.zeros(2)
     assert sp.simplify(velocity.xreplace(theta) - form.C * qd) == sp.zeros(2, 1)
     assert sp.simplify(chain.c().xreplace(theta) - form.G) == sp.zeros(2, 1)
@@ -118,11 +101,11 @@ def test_two_link_chain_reproduces_section_3_2_2_exactly():
 
 def test_two_link_chain_against_the_printed_coefficients():
     """The chapter's D_11, D_12, D_122, D_112 + D_121, D_211 and D_1 of section 3.2.2, typed in."""
-    chain = robots.two_link_arm()
+    chain = robots.two_link_chain()
     m1, m2, d1, d2, g = sp.symbols("m1 m2 d1 d2 g")
     _, q2 = chain.q
     q1 = chain.q[0]
-    D, H, c = chain.D(), chain.h(), chain.c()
+    D, H, c = chain.D(), chain.H(), chain.c()
     assert sp.simplify(D[0, 0] - ((m1 + m2) * d1**2 + m2 * d2**2 + 2 * m2 * d1 * d2 * sp.cos(q2))) == 0
     assert sp.simplify(D[0, 1] - m2 * (d2**2 + d1 * d2 * sp.cos(q2))) == 0
     assert sp.simplify(H[0][1, 1] + m2 * d1 * d2 * sp.sin(q2)) == 0
@@ -135,7 +118,7 @@ def test_two_link_chain_against_the_printed_coefficients():
 
 
 @pytest.mark.parametrize("seed, n, prismatic", CHAINS[:3])
-def test_mass_matrix_symmetric_positive_definite(seed, n, prismatic):
+def test_mass_matrix_symmetric_positive_definite(seed, n, prismatic, random_chain, random_states):
     chain = random_chain(seed, n, prismatic)
     q, _, _ = random_states(seed, n, N=20)
     M = chain.mass_matrix(q)
@@ -144,7 +127,7 @@ def test_mass_matrix_symmetric_positive_definite(seed, n, prismatic):
 
 
 @pytest.mark.parametrize("seed, n, prismatic", CHAINS[:3])
-def test_mdot_minus_2c_is_skew_symmetric(seed, n, prismatic):
+def test_mdot_minus_2c_is_skew_symmetric(seed, n, prismatic, random_chain, random_states):
     """C from the Christoffel symbols of M (finite differences) reproduces h, and Mdot - 2C is skew."""
     chain = random_chain(seed, n, prismatic)
     (q,), (qd,), _ = random_states(seed + 1, n, N=1)
@@ -169,7 +152,7 @@ def test_energy_conserved_in_free_simulation(arm):
     assert np.ptp(energy) < 1e-6 * max(1.0, np.max(np.abs(energy)))
 
 
-def test_puma_link1_mass_does_not_enter_the_equations():
+def test_puma_link1_mass_does_not_enter_the_equations(random_states):
     puma = robots.puma560()
     heavier = SerialChain([dataclasses.replace(puma.links[0], mass=50.0, inertia=np.diag([3.0, 0.35, 4.0]))]
                           + list(puma.links[1:]), gravity=puma.gravity)
@@ -177,7 +160,7 @@ def test_puma_link1_mass_does_not_enter_the_equations():
     assert np.allclose(puma.inverse_dynamics(q, qd, qdd), heavier.inverse_dynamics(q, qd, qdd), atol=1e-10)
 
 
-def test_stanford_arm_trace_and_rnea_agree():
+def test_stanford_arm_trace_and_rnea_agree(random_states):
     arm = robots.stanford_arm()
     q, qd, qdd = random_states(4, 6)
     q[:, 2] = np.abs(q[:, 2]) * 0.4 + 0.3  # boom extension within its travel
@@ -204,7 +187,7 @@ def test_bad_link_raises_naming_link(kwargs, message):
     assert "link elbow" in str(info.value)
 
 
-def test_bad_states_raise():
+def test_bad_states_raise(random_chain):
     chain = random_chain(0, 3, ())
     with pytest.raises(ValueError, match=r"q: expected shape \(3,\) or \(N, 3\)"):
         chain.inverse_dynamics(np.zeros(4), np.zeros(4), np.zeros(4))
@@ -218,15 +201,15 @@ def test_bad_states_raise():
 
 def test_symbolic_chain_refuses_numeric_call_naming_link():
     with pytest.raises(ValueError, match=r"link 2 \(forearm\): a depends on the symbol\(s\) d2"):
-        robots.two_link_arm().subs({"d1": 1.0}).inverse_dynamics([0.0, 0.0], [0.0, 0.0], [0.0, 0.0])
+        robots.two_link_chain().subs({"d1": 1.0}).inverse_dynamics([0.0, 0.0], [0.0, 0.0], [0.0, 0.0])
 
 
 # --- torque split and operation counts (section 3.3.2, 3.3.3) ---------------------------
 
 
-def test_torque_split_of_two_link_arm_is_the_hand_formula_of_section_3_2_2():
+def test_torque_split_of_two_link_arm_is_the_hand_formula_of_section_3_2_2(random_states):
     m1, m2, d1, d2, g = 1.5, 0.8, 0.7, 0.5, 9.81
-    arm = robots.two_link_arm().subs({"m1": m1, "m2": m2, "d1": d1, "d2": d2, "g": g})
+    arm = robots.two_link_chain().subs({"m1": m1, "m2": m2, "d1": d1, "d2": d2, "g": g})
     q, qd, qdd = random_states(4, 2, N=5)
     inertia_part, velocity_part, gravity_part = arm.torque_split(q, qd, qdd)
     c1, c2, s2 = np.cos(q[:, 0]), np.cos(q[:, 1]), np.sin(q[:, 1])
@@ -242,7 +225,7 @@ def test_torque_split_of_two_link_arm_is_the_hand_formula_of_section_3_2_2():
                                                           m2 * g * d2 * s12]))
 
 
-def test_torque_split_sums_to_the_trace_form_torques():
+def test_torque_split_sums_to_the_trace_form_torques(random_chain, random_states):
     arm = random_chain(5, 4, (1,))
     q, qd, qdd = random_states(6, arm.n)
     assert sum(arm.torque_split(q, qd, qdd)) == pytest.approx(arm.inverse_dynamics(q, qd, qdd, "trace"), abs=1e-10)
@@ -251,7 +234,7 @@ def test_torque_split_sums_to_the_trace_form_torques():
 
 
 def test_count_operations_counts_by_hand():
-    from dynlib.chain import count_operations
+    from dynlib.codegen import count_operations
 
     a, b, c = sp.symbols("a b c")
     # a*b + c: 1 mult, 1 add; (a - b)**2: 1 mult, 1 add; -a*b*c: 2 mult, the sign is free;

@@ -26,19 +26,19 @@ def test_spring_with_damper_matches_hand_equation():
     x, = coordinates("x")
     m, c, k, F = sp.symbols("m c k F")
     xd = x.diff(t)
-    r = lagrange.lagrange_equations(m * xd**2 / 2, k * x**2 / 2, x, D=c * xd**2 / 2, W=F * x)
+    r = lagrange.lagrange_equations(m * xd**2 / 2, k * x**2 / 2, x, dissipation=c * xd**2 / 2, W=F * x)
     assert _zero(r.lhs[0] - (m * x.diff(t, 2) + c * xd + k * x))
     assert r.Q[0] == F
     assert r.L == m * xd**2 / 2 - k * x**2 / 2
     assert r.dL_dqd[0] == m * xd
     assert r.ddt_dL_dqd[0] == m * x.diff(t, 2)
     assert r.dL_dq[0] == -k * x
-    assert r.dD_dqd[0] == c * xd
+    assert r.ddissipation_dqd[0] == c * xd
 
 
 def test_chapter_terms_add_up_to_lhs(cart_pendulum):
     r = cart_pendulum
-    chapter = r.ddt_dL_dqd - r.dK_dq + r.dD_dqd + r.dP_dq
+    chapter = r.ddt_dL_dqd - r.dK_dq + r.ddissipation_dqd + r.dP_dq
     assert all(_zero(e) for e in chapter - r.lhs)
 
 
@@ -159,7 +159,7 @@ def test_numeric_model_parameter_errors(cart_pendulum):
         lagrange.numeric_model(cart_pendulum, {"mc": 1, "m": 1})
     with pytest.raises(ValueError, match="'L' is not a parameter of the model"):
         lagrange.numeric_model(cart_pendulum, {"mc": 1, "m": 1, "l": 1, "g": 1, "L": 2})
-    with pytest.raises(ValueError, match="params: g = nan, expected a finite number"):
+    with pytest.raises(ValueError, match="params: g: expected a finite number, got nan"):
         lagrange.numeric_model(cart_pendulum, {"mc": 1, "m": 1, "l": 1, "g": float("nan")})
 
 
@@ -194,7 +194,7 @@ def test_free_parameters_give_the_model_built_with_those_values(cart_pendulum, f
         substituted = lagrange.numeric_model(cart_pendulum, {**fixed, **values})
         q, qd, qdd = rng.normal(size=(3, 6, 2))
         tau = substituted.inverse_dynamics(q, qd, qdd)
-        for method, args in [("mass_matrix", (q,)), ("coriolis_matrix", (q, qd)), ("gravity", (q,)),
+        for method, args in [("mass_matrix", (q,)), ("coriolis_matrix", (q, qd)), ("gravity_terms", (q,)),
                              ("velocity_terms", (q, qd)), ("bias", (q, qd)), ("inverse_dynamics", (q, qd, qdd)),
                              ("acceleration", (q, qd, tau)), ("energy", (q, qd))]:
             expected = getattr(substituted, method)(*args)
@@ -244,7 +244,7 @@ def test_free_parameter_errors_name_the_parameters(cart_pendulum):
         model.with_parameters(l=1.0, g=9.81, L=2.0)
     with pytest.raises(ValueError, match=r"with_parameters: no value for the free parameter\(s\) \['g'\]"):
         model.with_parameters(l=1.0)
-    with pytest.raises(ValueError, match="with_parameters: g = inf, expected a finite number"):
+    with pytest.raises(ValueError, match="with_parameters: g: expected a finite number, got inf"):
         model.with_parameters(l=1.0, g=float("inf"))
-    with pytest.raises(ValueError, match="with_parameters: l = 'long', expected a finite number"):
+    with pytest.raises(ValueError, match="with_parameters: l: expected a finite number, got 'long'"):
         model.with_parameters(l="long", g=9.81)

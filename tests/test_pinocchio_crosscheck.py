@@ -1,6 +1,6 @@
 """dynlib.chain against Pinocchio (rnea, crba) on random chains and on the published arms.
 
-The Pinocchio model is made by :func:`dynlib.chain.pinocchio_model`; its frames are checked
+The Pinocchio model is made by :func:`dynlib.crosscheck.pinocchio_model`; its frames are checked
 against the chain's own ``T_i`` first, so the dynamics comparison is between like models.
 """
 
@@ -8,23 +8,22 @@ import numpy as np
 import pytest
 
 from dynlib import robots
-from dynlib.chain import _split_at_joint, pinocchio_model
-from test_chain import random_chain, random_states
+from dynlib.crosscheck import pinocchio_model, split_at_joint
 
 pin = pytest.importorskip("pinocchio")
 
 
 ARMS = {
-    "random RPRRR": lambda: random_chain(0),
-    "random RRRRRR": lambda: random_chain(1, 6, ()),
-    "random PRRPRRR": lambda: random_chain(7, 7, (0, 3)),
+    "random RPRRR": lambda: robots.random_arm(5, seed=0, prismatic=(2,)),
+    "random RRRRRR": lambda: robots.random_arm(6, seed=1),
+    "random PRRPRRR": lambda: robots.random_arm(7, seed=7, prismatic=(0, 3)),
     "PUMA 560": robots.puma560,
     "Stanford arm": robots.stanford_arm,
 }
 
 
 @pytest.mark.parametrize("name", ARMS)
-def test_rnea_and_crba_match_pinocchio(name):
+def test_rnea_and_crba_match_pinocchio(name, random_states):
     chain = ARMS[name]()
     model = pinocchio_model(chain)
     data = model.createData()
@@ -41,7 +40,7 @@ def test_rnea_and_crba_match_pinocchio(name):
         assert np.max(np.abs(ours_M[k] - M)) < 1e-10 * max(1.0, np.max(np.abs(M)))
 
 
-def test_frames_match_pinocchio_forward_kinematics():
+def test_frames_match_pinocchio_forward_kinematics(random_chain, random_states):
     chain = random_chain(3, 5, (1,))
     model = pinocchio_model(chain)
     data = model.createData()
@@ -49,6 +48,6 @@ def test_frames_match_pinocchio_forward_kinematics():
     pin.forwardKinematics(model, data, q)
     T = chain.transforms(q)
     for i in range(1, chain.n + 1):
-        _, post = _split_at_joint(chain._numeric()[0], i - 1)
+        _, post = split_at_joint(chain.description.numeric_parameters[0], i - 1)
         frame = data.oMi[i] * post
         assert np.allclose(frame.homogeneous, T[i], atol=1e-12)

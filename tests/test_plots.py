@@ -31,7 +31,7 @@ def test_torque_split_total_is_the_models_inverse_dynamics(arm, motion):
     t, q, qd, qdd = motion
     inertia = np.einsum("nij,nj->ni", arm.mass_matrix(q), qdd)
     velocity = np.einsum("nij,nj->ni", arm.coriolis_matrix(q, qd), qd)
-    gravity = arm.gravity(q)
+    gravity = arm.gravity_terms(q)
     tau = simulate.inverse_dynamics(arm, q, qd, qdd)
     fig = plots.plot_torque_split(t, inertia, velocity, gravity, joint_names=["shoulder", "elbow"])
     assert [ax.get_title() for ax in fig.axes] == ["shoulder", "elbow"]
@@ -55,17 +55,17 @@ def test_torque_split_of_one_joint_accepts_1d_arrays():
 @pytest.mark.parametrize(
     "change, message",
     [
-        (dict(velocity=np.zeros((4, 2))), r"velocity: expected shape \(5, n\)"),
-        (dict(gravity=np.zeros((5, 3))), "gravity: expected 2 joint columns"),
-        (dict(inertia=np.full((5, 2), np.nan)), r"inertia: non-finite value at t\[0\], joint 1"),
-        (dict(gravity=np.array([[0, 0]] * 4 + [[0, np.inf]])), r"gravity: non-finite value at t\[4\], joint 2"),
+        (dict(velocity_terms=np.zeros((4, 2))), r"velocity_terms: expected shape \(5, n\)"),
+        (dict(gravity_terms=np.zeros((5, 3))), "gravity_terms: expected 2 joint columns"),
+        (dict(inertia_terms=np.full((5, 2), np.nan)), r"inertia_terms: non-finite value at t\[0\], joint 1"),
+        (dict(gravity_terms=np.array([[0, 0]] * 4 + [[0, np.inf]])), r"gravity_terms: non-finite value at t\[4\], joint 2"),
         (dict(t=np.zeros((5, 1))), "t: expected a 1-D array"),
         (dict(joint_names=["only one"]), "joint_names: expected 2 names"),
     ],
 )
 def test_torque_split_bad_input_names_the_argument(change, message):
-    args = dict(t=np.linspace(0, 1, 5), inertia=np.zeros((5, 2)), velocity=np.zeros((5, 2)),
-                gravity=np.ones((5, 2)), joint_names=None)
+    args = dict(t=np.linspace(0, 1, 5), inertia_terms=np.zeros((5, 2)), velocity_terms=np.zeros((5, 2)),
+                gravity_terms=np.ones((5, 2)), joint_names=None)
     args.update(change)
     with pytest.raises(ValueError, match=message):
         plots.plot_torque_split(**args)
@@ -81,7 +81,7 @@ def test_torque_shares_by_hand():
 
 
 def test_torque_shares_rejects_mismatch_and_all_zero():
-    with pytest.raises(ValueError, match="gravity: expected shape"):
+    with pytest.raises(ValueError, match="gravity_terms: expected shape"):
         plots.torque_shares(np.ones((3, 2)), np.ones((3, 2)), np.ones((2, 2)))
     with pytest.raises(ValueError, match="all three terms are zero"):
         plots.torque_shares(np.zeros(3), np.zeros(3), np.zeros(3))

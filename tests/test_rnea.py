@@ -6,7 +6,6 @@ import sympy as sp
 
 from dynlib import rnea
 from dynlib.chain import Link, SerialChain
-from test_chain import random_chain, random_states
 
 
 def test_pendulum_by_hand():
@@ -28,7 +27,7 @@ def test_vertical_slider_by_hand():
     assert np.allclose(chain.inverse_dynamics(q, qd, qdd), 3.5 * qdd + 3.0 * 9.81, atol=1e-12)
 
 
-def test_two_link_arm_by_hand():
+def test_two_link_arm_by_hand(random_states):
     """The equations of section 3.2.2 (T_1, T_2 with the corrected velocity terms), numerically."""
     m1, m2, d1, d2, g = 1.5, 0.8, 0.6, 0.4, 9.81
     chain = SerialChain([Link(dh=(0, 0, d1, 0), mass=m1), Link(dh=(0, 0, d2, 0), mass=m2)], gravity=(g, 0, 0))
@@ -44,7 +43,7 @@ def test_two_link_arm_by_hand():
     assert np.allclose(chain.inverse_dynamics(q, qd, qdd), np.stack([tau1, tau2], axis=-1), atol=1e-12)
 
 
-def test_batch_equals_one_state_at_a_time():
+def test_batch_equals_one_state_at_a_time(random_chain, random_states):
     chain = random_chain(0)
     q, qd, qdd = random_states(1, chain.n)
     batch = chain.inverse_dynamics(q, qd, qdd)
@@ -53,10 +52,10 @@ def test_batch_equals_one_state_at_a_time():
     assert np.max(np.abs(batch - one_by_one)) < 1e-12
 
 
-def test_recursion_on_symbols_equals_numbers():
+def test_recursion_on_symbols_equals_numbers(random_chain):
     chain = random_chain(2, n=3, prismatic=(1,))
-    p_num, gravity = chain._numeric()
-    p_sym = chain._parameters(numeric=False)
+    p_num, gravity = chain.description.numeric_parameters
+    p_sym = chain.description.symbolic_parameters
     q, qd, qdd = (sp.symbols(f"{name}0:3") for name in ("q", "v", "a"))
     tau = rnea.recursion(p_sym, q, qd, qdd, tuple(chain.gravity), sp.sin, sp.cos)
     values = dict(zip(q + qd + qdd, (0.1, -0.5, 0.9, 1.0, 2.0, -1.0, 0.3, 0.2, 0.1)))
@@ -64,17 +63,27 @@ def test_recursion_on_symbols_equals_numbers():
     assert np.allclose([float(t.subs(values)) for t in tau], numbers, atol=1e-12)
 
 
-def test_gravity_terms_are_the_static_torques():
-    """c(q) is what holds the chain still: inverse dynamics at rest with no acceleration."""
+def test_gravity_terms_are_the_gradient_of_the_potential_energy(random_chain, random_states):
+    """c(q) = dP/dq: Newton-Euler's static torques against central differences of P(q) from the frames."""
     chain = random_chain(3)
     q, _, _ = random_states(3, chain.n)
-    zero = np.zeros_like(q)
-    assert np.allclose(chain.gravity_terms(q), chain.inverse_dynamics(q, zero, zero), atol=1e-12)
-    assert np.allclose(chain.bias(q, q) - chain.gravity_terms(q), chain.velocity_terms(q, q), atol=1e-12)
+    step = 1e-6
+    gradient = np.stack([(chain.potential_energy(q + step * e) - chain.potential_energy(q - step * e)) / (2 * step)
+                         for e in np.eye(chain.n)], axis=-1)
+    assert np.allclose(chain.gravity_terms(q), gradient, atol=1e-7)
+
+
+def test_velocity_terms_are_the_trace_form_h_ikm_sums(random_chain, random_states):
+    """h_i = sum_km h_ikm qd_k qd_m with the trace form's h_ikm; bias = h + c."""
+    chain = random_chain(4)
+    q, qd, _ = random_states(4, chain.n)
+    _, H, c = chain.trace_terms(q)
+    assert np.allclose(chain.velocity_terms(q, qd), np.einsum("nikm,nk,nm->ni", H, qd, qd), atol=1e-10)
+    assert np.allclose(chain.bias(q, qd), np.einsum("nikm,nk,nm->ni", H, qd, qd) + c, atol=1e-10)
 
 
 @pytest.mark.parametrize("seed", [4, 5])
-def test_forward_dynamics_inverts_inverse_dynamics(seed):
+def test_forward_dynamics_inverts_inverse_dynamics(seed, random_chain, random_states):
     chain = random_chain(seed)
     q, qd, qdd = random_states(seed, chain.n)
     tau = chain.inverse_dynamics(q, qd, qdd)

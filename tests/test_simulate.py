@@ -20,11 +20,11 @@ def arm():
     return lagrange.numeric_model(models.two_link_arm(), ARM)
 
 
-class MatrixOnly:
-    """A model offering only the required protocol (no closed-form acceleration)."""
+class MatrixOnly(simulate.MatrixModel):
+    """A model with only M, the bias and the energy of another: no generated acceleration, no torque split."""
 
     def __init__(self, model):
-        self.mass_matrix, self.bias = model.mass_matrix, model.bias
+        self.n, self.mass_matrix, self.bias, self.energy = model.n, model.mass_matrix, model.bias, model.energy
 
 
 def test_damped_spring_mass_step_response_matches_closed_form():
@@ -32,7 +32,7 @@ def test_damped_spring_mass_step_response_matches_closed_form():
     model = lagrange.numeric_model(models.spring_mass_damper(), values)
     force = 3.0
     times = np.linspace(0.0, 10.0, 201)
-    path = simulate.forward_dynamics(model, [0.0], [0.0], times, tau=[force])
+    path = simulate.forward_dynamics_trajectory(model, [0.0], [0.0], times, tau=[force])
     wn = np.sqrt(8.0 / 2.0)
     zeta = 0.6 / (2 * np.sqrt(8.0 * 2.0))
     wd = wn * np.sqrt(1 - zeta**2)
@@ -83,9 +83,9 @@ def test_torque_split_adds_up_to_the_inverse_dynamics_and_gravity_by_hand(arm):
     assert np.allclose(gravity, np.column_stack([D1, D2]), rtol=1e-12, atol=1e-12)
     at_rest = simulate.torque_split(arm, q, np.zeros_like(qd), qdd)[1]
     assert np.all(at_rest == 0)
-    with pytest.raises(ValueError, match=r"q, qd, qdd: expected equal shapes"):
+    with pytest.raises(ValueError, match=r"qd: expected the shape \(7, 2\) of q, got \(3, 2\)"):
         simulate.torque_split(arm, q, qd[:3], qdd)
-    with pytest.raises(ValueError, match=r"it lacks \['velocity_terms', 'gravity_terms'\]"):
+    with pytest.raises(ValueError, match=r"model: expected a numeric model with n, .*gravity_terms.*got MatrixOnly"):
         simulate.torque_split(MatrixOnly(arm), q, qd, qdd)
 
 
@@ -94,19 +94,19 @@ def _relative_drift(path):
 
 
 def test_pendulum_energy_conserved(pendulum):
-    path = simulate.forward_dynamics(pendulum, [2.0], [0.5], np.linspace(0, 10, 1001))
+    path = simulate.forward_dynamics_trajectory(pendulum, [2.0], [0.5], np.linspace(0, 10, 1001))
     assert abs(path.energy[0]) > 1.0
     assert _relative_drift(path) < 1e-6
 
 
 def test_two_link_energy_conserved(arm):
-    path = simulate.forward_dynamics(arm, [1.2, -0.7], [0.5, 1.0], np.linspace(0, 10, 1001))
+    path = simulate.forward_dynamics_trajectory(arm, [1.2, -0.7], [0.5, 1.0], np.linspace(0, 10, 1001))
     assert abs(path.energy[0]) > 1.0
     assert _relative_drift(path) < 1e-6
 
 
 def test_damping_only_removes_energy(pendulum):
-    path = simulate.forward_dynamics(pendulum, [2.0], [0.0], np.linspace(0, 10, 501), damping=0.3)
+    path = simulate.forward_dynamics_trajectory(pendulum, [2.0], [0.0], np.linspace(0, 10, 501), damping=0.3)
     assert np.all(np.diff(path.energy) < 1e-9)
     assert path.energy[-1] < path.energy[0] - 1.0
 
@@ -114,7 +114,7 @@ def test_damping_only_removes_energy(pendulum):
 def test_constant_torque_holds_pendulum_at_its_equilibrium(pendulum):
     angle = 0.3
     hold = PENDULUM["m"] * PENDULUM["g"] * PENDULUM["l"] * np.sin(angle)
-    path = simulate.forward_dynamics(pendulum, [angle], [0.0], np.linspace(0, 5, 51), tau=[hold])
+    path = simulate.forward_dynamics_trajectory(pendulum, [angle], [0.0], np.linspace(0, 5, 51), tau=[hold])
     assert np.max(np.abs(path.q[:, 0] - angle)) < 1e-8
 
 
@@ -135,11 +135,10 @@ def test_inverse_then_forward_dynamics_round_trip(arm, wrap):
         return simulate.inverse_dynamics(model, *(x[0] for x in _planned(np.array([time]))))
 
     q, qd, _ = _planned(times)
-    path = simulate.forward_dynamics(model, q[0], qd[0], times, tau=torque)
+    path = simulate.forward_dynamics_trajectory(model, q[0], qd[0], times, tau=torque)
     assert np.max(np.abs(path.q - q)) < 1e-7
     assert np.max(np.abs(path.qd - qd)) < 1e-7
-    if wrap:
-        assert path.energy is None
+    assert np.allclose(path.energy, arm.energy(path.q, path.qd), rtol=1e-12)
 
 
 def test_inverse_dynamics_vectorized_matches_sample_by_sample(arm):
@@ -155,7 +154,7 @@ def test_bad_inputs_name_the_argument(arm):
     cases = [
         (dict(q0=[np.nan, 0.0]), r"q0: expected finite values"),
         (dict(qd0=[0.0]), r"qd0: expected 2 values \(one per coordinate\), got shape \(1,\)"),
-        (dict(q0=[0.0, 0.0, 0.0], qd0=[0.0, 0.0, 0.0]), r"q0: the model has 2 coordinates, got 3"),
+        (dict(q0=[0.0, 0.0, 0.0], qd0=[0.0, 0.0, 0.0]), r"q0: expected 2 values \(one per coordinate\), got shape \(3,\)"),
         (dict(rtol=0.0), r"rtol: expected a finite number > 0, got 0.0"),
         (dict(atol=-1e-9), r"atol: expected a finite number > 0"),
         (dict(t=times[::-1]), r"t: expected finite, strictly increasing"),
@@ -169,16 +168,17 @@ def test_bad_inputs_name_the_argument(arm):
         args.update(change)
         q0, qd0, t = args.pop("q0"), args.pop("qd0"), args.pop("t")
         with pytest.raises(ValueError, match=message):
-            simulate.forward_dynamics(arm, q0, qd0, t, **args)
+            simulate.forward_dynamics_trajectory(arm, q0, qd0, t, **args)
 
 
 def test_model_without_dynamics_is_rejected():
-    with pytest.raises(ValueError, match=r"model: expected an object with mass_matrix\(q\) and bias"):
-        simulate.forward_dynamics(object(), [0.0], [0.0], [0.0, 1.0])
+    with pytest.raises(ValueError, match=r"model: expected a numeric model with n, acceleration, bias, energy, "
+                                         r"inverse_dynamics, mass_matrix, got object"):
+        simulate.forward_dynamics_trajectory(object(), [0.0], [0.0], [0.0, 1.0])
 
 
 def test_inverse_dynamics_shape_mismatch(arm):
-    with pytest.raises(ValueError, match=r"qd: expected shape \(N, n\) or \(n,\) equal for q, qd, qdd"):
+    with pytest.raises(ValueError, match=r"qd: expected the shape \(3, 2\) of q, got \(2, 2\)"):
         simulate.inverse_dynamics(arm, np.zeros((3, 2)), np.zeros((2, 2)), np.zeros((3, 2)))
     with pytest.raises(ValueError, match="qdd: expected finite values"):
         simulate.inverse_dynamics(arm, np.zeros(2), np.zeros(2), [np.nan, 0])
