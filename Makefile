@@ -10,7 +10,7 @@ JB     := $(VENV)/bin/jupyter-book
 STAMP  := $(VENV)/.installed
 JOBS   ?= 2
 
-.PHONY: book test test-lib test-notebooks test-book test-browser lab notebooks bench chromium clean
+.PHONY: book test lint test-lib test-notebooks test-book test-browser lab notebooks bench chromium clean
 
 $(STAMP): requirements.txt pyproject.toml
 	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info < (3, 11) and "Python 3.11 or newer is needed (set PYTHON=...)")'
@@ -23,7 +23,12 @@ book: $(STAMP)
 	$(JB) build --quiet .
 	@echo "The book is in _build/html/index.html"
 
-test: test-lib test-notebooks test-book test-browser
+test: lint test-lib test-notebooks test-book test-browser
+
+# ruff: lint and format check, configured in pyproject.toml.
+lint: $(STAMP)
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check .
 
 test-lib: $(STAMP)
 	$(PY) -m pytest -n $(JOBS) -q tests dynlib --ignore=tests/test_book_pages.py

@@ -32,28 +32,36 @@ def median_ms(action, repeats=21):
     return 1e3 * statistics.median(samples)
 
 
-class Counted:
+class Counted(simulate.MatrixModel):
     """The model, counting how often the integrator asks for an acceleration."""
 
     def __init__(self, model):
-        self.model, self.calls = model, 0
+        self.model, self.calls, self.n = model, 0, model.n
+        self.mass_matrix, self.bias, self.energy = model.mass_matrix, model.bias, model.energy
 
     def acceleration(self, q, qd, tau):
         self.calls += 1
         return self.model.acceleration(q, qd, tau)
 
 
-class MatrixOnly:
+class MatrixOnly(simulate.MatrixModel):
     def __init__(self, model):
-        self.mass_matrix, self.bias = model.mass_matrix, model.bias
+        self.n, self.mass_matrix, self.bias, self.energy = model.n, model.mass_matrix, model.bias, model.energy
 
 
 def solve_ivp_run(model):
     def rate(time, state):
         return np.concatenate((state[2:], model.acceleration(state[:2], state[2:], np.zeros(2))))
 
-    solve_ivp(rate, (0.0, 10.0), np.array(Q0 + QD0), method="DOP853", t_eval=TIMES,
-              rtol=simulate.DEFAULT_RTOL, atol=simulate.DEFAULT_ATOL)
+    solve_ivp(
+        rate,
+        (0.0, 10.0),
+        np.array(Q0 + QD0),
+        method="DOP853",
+        t_eval=TIMES,
+        rtol=simulate.DEFAULT_RTOL,
+        atol=simulate.DEFAULT_ATOL,
+    )
 
 
 def main():
@@ -65,23 +73,29 @@ def main():
     print(f"numeric_model (lambdify, once):                        {1e3 * (time.perf_counter() - start):8.1f} ms")
 
     def run():
-        return simulate.forward_dynamics(arm, Q0, QD0, TIMES)
+        return simulate.forward_dynamics_trajectory(arm, Q0, QD0, TIMES)
 
     path = run()
     drift = np.max(np.abs(path.energy - path.energy[0])) / abs(path.energy[0])
     counted = Counted(arm)
-    simulate.forward_dynamics(counted, Q0, QD0, TIMES)
-    print(f"forward_dynamics 10 s, rtol=atol={simulate.DEFAULT_RTOL:g} (median):     {median_ms(run):8.1f} ms"
-          f"   ({counted.calls} accelerations, energy drift {drift:.1e})")
+    simulate.forward_dynamics_trajectory(counted, Q0, QD0, TIMES)
+    print(
+        f"forward_dynamics 10 s, rtol=atol={simulate.DEFAULT_RTOL:g} (median):     {median_ms(run):8.1f} ms"
+        f"   ({counted.calls} accelerations, energy drift {drift:.1e})"
+    )
     generic = MatrixOnly(arm)
-    print(f"  same, model with mass_matrix + bias only:            "
-          f"{median_ms(lambda: simulate.forward_dynamics(generic, Q0, QD0, TIMES), 5):8.1f} ms")
+    print(
+        f"  same, model with mass_matrix + bias only:            "
+        f"{median_ms(lambda: simulate.forward_dynamics_trajectory(generic, Q0, QD0, TIMES), 5):8.1f} ms"
+    )
     print(f"  for comparison, solve_ivp DOP853, same tolerance:    {median_ms(lambda: solve_ivp_run(arm), 3):8.1f} ms")
 
     q, qd = path.q, path.qd
     qdd = np.gradient(qd, TIMES, axis=0)
-    print(f"inverse_dynamics, {len(TIMES)} samples (vectorized):         "
-          f"{median_ms(lambda: simulate.inverse_dynamics(arm, q, qd, qdd)):8.2f} ms")
+    print(
+        f"inverse_dynamics, {len(TIMES)} samples (vectorized):         "
+        f"{median_ms(lambda: simulate.inverse_dynamics(arm, q, qd, qdd)):8.2f} ms"
+    )
 
 
 if __name__ == "__main__":

@@ -68,8 +68,9 @@ class SerialChain:
         object.__setattr__(self, "_description", ChainDescription.build(links, gravity))
 
     def __setattr__(self, name: str, value: object) -> None:
-        raise AttributeError(f"{name}: a SerialChain is immutable; build a new chain, "
-                             "e.g. SerialChain(chain.links, gravity=...)")
+        raise AttributeError(
+            f"{name}: a SerialChain is immutable; build a new chain, e.g. SerialChain(chain.links, gravity=...)"
+        )
 
     def __repr__(self) -> str:
         joints = "".join("R" if link.revolute else "P" for link in self.links)
@@ -215,7 +216,7 @@ class SerialChain:
         return trace_form.point_velocity(self._description, i, r)
 
     def K(self, i: int | None = None) -> sp.Expr:
-        """Step 2: kinetic energy of link i, or of the chain with its actuators (:func:`dynlib.trace_form.kinetic_energy`).
+        """Step 2: kinetic energy of link i, or of the chain and actuators (:func:`dynlib.trace_form.kinetic_energy`).
 
         >>> sp.trigsimp(SerialChain([Link(dh=(0, 0, 1, 0), mass=2)]).K())
         qdot_1**2
@@ -322,7 +323,7 @@ class SerialChain:
         return codegen.closed_form_torques(self._description)
 
     def operation_count(self) -> tuple[int, int]:
-        """``(multiplications, additions)`` of one closed-form inverse dynamics (:func:`dynlib.codegen.operation_count`).
+        """``(multiplications, additions)`` of closed-form inverse dynamics (:func:`dynlib.codegen.operation_count`).
 
         >>> m, l, g = sp.symbols("m l g")
         >>> SerialChain([Link(dh=(0, 0, l, 0), mass=m)], gravity=(g, 0, 0)).operation_count()
@@ -446,7 +447,8 @@ class SerialChain:
     def potential_energy(self, q: object) -> np.ndarray:
         """``P = -sum_i m_i g^T T_i r_i`` (:func:`dynlib.newton_euler.potential_energy`).
 
-        >>> round(float(SerialChain([Link(dh=(0, 0, 1, 0), mass=2.0)], gravity=(9.81, 0, 0)).potential_energy([0.0])), 6)
+        >>> hanging = SerialChain([Link(dh=(0, 0, 1, 0), mass=2.0)], gravity=(9.81, 0, 0))
+        >>> round(float(hanging.potential_energy([0.0])), 6)
         -19.62
         """
         return newton_euler.potential_energy(self._description, q)

@@ -9,7 +9,7 @@ makes them a :class:`CompiledChain` (a :class:`dynlib.generated.GeneratedModel`)
 for the comparison of methods in section 3.3.3.
 """
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -105,7 +105,9 @@ def _potential(p, q, gravity, tape):
         theta = p.theta[i] + q[i] if p.revolute[i] else p.theta[i]
         d = p.d[i] if p.revolute[i] else p.d[i] + q[i]
         c, s, ca, sa = tape(sp.cos(theta)), tape(sp.sin(theta)), p.cos_alpha[i], p.sin_alpha[i]
-        A = sp.Matrix([[c, -s * ca, s * sa, p.a[i] * c], [s, c * ca, -c * sa, p.a[i] * s], [0, sa, ca, d], [0, 0, 0, 1]])
+        A = sp.Matrix(
+            [[c, -s * ca, s * sa, p.a[i] * c], [s, c * ca, -c * sa, p.a[i] * s], [0, sa, ca, d], [0, 0, 0, 1]]
+        )
         T = (T * A).applyfunc(tape)
         r = sp.Matrix([*p.com[i], 1])
         total += p.mass[i] * (sp.Matrix([[*gravity, 0]]) * T * r)[0]
@@ -119,6 +121,7 @@ def closed_form(chain: ChainDescription) -> ClosedForm:
     gravity, ``qdd = 0``; column k of ``D``: only ``qdd_k = 1``), every intermediate result
     named once. Computed once per chain description. Example in :class:`ClosedForm`.
     """
+
     def build():
         tape, n = Tape(), chain.n
         p = chain.symbolic_parameters
@@ -126,13 +129,15 @@ def closed_form(chain: ChainDescription) -> ClosedForm:
         q, qd = chain.q, chain.qd
         c = rnea.recursion(p, q, zero, zero, tuple(chain.gravity), sp.sin, sp.cos, tape)
         h = rnea.recursion(p, q, qd, zero, none, sp.sin, sp.cos, tape)
-        columns = [rnea.recursion(p, q, zero, [int(j == k) for j in range(n)], none, sp.sin, sp.cos, tape)
-                   for k in range(n)]
+        columns = [
+            rnea.recursion(p, q, zero, [int(j == k) for j in range(n)], none, sp.sin, sp.cos, tape) for k in range(n)
+        ]
         D = sp.Matrix(n, n, lambda i, k: columns[max(i, k)][min(i, k)])  # symmetric by construction
         kinetic = tape((sp.Matrix(qd).T * D * sp.Matrix(qd))[0] / 2)
         potential = _potential(p, q, tuple(chain.gravity), tape)
         outputs = [*D, *h, *c, kinetic, potential]
         return ClosedForm(q, qd, D, sp.Matrix(h), sp.Matrix(c), kinetic, potential, tape.needed_by(outputs))
+
     return chain.remember("closed form", build)
 
 
@@ -152,11 +157,14 @@ def closed_form_torques(chain: ChainDescription) -> tuple[sp.Matrix, list]:
     >>> sp.factor(sp.simplify(tau[0].xreplace(values)))
     l*m*(g*sin(q_1) + l*qddot_1)
     """
+
     def build():
         tape = Tape()
-        tau = rnea.recursion(chain.symbolic_parameters, chain.q, chain.qd, chain.qdd,
-                             tuple(chain.gravity), sp.sin, sp.cos, tape)
+        tau = rnea.recursion(
+            chain.symbolic_parameters, chain.q, chain.qd, chain.qdd, tuple(chain.gravity), sp.sin, sp.cos, tape
+        )
         return sp.Matrix(tau), tape.needed_by(tau)
+
     return chain.remember("closed form torques", build)
 
 
@@ -177,10 +185,16 @@ def count_operations(expressions: Iterable) -> tuple[int, int]:
     ops = sp.sympify(sp.count_ops(expressions, visual=True))
     counts = {str(op): int(k) for op, k in ops.as_coefficients_dict().items()}
     # count_ops counts x**k as one POW whatever k is; a higher power needs k - 1 products.
-    extra_powers = sum(int(e.exp) - 2 for expr in expressions for e in sp.preorder_traversal(expr)
-                       if e.is_Pow and e.exp.is_Integer and e.exp > 2)
-    return (counts.get("MUL", 0) + counts.get("DIV", 0) + counts.get("POW", 0) + extra_powers,
-            counts.get("ADD", 0) + counts.get("SUB", 0))
+    extra_powers = sum(
+        int(e.exp) - 2
+        for expr in expressions
+        for e in sp.preorder_traversal(expr)
+        if e.is_Pow and e.exp.is_Integer and e.exp > 2
+    )
+    return (
+        counts.get("MUL", 0) + counts.get("DIV", 0) + counts.get("POW", 0) + extra_powers,
+        counts.get("ADD", 0) + counts.get("SUB", 0),
+    )
 
 
 def operation_count(chain: ChainDescription) -> tuple[int, int]:
@@ -199,11 +213,45 @@ def operation_count(chain: ChainDescription) -> tuple[int, int]:
     return count_operations([expr for _, expr in steps] + list(tau))
 
 
+def solve_on_tape(D: sp.Matrix, b: Sequence, tape: Tape) -> list:
+    """``x`` solving ``D x = b`` for a symmetric positive definite ``D``, by ``L diag(d) L^T``, every step named.
+
+    Straight-line code without pivoting (a mass matrix needs none): about ``n^3 / 6``
+    multiply-adds for the factors and ``n^2`` for the two substitutions.
+
+    >>> a, b, c, u, v = sp.symbols("a b c u v")
+    >>> tape = Tape()
+    >>> x = solve_on_tape(sp.Matrix([[a, b], [b, c]]), [u, v], tape)
+    >>> values = {}
+    >>> for name, expr in tape.steps:
+    ...     values[name] = expr.xreplace(values)
+    >>> [sp.simplify(xi.xreplace(values) - answer) for xi, answer in zip(x, [(c*u - b*v) / (a*c - b**2),
+    ...                                                                      (a*v - b*u) / (a*c - b**2)])]
+    [0, 0]
+    """
+    n = len(b)
+    L = [[0] * n for _ in range(n)]
+    d = [0] * n
+    for i in range(n):
+        for j in range(i):
+            L[i][j] = tape((D[i, j] - sum(L[i][k] * L[j][k] * d[k] for k in range(j))) / d[j])
+        d[i] = tape(D[i, i] - sum(L[i][k] ** 2 * d[k] for k in range(i)))
+    y = []
+    for i in range(n):
+        y.append(tape(b[i] - sum(L[i][k] * y[k] for k in range(i))))
+    x = [0] * n
+    for i in reversed(range(n)):
+        x[i] = tape(y[i] / d[i] - sum(L[k][i] * x[k] for k in range(i + 1, n)))
+    return x
+
+
 class CompiledChain(GeneratedModel):
     """A chain's closed form (:func:`closed_form`) as a :class:`dynlib.generated.GeneratedModel`.
 
     Adds :meth:`terms` (``D, h, c`` at once) and a batched :meth:`inverse_dynamics` generated
-    from one symbolic Newton-Euler pass (:func:`closed_form_torques`). Needs numeric parameters.
+    from one symbolic Newton-Euler pass (:func:`closed_form_torques`); the acceleration of one
+    state is one generated function, the closed form followed by :func:`solve_on_tape`.
+    Needs numeric parameters.
 
     >>> pendulum = compile_chain(ChainDescription.build([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(9.81, 0, 0)))
     >>> pendulum.terms([np.pi / 2], [1.0])
@@ -213,7 +261,7 @@ class CompiledChain(GeneratedModel):
     """
 
     def __init__(self, chain: ChainDescription) -> None:
-        chain.numeric_parameters  # fail early, naming the link, if a parameter is still symbolic
+        _ = chain.numeric_parameters  # fail early, naming the link, if a parameter is still symbolic
         form = closed_form(chain)
         super().__init__(form.q, form.qd, form.D, form.h, form.c, form.kinetic, form.potential, steps=form.steps)
         n = chain.n
@@ -221,6 +269,10 @@ class CompiledChain(GeneratedModel):
         tau, tau_steps = closed_form_torques(chain)
         self._torques = _flat_function(list(tau), (*chain.q, *chain.qd, *chain.qdd), tau_steps)
         self._sizes = (n * n, n * n + n)
+        tape, tau = Tape(), sp.symbols(f"tau_1:{n + 1}")
+        qdd = solve_on_tape(form.D, [t - b for t, b in zip(tau, form.h + form.c)], tape)
+        self._qdd = sp.lambdify((*form.q, *form.qd, *tau), qdd, modules="math",
+                                cse=lambda found: (needed_steps(form.steps + tape.steps, qdd), found))
 
     def terms(self, q: object, qd: object) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(D, h, c)`` for one state (arrays (n, n), (n,), (n,)) or many ((N, ...)). See the class docstring."""

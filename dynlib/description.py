@@ -97,8 +97,14 @@ class Link:
         actuator = checks.real_scalar(f"{label}: actuator_inertia", self.actuator_inertia)
         if actuator.is_negative:
             raise ValueError(f"{label}: actuator_inertia must be non-negative, got {actuator}")
-        for name, value in (("dh", row), ("joint", joint), ("mass", mass), ("com", com),
-                            ("inertia", sp.ImmutableMatrix(inertia)), ("actuator_inertia", actuator)):
+        for name, value in (
+            ("dh", row),
+            ("joint", joint),
+            ("mass", mass),
+            ("com", com),
+            ("inertia", sp.ImmutableMatrix(inertia)),
+            ("actuator_inertia", actuator),
+        ):
             object.__setattr__(self, name, value)
 
     @property
@@ -157,8 +163,9 @@ class ChainDescription:
         for i, link in enumerate(links, start=1):
             if not isinstance(link, Link):
                 raise ValueError(f"links: entry {i} must be a Link, got {type(link).__name__}")
-        named = tuple(link if link.name else dataclasses.replace(link, name=str(i))
-                      for i, link in enumerate(links, start=1))
+        named = tuple(
+            link if link.name else dataclasses.replace(link, name=str(i)) for i, link in enumerate(links, start=1)
+        )
         try:
             g = sp.ImmutableMatrix(gravity).reshape(3, 1)
         except (ValueError, TypeError, sp.SympifyError):
@@ -219,11 +226,21 @@ class ChainDescription:
         >>> ChainDescription.build([Link(dh=(0, 0, 1, 0), mass=m)]).subs({m: 2.0}).links[0].mass
         2.00000000000000
         """
+
         def put(x):
             return sp.sympify(x).subs(values)
-        links = [dataclasses.replace(
-            link, dh=tuple(put(v) for v in link.dh), mass=put(link.mass), com=put(link.com),
-            inertia=put(link.inertia), actuator_inertia=put(link.actuator_inertia)) for link in self.links]
+
+        links = [
+            dataclasses.replace(
+                link,
+                dh=tuple(put(v) for v in link.dh),
+                mass=put(link.mass),
+                com=put(link.com),
+                inertia=put(link.inertia),
+                actuator_inertia=put(link.actuator_inertia),
+            )
+            for link in self.links
+        ]
         return ChainDescription.build(links, put(self.gravity))
 
     @cached_property
@@ -249,12 +266,16 @@ class ChainDescription:
         ...
         ValueError: link 1: a depends on the symbol(s) l; substitute numbers first with chain.subs({...})
         """
+
         def number(x, what, link):
             if x.free_symbols:
                 names = ", ".join(sorted(map(str, x.free_symbols)))
-                raise ValueError(f"link {link.name}: {what} depends on the symbol(s) {names}; "
-                                 "substitute numbers first with chain.subs({...})")
+                raise ValueError(
+                    f"link {link.name}: {what} depends on the symbol(s) {names}; "
+                    "substitute numbers first with chain.subs({...})"
+                )
             return float(x)
+
         parameters = _parameters(self.links, number)
         for k, x in enumerate(self.gravity):
             if x.free_symbols:
@@ -272,7 +293,9 @@ def _parameters(links, value):
         sin_alpha=tuple(value(sp.sin(link.dh[3]), "alpha", link) for link in links),
         mass=tuple(value(link.mass, "mass", link) for link in links),
         com=tuple(tuple(value(x, "com", link) for x in link.com) for link in links),
-        inertia=tuple(tuple(tuple(value(link.inertia[r, k], "inertia", link) for k in range(3))
-                            for r in range(3)) for link in links),
+        inertia=tuple(
+            tuple(tuple(value(link.inertia[r, k], "inertia", link) for k in range(3)) for r in range(3))
+            for link in links
+        ),
         actuator=tuple(value(link.actuator_inertia, "actuator_inertia", link) for link in links),
     )

@@ -171,10 +171,20 @@ class GeneratedModel:
     (array([-1.5]), 1.5)
     """
 
-    def __init__(self, q: Sequence, qd: Sequence, M: sp.Matrix, velocity_terms: sp.Matrix,
-                 gravity_terms: sp.Matrix, kinetic: sp.Expr, potential: sp.Expr,
-                 dissipation_terms: sp.Matrix | None = None, parameters: Sequence = (),
-                 steps: Sequence | None = None, solve_symbolically: bool = False) -> None:
+    def __init__(
+        self,
+        q: Sequence,
+        qd: Sequence,
+        M: sp.Matrix,
+        velocity_terms: sp.Matrix,
+        gravity_terms: sp.Matrix,
+        kinetic: sp.Expr,
+        potential: sp.Expr,
+        dissipation_terms: sp.Matrix | None = None,
+        parameters: Sequence = (),
+        steps: Sequence | None = None,
+        solve_symbolically: bool = False,
+    ) -> None:
         n = len(q)
         self.n = n
         q, qd, p = tuple(q), tuple(qd), tuple(parameters)
@@ -204,8 +214,10 @@ class GeneratedModel:
         for name, value in arrays.items():
             a = np.asarray(value, dtype=float)
             if a.ndim not in (1, 2) or a.shape[-1] != self.n or (shape is not None and a.shape != shape):
-                raise ValueError(f"{name}: expected shape ({self.n},) or (N, {self.n}), the same for "
-                                 f"{', '.join(arrays)}, got {a.shape}")
+                raise ValueError(
+                    f"{name}: expected shape ({self.n},) or (N, {self.n}), the same for "
+                    f"{', '.join(arrays)}, got {a.shape}"
+                )
             if not np.all(np.isfinite(a)):
                 raise ValueError(f"{name}: expected finite values")
             shape = a.shape
@@ -266,7 +278,7 @@ class GeneratedModel:
                 return np.array(self._qdd(*q, *qd, *tau, *self._values()))
             n = self.n
             values = np.array(self._M_and_bias.scalar(*q, *qd, *self._values()))
-            return np.linalg.solve(values[: n * n].reshape(n, n), np.asarray(tau, dtype=float) - values[n * n:])
+            return np.linalg.solve(values[: n * n].reshape(n, n), np.asarray(tau, dtype=float) - values[n * n :])
         self._columns(q=q, qd=qd, tau=tau)
         rhs = np.asarray(tau, dtype=float) - self.bias(q, qd)
         return np.linalg.solve(self.mass_matrix(q), rhs[..., None])[..., 0]
@@ -285,8 +297,8 @@ class GeneratedModel:
         """``P``: ``()`` or ``(N,)``.
 
         >>> x, v = sp.symbols("x v")
-        >>> float(GeneratedModel((x,), (v,), sp.Matrix([[1]]), sp.Matrix([0]), sp.Matrix([x]), 0, x**2 / 2).potential_energy(
-        ...     [2.0]))
+        >>> spring = GeneratedModel((x,), (v,), sp.Matrix([[1]]), sp.Matrix([0]), sp.Matrix([x]), 0, x**2 / 2)
+        >>> float(spring.potential_energy([2.0]))
         2.0
         """
         return self._P(*self._columns(q=q))

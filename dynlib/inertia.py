@@ -80,8 +80,10 @@ def _symmetric(matrix, name):
     for i in range(matrix.rows):
         for j in range(i + 1, matrix.cols):
             if not _vanishes(matrix[i, j] - matrix[j, i], scale):
-                raise ValueError(f"{name} must be symmetric, but entry ({i}, {j}) is {matrix[i, j]} "
-                                 f"and entry ({j}, {i}) is {matrix[j, i]}")
+                raise ValueError(
+                    f"{name} must be symmetric, but entry ({i}, {j}) is {matrix[i, j]} "
+                    f"and entry ({j}, {i}) is {matrix[j, i]}"
+                )
     return matrix
 
 
@@ -168,8 +170,9 @@ def _check_numeric_moments(moments, name, triangle):
     if low < -tol:
         raise ValueError(f"{name} is not positive semi-definite: it has the negative principal moment {low:.6g}")
     if triangle and high > low + mid + tol:
-        raise ValueError(f"{name} violates the triangle inequality of principal moments: "
-                         f"{high:.6g} > {low:.6g} + {mid:.6g}")
+        raise ValueError(
+            f"{name} violates the triangle inequality of principal moments: {high:.6g} > {low:.6g} + {mid:.6g}"
+        )
 
 
 def _check_symbolic_moments(matrix, name, triangle):
@@ -361,9 +364,7 @@ def tensor_from_components(components):
     if missing:
         raise ValueError(f"components must give {', '.join(_COMPONENTS)}; missing {', '.join(missing)}")
     c = {key: _scalar(components[key], f"components[{key!r}]") for key in _COMPONENTS}
-    return sp.Matrix([[c["xx"], -c["xy"], -c["xz"]],
-                      [-c["xy"], c["yy"], -c["yz"]],
-                      [-c["xz"], -c["yz"], c["zz"]]])
+    return sp.Matrix([[c["xx"], -c["xy"], -c["xz"]], [-c["xy"], c["yy"], -c["yz"]], [-c["xz"], -c["yz"], c["zz"]]])
 
 
 def inertia_tensor(density, region, position=None, jacobian=1):
@@ -490,8 +491,10 @@ def principal_moments(tensor):
     """
     matrix = check_inertia(tensor)
     if matrix.free_symbols and _has_cubic_factor(matrix):
-        raise ValueError("the principal moments of this symbolic tensor are roots of an irreducible cubic; "
-                         "substitute numbers, or use principal_axes")
+        raise ValueError(
+            "the principal moments of this symbolic tensor are roots of an irreducible cubic; "
+            "substitute numbers, or use principal_axes"
+        )
     moments = [sp.simplify(value) for value, count in matrix.eigenvals().items() for _ in range(count)]
     return _ascending(moments, lambda m: m)
 
@@ -536,13 +539,16 @@ def exact_principal_axes(tensor):
     """
     matrix = check_inertia(tensor)
     if _has_cubic_factor(matrix):
-        raise ValueError("the principal moments are roots of an irreducible cubic, so exact axes would be "
-                         "unwieldy; use principal_axes with numbers instead")
+        raise ValueError(
+            "the principal moments are roots of an irreducible cubic, so exact axes would be "
+            "unwieldy; use principal_axes with numbers instead"
+        )
     moments, columns = [], []
     for value, count, vectors in _ascending(matrix.eigenvects(), lambda triple: triple[0]):
         if len(vectors) != count:
-            raise ValueError("SymPy found no complete set of principal axes for this tensor; "
-                             "use principal_axes with numbers instead")
+            raise ValueError(
+                "SymPy found no complete set of principal axes for this tensor; use principal_axes with numbers instead"
+            )
         moments += [sp.simplify(value)] * count
         columns += sp.GramSchmidt(vectors, orthonormal=True)
     axes = sp.Matrix.hstack(*columns).applyfunc(sp.simplify)
@@ -550,8 +556,9 @@ def exact_principal_axes(tensor):
     if det == -1:
         axes[:, 2] = -axes[:, 2]
     elif det != 1:
-        raise ValueError(f"could not orient the principal axes as a rotation (det = {det}); "
-                         "use principal_axes with numbers instead")
+        raise ValueError(
+            f"could not orient the principal axes as a rotation (det = {det}); use principal_axes with numbers instead"
+        )
     return moments, axes
 
 

@@ -23,10 +23,7 @@ def dh_transform(theta: object, d: object, a: object, alpha: object) -> sp.Matri
     [         0,           0, 0,          1]])
     """
     c, s, ca, sa = sp.cos(theta), sp.sin(theta), sp.cos(alpha), sp.sin(alpha)
-    return sp.Matrix([[c, -s * ca, s * sa, a * c],
-                      [s, c * ca, -c * sa, a * s],
-                      [0, sa, ca, d],
-                      [0, 0, 0, 1]])
+    return sp.Matrix([[c, -s * ca, s * sa, a * c], [s, c * ca, -c * sa, a * s], [0, sa, ca, d], [0, 0, 0, 1]])
 
 
 def link_index(chain: ChainDescription, i: object, what: str = "i", low: int = 1) -> int:
@@ -41,7 +38,9 @@ def link_index(chain: ChainDescription, i: object, what: str = "i", low: int = 1
     ValueError: i: expected a link index from 1 to 1 (one-based, as in the chapter), got 0
     """
     if not (isinstance(i, (int, np.integer, sp.Integer)) and low <= i <= chain.n):
-        raise ValueError(f"{what}: expected a link index from {low} to {chain.n} (one-based, as in the chapter), got {i!r}")
+        raise ValueError(
+            f"{what}: expected a link index from {low} to {chain.n} (one-based, as in the chapter), got {i!r}"
+        )
     return int(i)
 
 
@@ -77,7 +76,9 @@ def frame_transform(chain: ChainDescription, i: int) -> sp.Matrix:
     cos(q_1) + cos(q_1 + q_2)
     """
     i = link_index(chain, i, low=0)
-    return chain.remember(("T", i), lambda: sp.eye(4) if i == 0 else frame_transform(chain, i - 1) * link_transform(chain, i))
+    return chain.remember(
+        ("T", i), lambda: sp.eye(4) if i == 0 else frame_transform(chain, i - 1) * link_transform(chain, i)
+    )
 
 
 def transforms(chain: ChainDescription, q: object) -> np.ndarray:

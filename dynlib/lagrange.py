@@ -3,9 +3,10 @@
 Three steps, each returning plain SymPy objects a notebook can display:
 
 1. :func:`lagrange_equations` takes the energies ``K``, ``P``, an optional Rayleigh
-   dissipation function (the chapter's ``D``, here the argument ``dissipation``) and the applied forces (as virtual work ``W`` or as
-   generalized forces) over generalized coordinates ``q_i(t)`` and returns every
-   intermediate quantity of (3.9)-(3.10) in a :class:`LagrangeResult`.
+   dissipation function (the chapter's ``D``, here the argument ``dissipation``) and the
+   applied forces (as virtual work ``W`` or as generalized forces) over generalized
+   coordinates ``q_i(t)`` and returns every intermediate quantity of (3.9)-(3.10) in a
+   :class:`LagrangeResult`.
 2. :func:`linear_form` (spring-mass-damper: mass, damping and stiffness matrices) or
    :func:`manipulator_form` (``M(q) qdd + C(q, qd) qd + G(q) = tau`` and the chapter's
    coefficients ``D_ij``, ``D_ijk``, ``D_i``) rearrange the equations.
@@ -146,8 +147,9 @@ def _velocities_in(expr, qd):
     return [v for v in qd if expr.has(v)]
 
 
-def lagrange_equations(K: object, P: object, q: object, *, dissipation: object = 0, W: object = None,
-                       forces: Sequence | None = None) -> LagrangeResult:
+def lagrange_equations(
+    K: object, P: object, q: object, *, dissipation: object = 0, W: object = None, forces: Sequence | None = None
+) -> LagrangeResult:
     """Lagrange's equations (3.10), with dissipation, and every intermediate step.
 
     For each coordinate ``q_i`` (the chapter's form, section 3.2.1)::
@@ -225,10 +227,23 @@ def lagrange_equations(K: object, P: object, q: object, *, dissipation: object =
     lhs = (ddt_dL_dqd - dL_dq + ddissipation_dqd).applyfunc(sp.expand)
     equations = tuple(sp.Eq(lhs[i], Q[i]) for i in range(n))
     return LagrangeResult(
-        q=q, qd=qd, qdd=qdd, K=K, P=P, dissipation=dissipation, W=W, L=L,
-        dL_dqd=dL_dqd, ddt_dL_dqd=ddt_dL_dqd, dL_dq=dL_dq,
-        dK_dq=dK_dq, dP_dq=dP_dq, ddissipation_dqd=ddissipation_dqd,
-        Q=Q, lhs=lhs, equations=equations,
+        q=q,
+        qd=qd,
+        qdd=qdd,
+        K=K,
+        P=P,
+        dissipation=dissipation,
+        W=W,
+        L=L,
+        dL_dqd=dL_dqd,
+        ddt_dL_dqd=ddt_dL_dqd,
+        dL_dq=dL_dq,
+        dK_dq=dK_dq,
+        dP_dq=dP_dq,
+        ddissipation_dqd=ddissipation_dqd,
+        Q=Q,
+        lhs=lhs,
+        equations=equations,
     )
 
 
@@ -285,8 +300,10 @@ def linear_form(result: LagrangeResult) -> LinearForm:
         for i in range(block.rows):
             for j in range(block.cols):
                 if block[i, j].has(*every):
-                    raise ValueError(f"equation of {result.q[i]} is not linear in {result.q[j]}, its "
-                                     f"velocity or acceleration: coefficient {block[i, j]}")
+                    raise ValueError(
+                        f"equation of {result.q[i]} is not linear in {result.q[j]}, its "
+                        f"velocity or acceleration: coefficient {block[i, j]}"
+                    )
     at_rest = residual.xreplace({v: 0 for v in every})
     mass, damping, stiffness = blocks
     return LinearForm(mass=mass, damping=damping, stiffness=stiffness, force=(-at_rest).applyfunc(sp.expand))
@@ -386,11 +403,12 @@ def manipulator_form(result: LagrangeResult) -> ManipulatorForm:
     M = sp.Matrix(n, n, lambda i, j: sp.expand(result.K.diff(qd[i], qd[j])))
     moving = [v for v in qd if any(e.has(v) for e in M)]
     if moving:
-        raise ValueError(f"K: the mass matrix d2K/dqd2 depends on the velocities {moving}; "
-                         "the kinetic energy must be quadratic in the velocities")
+        raise ValueError(
+            f"K: the mass matrix d2K/dqd2 depends on the velocities {moving}; "
+            "the kinetic energy must be quadratic in the velocities"
+        )
     christoffel = tuple(
-        sp.Matrix(n, n, lambda j, k: sp.expand(
-            (M[i, j].diff(q[k]) + M[i, k].diff(q[j]) - M[j, k].diff(q[i])) / 2))
+        sp.Matrix(n, n, lambda j, k, i=i: sp.expand((M[i, j].diff(q[k]) + M[i, k].diff(q[j]) - M[j, k].diff(q[i])) / 2))
         for i in range(n)
     )
     C = sp.Matrix(n, n, lambda i, j: sp.expand(sum(christoffel[i][j, k] * qd[k] for k in range(n))))
@@ -399,10 +417,13 @@ def manipulator_form(result: LagrangeResult) -> ManipulatorForm:
     rest = result.lhs - (M * sp.Matrix(qdd) + C * sp.Matrix(qd) + G + R)
     for i in range(n):
         if not _is_zero(rest[i]):
-            raise ValueError(f"K: the equation of {q[i]} has terms {sp.simplify(rest[i])} that are not "
-                             "M qdd + C qd; the kinetic energy must be quadratic in the velocities")
-    return ManipulatorForm(q=q, qd=qd, qdd=qdd, M=M, christoffel=christoffel, C=C, G=G, R=R,
-                           tau=result.Q, K=result.K, P=result.P)
+            raise ValueError(
+                f"K: the equation of {q[i]} has terms {sp.simplify(rest[i])} that are not "
+                "M qdd + C qd; the kinetic energy must be quadratic in the velocities"
+            )
+    return ManipulatorForm(
+        q=q, qd=qd, qdd=qdd, M=M, christoffel=christoffel, C=C, G=G, R=R, tau=result.Q, K=result.K, P=result.P
+    )
 
 
 def chapter_coefficients(form: ManipulatorForm) -> dict:
@@ -420,13 +441,14 @@ def chapter_coefficients(form: ManipulatorForm) -> dict:
     """
     n = len(form.q)
     if n > 9:
-        raise ValueError(f"form: names like 'D123' are ambiguous for {n} > 9 coordinates; use form.M, "
-                         "form.christoffel and form.G")
+        raise ValueError(
+            f"form: names like 'D123' are ambiguous for {n} > 9 coordinates; use form.M, form.christoffel and form.G"
+        )
     out = {}
     for i in range(n):
-        out.update({f"D{i+1}{j+1}": form.M[i, j] for j in range(n)})
-        out.update({f"D{i+1}{j+1}{k+1}": form.christoffel[i][j, k] for j in range(n) for k in range(n)})
-        out[f"D{i+1}"] = form.G[i]
+        out.update({f"D{i + 1}{j + 1}": form.M[i, j] for j in range(n)})
+        out.update({f"D{i + 1}{j + 1}{k + 1}": form.christoffel[i][j, k] for j in range(n) for k in range(n)})
+        out[f"D{i + 1}"] = form.G[i]
     return out
 
 
@@ -456,8 +478,7 @@ def _resolve_parameters(params, needed, free=()):
             raise ValueError(f"params: {name!r} is also in free; a parameter gets a value or stays free, not both")
         symbol = by_name.get(name)
         if symbol is None or (not isinstance(key, str) and key != symbol):
-            raise ValueError(f"params: {key!r} is not a parameter of the model; its parameters are "
-                             f"{sorted(by_name)}")
+            raise ValueError(f"params: {key!r} is not a parameter of the model; its parameters are {sorted(by_name)}")
         values[symbol] = checks.finite_number(f"params: {key}", value)
     missing = sorted(s.name for s in needed if s not in values and s.name not in free_names)
     if missing:
@@ -497,8 +518,18 @@ class NumericModel(GeneratedModel):
         swap = {**dict(zip(form.qd, qd)), **dict(zip(form.q, q))}
         swap.update({s: sp.Float(v) for s, v in values.items()})
         M, C, G, R, K, P = (sp.sympify(e).xreplace(swap) for e in (form.M, form.C, form.G, form.R, form.K, form.P))
-        super().__init__(q, qd, M, C * sp.Matrix(qd), G, K, P, dissipation_terms=R, parameters=self._free_symbols,
-                         solve_symbolically=n <= CLOSED_FORM_MAX_N)
+        super().__init__(
+            q,
+            qd,
+            M,
+            C * sp.Matrix(qd),
+            G,
+            K,
+            P,
+            dissipation_terms=R,
+            parameters=self._free_symbols,
+            solve_symbolically=n <= CLOSED_FORM_MAX_N,
+        )
         self._C = GeneratedFunction(C, (*q, *qd, *self._free_symbols), (n, n))
 
     def with_parameters(self, **values: float) -> "NumericModel":
@@ -515,8 +546,10 @@ class NumericModel(GeneratedModel):
         """
         unknown = sorted(set(values) - set(self.free))
         if unknown:
-            raise ValueError(f"with_parameters: {unknown} are not free parameters of the model; its free "
-                             f"parameters are {list(self.free)}")
+            raise ValueError(
+                f"with_parameters: {unknown} are not free parameters of the model; its free "
+                f"parameters are {list(self.free)}"
+            )
         missing = [name for name in self.free if name not in values]
         if missing:
             raise ValueError(f"with_parameters: no value for the free parameter(s) {missing}")
@@ -528,8 +561,9 @@ class NumericModel(GeneratedModel):
     def _values(self) -> tuple:
         if self._bound is None:
             calls = ", ".join(f"{name}=..." for name in self.free)
-            raise ValueError(f"model: the free parameters {list(self.free)} have no values; "
-                             f"use model.with_parameters({calls})")
+            raise ValueError(
+                f"model: the free parameters {list(self.free)} have no values; use model.with_parameters({calls})"
+            )
         return self._bound
 
     def coriolis_matrix(self, q: object, qd: object) -> object:

@@ -68,7 +68,7 @@ def spring_mass_damper(free_support=False):
         x1, x0 = coordinates("x1 x0")
         q = [x1, x0]
     else:
-        x1, = coordinates("x1")
+        (x1,) = coordinates("x1")
         x0 = sp.Integer(0)
         q = [x1]
     K = M1 * x1.diff(t) ** 2 / 2 + M0 * x0.diff(t) ** 2 / 2
@@ -105,7 +105,7 @@ def simple_pendulum():
     Eq(g*l*m*sin(theta(t)) + l**2*m*Derivative(theta(t), (t, 2)), tau)
     """
     m, l, g, tau = sp.symbols("m l g tau")
-    theta, = coordinates("theta")
+    (theta,) = coordinates("theta")
     x, y = pendulum_position(theta, l)
     return lagrange_equations(point_kinetic_energy(m, x, y), m * g * y, [theta], forces=[tau])
 

@@ -139,10 +139,14 @@ def torque_shares(inertia_terms, velocity_terms, gravity_terms):
     rows, joints = inertia_terms.shape
     velocity_terms = _check_samples("velocity_terms", velocity_terms, rows, joints)
     gravity_terms = _check_samples("gravity_terms", gravity_terms, rows, joints)
-    rms = np.column_stack([np.sqrt(np.mean(term**2, axis=0)) for term in (inertia_terms, velocity_terms, gravity_terms)])
+    rms = np.column_stack(
+        [np.sqrt(np.mean(term**2, axis=0)) for term in (inertia_terms, velocity_terms, gravity_terms)]
+    )
     sums = rms.sum(axis=1, keepdims=True)
     if np.any(sums == 0):
-        raise ValueError("inertia_terms, velocity_terms, gravity_terms: all three terms are zero at some joint; shares undefined")
+        raise ValueError(
+            "inertia_terms, velocity_terms, gravity_terms: all three terms are zero at some joint; shares undefined"
+        )
     return rms / sums
 
 

@@ -87,9 +87,11 @@ def _minus(a, b):
 
 
 def _cross(u, v):
-    return (_minus(_mul(u[1], v[2]), _mul(u[2], v[1])),
-            _minus(_mul(u[2], v[0]), _mul(u[0], v[2])),
-            _minus(_mul(u[0], v[1]), _mul(u[1], v[0])))
+    return (
+        _minus(_mul(u[1], v[2]), _mul(u[2], v[1])),
+        _minus(_mul(u[2], v[0]), _mul(u[0], v[2])),
+        _minus(_mul(u[0], v[1]), _mul(u[1], v[0])),
+    )
 
 
 def _add(*vectors):
@@ -164,15 +166,21 @@ def recursion(p, q, qd, qdd, gravity, sin=np.sin, cos=np.cos, let=_identity):
             w = tuple(map(let, _to_link(*rotation, w)))
             wd = tuple(map(let, _to_link(*rotation, wd)))
             slide = _to_link(*rotation, (0, 0, qd[i]))
-            vd = _add(_to_link(*rotation, _add(vd, (0, 0, qdd[i]))), _cross(wd, offset),
-                      _scale(2, _cross(w, slide)), _cross(w, _cross(w, offset)))
+            vd = _add(
+                _to_link(*rotation, _add(vd, (0, 0, qdd[i]))),
+                _cross(wd, offset),
+                _scale(2, _cross(w, slide)),
+                _cross(w, _cross(w, offset)),
+            )
         vd = tuple(map(let, vd))
         com = p.com[i]
         # Named before scaling by the mass, so that SymPy does not distribute m over each term.
         acc_com = tuple(map(let, _add(_cross(wd, com), _cross(w, _cross(w, com)), vd)))
         force = tuple(map(let, _scale(p.mass[i], acc_com)))
         inertia = p.inertia[i]
-        moment = tuple(map(let, _add(_times(inertia, wd), _cross(w, _times(inertia, w)), _cross(_add(offset, com), force))))
+        moment = tuple(
+            map(let, _add(_times(inertia, wd), _cross(w, _times(inertia, w)), _cross(_add(offset, com), force)))
+        )
         rotations.append(rotation)
         offsets.append(offset)
         forces.append(force)

@@ -63,9 +63,17 @@ _STANFORD = (
 def _puma_links(count):
     links = []
     for k, (d, a, alpha, mass, r, moments, Jm, G) in enumerate(_PUMA[:count], start=1):
-        links.append(Link(dh=(0, d, a, alpha), mass=mass if k > 1 else PUMA_LINK1_MASS, com=r,
-                          inertia=sp.diag(*moments), actuator_inertia=G**2 * Jm,
-                          name=f"PUMA 560 link {k}", physical=k not in (1, 3)))
+        links.append(
+            Link(
+                dh=(0, d, a, alpha),
+                mass=mass if k > 1 else PUMA_LINK1_MASS,
+                com=r,
+                inertia=sp.diag(*moments),
+                actuator_inertia=G**2 * Jm,
+                name=f"PUMA 560 link {k}",
+                physical=k not in (1, 3),
+            )
+        )
     return links
 
 
@@ -122,9 +130,19 @@ def stanford_arm():
     >>> [link.joint for link in arm.links][:3]
     ['revolute', 'revolute', 'prismatic']
     """
-    links = [Link(dh=(theta, d, a, alpha), joint=joint, mass=mass, com=r, inertia=sp.diag(*moments),
-                  actuator_inertia=Jm, name=f"Stanford arm link {k}", physical=k != 5)
-             for k, (joint, theta, d, a, alpha, mass, r, moments, Jm) in enumerate(_STANFORD, start=1)]
+    links = [
+        Link(
+            dh=(theta, d, a, alpha),
+            joint=joint,
+            mass=mass,
+            com=r,
+            inertia=sp.diag(*moments),
+            actuator_inertia=Jm,
+            name=f"Stanford arm link {k}",
+            physical=k != 5,
+        )
+        for k, (joint, theta, d, a, alpha, mass, r, moments, Jm) in enumerate(_STANFORD, start=1)
+    ]
     return SerialChain(links, gravity=GRAVITY)
 
 
@@ -142,8 +160,7 @@ def two_link_chain() -> SerialChain:
     d2**2*m2
     """
     m1, m2, d1, d2, g = sp.symbols("m1 m2 d1 d2 g")
-    links = [Link(dh=(0, 0, d1, 0), mass=m1, name="1 (upper arm)"),
-             Link(dh=(0, 0, d2, 0), mass=m2, name="2 (forearm)")]
+    links = [Link(dh=(0, 0, d1, 0), mass=m1, name="1 (upper arm)"), Link(dh=(0, 0, d2, 0), mass=m2, name="2 (forearm)")]
     return SerialChain(links, gravity=(g, 0, 0))
 
 
@@ -157,6 +174,7 @@ def parameter_table(chain):
     >>> print(parameter_table(puma560_arm()).splitlines()[2])
     | 1 | R | 0 | 0.672 | 0 | pi/2 | 1 | (0, 0, 0) | (0, 0.35, 0) | 0.78403 |
     """
+
     def number(x):
         x = sp.sympify(x)
         return f"{float(x):.5g}" if x.is_Float else str(x)
@@ -164,15 +182,24 @@ def parameter_table(chain):
     def vector(values):
         return "(" + ", ".join(number(sp.sympify(v)) for v in values) + ")"
 
-    rows = ["| link | joint | theta | d | a | alpha | m (kg) | centre of mass (m) | I_xx, I_yy, I_zz (kg m^2) | I_a |",
-            "|---|---|---|---|---|---|---|---|---|---|"]
+    rows = [
+        "| link | joint | theta | d | a | alpha | m (kg) | centre of mass (m) | I_xx, I_yy, I_zz (kg m^2) | I_a |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for k, link in enumerate(chain.links, start=1):
         tensor = link.inertia
         moments = vector([tensor[i, i] for i in range(3)])
         if any(tensor[i, j] != 0 for i in range(3) for j in range(3) if i != j):
             moments += " + products"
-        cells = [str(k), "R" if link.revolute else "P", *(number(v) for v in link.dh), number(link.mass),
-                 vector(link.com), moments, number(sp.sympify(link.actuator_inertia))]
+        cells = [
+            str(k),
+            "R" if link.revolute else "P",
+            *(number(v) for v in link.dh),
+            number(link.mass),
+            vector(link.com),
+            moments,
+            number(sp.sympify(link.actuator_inertia)),
+        ]
         rows.append("| " + " | ".join(cells) + " |")
     return "\n".join(rows)
 
@@ -236,8 +263,15 @@ def random_arm(n, seed=0, prismatic=()):
         axes, _ = np.linalg.qr(rng.normal(size=(3, 3)))
         a, b = rng.uniform(0.05, 1.0, size=2)
         c = rng.uniform(abs(a - b) + 0.01, a + b - 0.01)  # the triangle inequality holds
-        links.append(Link(dh=tuple(rng.normal(size=4)), joint="prismatic" if i in prismatic else "revolute",
-                          mass=rng.uniform(0.5, 3.0), com=rng.normal(scale=0.3, size=3),
-                          inertia=axes @ np.diag([a, b, c]) @ axes.T, actuator_inertia=rng.uniform(0.0, 0.5)))
+        links.append(
+            Link(
+                dh=tuple(rng.normal(size=4)),
+                joint="prismatic" if i in prismatic else "revolute",
+                mass=rng.uniform(0.5, 3.0),
+                com=rng.normal(scale=0.3, size=3),
+                inertia=axes @ np.diag([a, b, c]) @ axes.T,
+                actuator_inertia=rng.uniform(0.0, 0.5),
+            )
+        )
     direction = rng.normal(size=3)
     return SerialChain(links, gravity=9.81 * direction / np.linalg.norm(direction))

@@ -26,8 +26,19 @@ from scipy.integrate import odeint
 from dynlib import checks
 from dynlib.generated import MatrixModel, NumericModelProtocol
 
-__all__ = ["DEFAULT_ATOL", "DEFAULT_RTOL", "MatrixModel", "NumericModelProtocol", "TorqueSplitModel", "Trajectory",
-           "forward_dynamics", "forward_dynamics_trajectory", "inverse_dynamics", "simulated_period", "torque_split"]
+__all__ = [
+    "DEFAULT_ATOL",
+    "DEFAULT_RTOL",
+    "MatrixModel",
+    "NumericModelProtocol",
+    "TorqueSplitModel",
+    "Trajectory",
+    "forward_dynamics",
+    "forward_dynamics_trajectory",
+    "inverse_dynamics",
+    "simulated_period",
+    "torque_split",
+]
 
 #: Default relative and absolute tolerances of :func:`forward_dynamics_trajectory`. Tight enough
 #: that the energy of an undamped pendulum or two-link arm drifts by less than 1e-6
@@ -96,9 +107,17 @@ def _applied_forces(tau, damping, n):
     return lambda time, q, qd: constant - b * qd
 
 
-def forward_dynamics_trajectory(model: NumericModelProtocol, q0: object, qd0: object, t: object, *, tau: object = None,
-                                damping: object = None, rtol: float = DEFAULT_RTOL,
-                                atol: float = DEFAULT_ATOL) -> Trajectory:
+def forward_dynamics_trajectory(
+    model: NumericModelProtocol,
+    q0: object,
+    qd0: object,
+    t: object,
+    *,
+    tau: object = None,
+    damping: object = None,
+    rtol: float = DEFAULT_RTOL,
+    atol: float = DEFAULT_ATOL,
+) -> Trajectory:
     """Simulate ``M(q) qdd + bias(q, qd) = tau(t, q, qd) - b qd`` from an initial state.
 
     Integrated with LSODA (``scipy.integrate.odeint``), which switches between
@@ -160,8 +179,9 @@ def forward_dynamics_trajectory(model: NumericModelProtocol, q0: object, qd0: ob
         q, qd = state[:n], state[n:]
         return np.concatenate((qd, accelerate(q, qd, applied(time, q, qd))))
 
-    states, info = odeint(rate, np.concatenate((q0, qd0)), times, rtol=rtol, atol=atol,
-                          full_output=True, mxstep=1_000_000)
+    states, info = odeint(
+        rate, np.concatenate((q0, qd0)), times, rtol=rtol, atol=atol, full_output=True, mxstep=1_000_000
+    )
     if info["message"] != "Integration successful.":
         raise RuntimeError(f"forward_dynamics_trajectory: the integrator failed: {info['message']}")
     q, qd = states[:, :n], states[:, n:]
@@ -261,13 +281,17 @@ def torque_split(model: TorqueSplitModel, q: object, qd: object, qdd: object) ->
     """
     model = _model(model, TorqueSplitModel)
     (q, qd, qdd), one = checks.states(model.n, q=q, qd=qd, qdd=qdd)
-    parts = (np.einsum("...ij,...j->...i", model.mass_matrix(q), qdd), model.velocity_terms(q, qd),
-             model.gravity_terms(q))
+    parts = (
+        np.einsum("...ij,...j->...i", model.mass_matrix(q), qdd),
+        model.velocity_terms(q, qd),
+        model.gravity_terms(q),
+    )
     return tuple(part[0] for part in parts) if one else parts
 
 
-def simulated_period(model: NumericModelProtocol, amplitude: float, duration: float, *, samples: int = 3001,
-                     **options: object) -> float:
+def simulated_period(
+    model: NumericModelProtocol, amplitude: float, duration: float, *, samples: int = 3001, **options: object
+) -> float:
     """Period of a one-coordinate oscillator, measured from a simulated swing.
 
     The system is released at rest from ``q = amplitude`` and simulated for
@@ -329,8 +353,10 @@ def simulated_period(model: NumericModelProtocol, amplitude: float, duration: fl
         raise ValueError(f"amplitude: released at rest from {amplitude}, the system does not move")
     turned = np.flatnonzero(sign * speed[1:] <= 0)
     if turned.size == 0:
-        raise ValueError(f"duration: the velocity does not return to zero within {duration} s; simulate "
-                         "longer (or the motion goes over the top and has no turning point)")
+        raise ValueError(
+            f"duration: the velocity does not return to zero within {duration} s; simulate "
+            "longer (or the motion goes over the top and has no turning point)"
+        )
     i = turned[0] + 1
     half = times[i - 1] + (times[i] - times[i - 1]) * speed[i - 1] / (speed[i - 1] - speed[i])
     return float(2 * half)

@@ -82,8 +82,10 @@ def U2(chain: ChainDescription, i: int, j: int, k: int) -> sp.Matrix:
     if max(j, k) > i:
         return sp.zeros(4)
     a, b = min(j, k), max(j, k)
-    return chain.remember(("U2", i, a, b), lambda: (
-        frame_transform(chain, a - 1) * Q(chain, a) * _span(chain, a, b - 1) * Q(chain, b) * _span(chain, b, i)))
+    return chain.remember(
+        ("U2", i, a, b),
+        lambda: frame_transform(chain, a - 1) * Q(chain, a) * _span(chain, a, b - 1) * Q(chain, b) * _span(chain, b, i),
+    )
 
 
 def pseudo_inertia(chain: ChainDescription, i: int) -> sp.Matrix:
@@ -131,8 +133,14 @@ def kinetic_energy(chain: ChainDescription, i: int | None = None) -> sp.Expr:
         actuators = sum(link.actuator_inertia * v**2 for link, v in zip(chain.links, chain.qd)) / 2
         return sum(kinetic_energy(chain, i) for i in range(1, chain.n + 1)) + actuators
     i = link_index(chain, i)
-    return sum(_trace(chain, U(chain, i, j), i, U(chain, i, k)) * chain.qd[j - 1] * chain.qd[k - 1]
-               for j in range(1, i + 1) for k in range(1, i + 1)) / 2
+    return (
+        sum(
+            _trace(chain, U(chain, i, j), i, U(chain, i, k)) * chain.qd[j - 1] * chain.qd[k - 1]
+            for j in range(1, i + 1)
+            for k in range(1, i + 1)
+        )
+        / 2
+    )
 
 
 def _g_row(chain):
@@ -200,6 +208,7 @@ def inertia_coefficients(chain: ChainDescription) -> sp.Matrix:
     def entry(i, k):
         links = sum(_trace(chain, U(chain, j, k + 1), j, U(chain, j, i + 1)) for j in range(max(i, k) + 1, n + 1))
         return links + (chain.links[i].actuator_inertia if i == k else 0)
+
     return sp.Matrix(n, n, entry)
 
 
@@ -216,9 +225,16 @@ def velocity_coefficients(chain: ChainDescription) -> list[sp.Matrix]:
     [       0, 0]])
     """
     n = chain.n
-    return [sp.Matrix(n, n, lambda k, m: sum(
-        _trace(chain, U2(chain, j, k + 1, m + 1), j, U(chain, j, i)) for j in range(max(i, k + 1, m + 1), n + 1)))
-        for i in range(1, n + 1)]
+    return [
+        sp.Matrix(
+            n,
+            n,
+            lambda k, m, i=i: sum(
+                _trace(chain, U2(chain, j, k + 1, m + 1), j, U(chain, j, i)) for j in range(max(i, k + 1, m + 1), n + 1)
+            ),
+        )
+        for i in range(1, n + 1)
+    ]
 
 
 def gravity_coefficients(chain: ChainDescription) -> sp.Matrix:
@@ -231,8 +247,12 @@ def gravity_coefficients(chain: ChainDescription) -> sp.Matrix:
     >>> gravity_coefficients(ChainDescription.build([Link(dh=(0, 0, l, 0), mass=m)], gravity=(g, 0, 0)))
     Matrix([[g*l*m*sin(q_1)]])
     """
-    return sp.Matrix([-sum((_g_row(chain) * U(chain, j, i) * _mass_moment(chain, j))[0] for j in range(i, chain.n + 1))
-                      for i in range(1, chain.n + 1)])
+    return sp.Matrix(
+        [
+            -sum((_g_row(chain) * U(chain, j, i) * _mass_moment(chain, j))[0] for j in range(i, chain.n + 1))
+            for i in range(1, chain.n + 1)
+        ]
+    )
 
 
 def equations(chain: ChainDescription) -> sp.Matrix:
@@ -254,8 +274,9 @@ BLOCK = 256
 
 
 def _pseudo_inertias(chain):
-    return chain.remember("J numeric", lambda: np.array(
-        [np.array(link.pseudo_inertia, dtype=float) for link in chain.links]))
+    return chain.remember(
+        "J numeric", lambda: np.array([np.array(link.pseudo_inertia, dtype=float) for link in chain.links])
+    )
 
 
 def _U_arrays(chain, q):
@@ -269,7 +290,7 @@ def _U_arrays(chain, q):
     U_ = np.einsum("nkab,njbc->njkac", Delta, T[:, 1:]) * below[None, :, :, None, None]
     first = np.minimum.outer(np.arange(n), np.arange(n))
     last = np.maximum.outer(np.arange(n), np.arange(n))
-    pairs = Delta[:, first] @ Delta[:, last]                 # Delta_min(k,m) Delta_max(k,m)
+    pairs = Delta[:, first] @ Delta[:, last]  # Delta_min(k,m) Delta_max(k,m)
     mask = (last[None, :, :] <= np.arange(n)[:, None, None]).astype(float)
     U2_ = np.einsum("nkmab,njbc->njkmac", pairs, T[:, 1:]) * mask[None, :, :, :, None, None]
     return U_, U2_

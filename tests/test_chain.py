@@ -6,11 +6,9 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from dynlib import inertia, lagrange, models, robots
+from dynlib import lagrange, models, robots
 from dynlib.chain import Link, SerialChain
 from dynlib.kinematics import dh_transform
-
-
 
 CHAINS = [(0, 5, (2,)), (1, 6, ()), (2, 4, (0, 3)), (3, 3, (1,)), (4, 7, (6,))]
 
@@ -79,8 +77,12 @@ def test_lagrange_route_gives_the_trace_form_equations(random_chain):
 
 def test_dh_transform_is_the_chapter_product():
     theta, d, a, alpha = sp.symbols("theta d a alpha")
-    rot_z = sp.Matrix([[sp.cos(theta), -sp.sin(theta), 0, 0], [sp.sin(theta), sp.cos(theta), 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
-    rot_x = sp.Matrix([[1, 0, 0, 0], [0, sp.cos(alpha), -sp.sin(alpha), 0], [0, sp.sin(alpha), sp.cos(alpha), 0], [0, 0, 0, 1]])
+    rot_z = sp.Matrix(
+        [[sp.cos(theta), -sp.sin(theta), 0, 0], [sp.sin(theta), sp.cos(theta), 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]
+    )
+    rot_x = sp.Matrix(
+        [[1, 0, 0, 0], [0, sp.cos(alpha), -sp.sin(alpha), 0], [0, sp.sin(alpha), sp.cos(alpha), 0], [0, 0, 0, 1]]
+    )
     trans = sp.Matrix([[1, 0, 0, a], [0, 1, 0, 0], [0, 0, 1, d], [0, 0, 0, 1]])
     assert sp.simplify(dh_transform(theta, d, a, alpha) - rot_z * trans * rot_x) == sp.zeros(4)
 
@@ -132,8 +134,9 @@ def test_mdot_minus_2c_is_skew_symmetric(seed, n, prismatic, random_chain, rando
     chain = random_chain(seed, n, prismatic)
     (q,), (qd,), _ = random_states(seed + 1, n, N=1)
     step = 1e-6
-    dM = np.array([(chain.mass_matrix(q + step * e) - chain.mass_matrix(q - step * e)) / (2 * step)
-                   for e in np.eye(n)])  # dM[m, i, k] = dM_ik/dq_m
+    dM = np.array(
+        [(chain.mass_matrix(q + step * e) - chain.mass_matrix(q - step * e)) / (2 * step) for e in np.eye(n)]
+    )  # dM[m, i, k] = dM_ik/dq_m
     gamma = 0.5 * (np.einsum("mik->ikm", dM) + np.einsum("kim->ikm", dM) - np.einsum("ikm->ikm", dM))
     C = np.einsum("ikm,m->ik", gamma, qd)
     assert np.allclose(C @ qd, chain.velocity_terms(q, qd), atol=1e-6)
@@ -142,7 +145,7 @@ def test_mdot_minus_2c_is_skew_symmetric(seed, n, prismatic, random_chain, rando
     assert np.max(np.abs(Mdot - 2 * C)) > 1e-2
 
 
-@pytest.mark.parametrize("arm", [robots.puma560, lambda: random_chain(2, 4, (0, 3))])
+@pytest.mark.parametrize("arm", [robots.puma560, lambda: robots.random_arm(4, seed=2, prismatic=(0, 3))])
 def test_energy_conserved_in_free_simulation(arm):
     chain = arm()
     q0 = np.linspace(0.2, 0.9, chain.n)
@@ -154,8 +157,10 @@ def test_energy_conserved_in_free_simulation(arm):
 
 def test_puma_link1_mass_does_not_enter_the_equations(random_states):
     puma = robots.puma560()
-    heavier = SerialChain([dataclasses.replace(puma.links[0], mass=50.0, inertia=np.diag([3.0, 0.35, 4.0]))]
-                          + list(puma.links[1:]), gravity=puma.gravity)
+    heavier = SerialChain(
+        [dataclasses.replace(puma.links[0], mass=50.0, inertia=np.diag([3.0, 0.35, 4.0]))] + list(puma.links[1:]),
+        gravity=puma.gravity,
+    )
     q, qd, qdd = random_states(3, 6)
     assert np.allclose(puma.inverse_dynamics(q, qd, qdd), heavier.inverse_dynamics(q, qd, qdd), atol=1e-10)
 
@@ -164,23 +169,27 @@ def test_stanford_arm_trace_and_rnea_agree(random_states):
     arm = robots.stanford_arm()
     q, qd, qdd = random_states(4, 6)
     q[:, 2] = np.abs(q[:, 2]) * 0.4 + 0.3  # boom extension within its travel
-    assert np.allclose(arm.inverse_dynamics(q, qd, qdd), arm.inverse_dynamics(q, qd, qdd, method="trace"),
-                       atol=1e-10, rtol=0)
+    assert np.allclose(
+        arm.inverse_dynamics(q, qd, qdd), arm.inverse_dynamics(q, qd, qdd, method="trace"), atol=1e-10, rtol=0
+    )
 
 
 # --- bad input -----------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("kwargs, message", [
-    (dict(dh=(0, 0, 1)), "dh must be 4 values"),
-    (dict(dh=(0, 0, 1, 0), joint="spherical"), "joint must be 'revolute' or 'prismatic'"),
-    (dict(dh=(0, 0, 1, 0), mass=0), "mass must be positive"),
-    (dict(dh=(0, 0, 1, 0), mass=-2.0), "mass must be positive"),
-    (dict(dh=(0, 0, 1, 0), inertia=np.diag([1.0, 1.0, 3.0])), "triangle inequality"),
-    (dict(dh=(0, 0, 1, 0), inertia=[[1, 0.5, 0], [0, 1, 0], [0, 0, 1]]), "symmetric"),
-    (dict(dh=(0, 0, 1, 0), inertia=np.diag([1.0, -1.0, 1.0]), physical=False), "positive semi-definite"),
-    (dict(dh=(0, 0, 1, 0), com=(1, 2)), "com must be a 3-vector"),
-])
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        (dict(dh=(0, 0, 1)), "dh must be 4 values"),
+        (dict(dh=(0, 0, 1, 0), joint="spherical"), "joint must be 'revolute' or 'prismatic'"),
+        (dict(dh=(0, 0, 1, 0), mass=0), "mass must be positive"),
+        (dict(dh=(0, 0, 1, 0), mass=-2.0), "mass must be positive"),
+        (dict(dh=(0, 0, 1, 0), inertia=np.diag([1.0, 1.0, 3.0])), "triangle inequality"),
+        (dict(dh=(0, 0, 1, 0), inertia=[[1, 0.5, 0], [0, 1, 0], [0, 0, 1]]), "symmetric"),
+        (dict(dh=(0, 0, 1, 0), inertia=np.diag([1.0, -1.0, 1.0]), physical=False), "positive semi-definite"),
+        (dict(dh=(0, 0, 1, 0), com=(1, 2)), "com must be a 3-vector"),
+    ],
+)
 def test_bad_link_raises_naming_link(kwargs, message):
     with pytest.raises(ValueError, match=message) as info:
         Link(name="elbow", **kwargs)
@@ -191,11 +200,11 @@ def test_bad_states_raise(random_chain):
     chain = random_chain(0, 3, ())
     with pytest.raises(ValueError, match=r"q: expected shape \(3,\) or \(N, 3\)"):
         chain.inverse_dynamics(np.zeros(4), np.zeros(4), np.zeros(4))
-    with pytest.raises(ValueError, match="differs"):
+    with pytest.raises(ValueError, match=r"qd: expected the shape \(2, 3\) of q, got \(3,\)"):
         chain.inverse_dynamics(np.zeros((2, 3)), np.zeros(3), np.zeros((2, 3)))
-    with pytest.raises(ValueError, match="method must be"):
+    with pytest.raises(ValueError, match="method: expected 'rnea', 'trace' or 'closed_form', got 'kane'"):
         chain.inverse_dynamics(np.zeros(3), np.zeros(3), np.zeros(3), method="kane")
-    with pytest.raises(ValueError, match="link index from 0 to 3"):
+    with pytest.raises(ValueError, match="i: expected a link index from 0 to 3"):
         chain.T(4)
 
 
@@ -212,17 +221,20 @@ def test_torque_split_of_two_link_arm_is_the_hand_formula_of_section_3_2_2(rando
     arm = robots.two_link_chain().subs({"m1": m1, "m2": m2, "d1": d1, "d2": d2, "g": g})
     q, qd, qdd = random_states(4, 2, N=5)
     inertia_part, velocity_part, gravity_part = arm.torque_split(q, qd, qdd)
-    c1, c2, s2 = np.cos(q[:, 0]), np.cos(q[:, 1]), np.sin(q[:, 1])
+    c2, s2 = np.cos(q[:, 1]), np.sin(q[:, 1])
     # Section 3.2.2: D11, D12, D22, the velocity terms D112 = D121 = D122 = -m2 d1 d2 s2, D211 = -D122.
     D11, D12, D22 = (m1 + m2) * d1**2 + m2 * d2**2 + 2 * m2 * d1 * d2 * c2, m2 * (d2**2 + d1 * d2 * c2), m2 * d2**2
-    assert inertia_part == pytest.approx(np.column_stack([D11 * qdd[:, 0] + D12 * qdd[:, 1],
-                                                          D12 * qdd[:, 0] + D22 * qdd[:, 1]]))
+    assert inertia_part == pytest.approx(
+        np.column_stack([D11 * qdd[:, 0] + D12 * qdd[:, 1], D12 * qdd[:, 0] + D22 * qdd[:, 1]])
+    )
     h = m2 * d1 * d2 * s2
-    assert velocity_part == pytest.approx(np.column_stack([-h * (2 * qd[:, 0] * qd[:, 1] + qd[:, 1] ** 2),
-                                                           h * qd[:, 0] ** 2]))
+    assert velocity_part == pytest.approx(
+        np.column_stack([-h * (2 * qd[:, 0] * qd[:, 1] + qd[:, 1] ** 2), h * qd[:, 0] ** 2])
+    )
     s1, s12 = np.sin(q[:, 0]), np.sin(q[:, 0] + q[:, 1])
-    assert gravity_part == pytest.approx(np.column_stack([(m1 + m2) * g * d1 * s1 + m2 * g * d2 * s12,
-                                                          m2 * g * d2 * s12]))
+    assert gravity_part == pytest.approx(
+        np.column_stack([(m1 + m2) * g * d1 * s1 + m2 * g * d2 * s12, m2 * g * d2 * s12])
+    )
 
 
 def test_torque_split_sums_to_the_trace_form_torques(random_chain, random_states):
@@ -266,14 +278,17 @@ def test_joint_move_velocity_and_acceleration_are_derivatives_of_the_path():
     assert np.all(qd[~moving][1:] == 0) and np.all(qdd[~moving][1:] == 0)
 
 
-@pytest.mark.parametrize("args, message", [
-    (([0.0], [1.0, 2.0], [0.0], 1.0), "q_end: expected 1 joint values like q_start, got 2"),
-    (([0.0], [1.0], [0.0], 0.0), "duration must be a positive number of seconds, got 0.0"),
-    (([0.0], [1.0], [0.0], "long"), "duration must be a positive number of seconds, got 'long'"),
-    (([0.0], [np.inf], [0.0], 1.0), "q_end: expected finite numbers"),
-    (([0.0], [1.0], [[0.0]], 1.0), "t: expected a one-dimensional list"),
-    ((["up"], [1.0], [0.0], 1.0), "q_start: expected a list of numbers, got ['up']"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (([0.0], [1.0, 2.0], [0.0], 1.0), "q_end: expected 1 joint values like q_start, got 2"),
+        (([0.0], [1.0], [0.0], 0.0), "duration must be a positive number of seconds, got 0.0"),
+        (([0.0], [1.0], [0.0], "long"), "duration must be a positive number of seconds, got 'long'"),
+        (([0.0], [np.inf], [0.0], 1.0), "q_end: expected finite numbers"),
+        (([0.0], [1.0], [[0.0]], 1.0), "t: expected a one-dimensional list"),
+        ((["up"], [1.0], [0.0], 1.0), "q_start: expected a list of numbers, got ['up']"),
+    ],
+)
 def test_joint_move_bad_arguments(args, message):
     with pytest.raises(ValueError) as info:
         robots.joint_move(*args)
@@ -286,3 +301,31 @@ def test_parameter_table_lists_every_link_with_the_reflected_actuator_inertia():
     # Joint 1 of the PUMA: motor inertia 200e-6 kg m^2 through a gear ratio of 62.6111.
     assert rows[2].split("|")[-2].strip() == f"{62.6111**2 * 200e-6:.5g}"
     assert [row.split("|")[2].strip() for row in rows[2:]] == ["R"] * 6
+
+
+# --- a chain is immutable: nothing it remembers can go stale ------------------------
+
+
+def test_changing_gravity_or_links_is_refused_and_a_new_chain_sees_the_change():
+    """The reproduced stale cache: a one-link pendulum keeps G = 9.81 after gravity was 'set' to zero.
+
+    Assignment is refused; a chain built with the new gravity answers with it in every method.
+    """
+    pendulum = SerialChain([Link(dh=(0, 0, 1, 0), mass=1.0)], gravity=(9.81, 0, 0))
+    assert pendulum.gravity_terms([np.pi / 2]) == pytest.approx([9.81])
+    with pytest.raises(AttributeError, match="gravity: a SerialChain is immutable"):
+        pendulum.gravity = (0, 0, 0)
+    with pytest.raises(AttributeError, match="links: a SerialChain is immutable"):
+        pendulum.links = ()
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        pendulum.description.gravity = (0, 0, 0)
+    assert pendulum.gravity_terms([np.pi / 2]) == pytest.approx([9.81])
+    assert pendulum.c()[0].subs(pendulum.q[0], sp.pi / 2) == pytest.approx(9.81)
+    weightless = SerialChain(pendulum.links, gravity=(0, 0, 0))
+    q = [np.pi / 2]
+    answers = [weightless.gravity_terms(q), weightless.bias(q, [0.0]), weightless.inverse_dynamics(q, [0.0], [0.0]),
+               weightless.inverse_dynamics(q, [0.0], [0.0], method="trace"),
+               weightless.inverse_dynamics(q, [0.0], [0.0], method="closed_form"), weightless.compile().gravity_terms(q)]
+    assert [float(a[0]) for a in answers] == [0.0] * 6
+    assert weightless.c() == sp.zeros(1, 1)
+    assert float(weightless.potential_energy(q)) == 0.0

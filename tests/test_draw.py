@@ -8,7 +8,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from dynlib import draw  # noqa: E402
+from dynlib import draw, inertia  # noqa: E402
 
 
 def lines(fig, gid):
@@ -60,16 +60,19 @@ def test_rod_axis_is_drawn_where_asked():
     plt.close(fig)
 
 
-@pytest.mark.parametrize("call, message", [
-    (lambda: draw.box_figure(0, 1, 1), "width must be a positive number, got 0"),
-    (lambda: draw.box_figure(1, -1, 1), "length must be a positive number, got -1"),
-    (lambda: draw.box_figure(1, 1, "tall"), "height must be a positive number, got 'tall'"),
-    (lambda: draw.box_figure(1, 1, 1, origin=(0, 0)), "origin must be three numbers"),
-    (lambda: draw.box_figure(1, 1, 1, principal=np.eye(2)), "principal must be a 3x3 array"),
-    (lambda: draw.disc_figure(-1), "radius must be a positive number, got -1"),
-    (lambda: draw.rod_figure(0), "length must be a positive number, got 0"),
-    (lambda: draw.rod_figure(1, axis_at="end"), "axis_at must be a number, got 'end'"),
-])
+@pytest.mark.parametrize(
+    "call, message",
+    [
+        (lambda: draw.box_figure(0, 1, 1), "width must be a positive number, got 0"),
+        (lambda: draw.box_figure(1, -1, 1), "length must be a positive number, got -1"),
+        (lambda: draw.box_figure(1, 1, "tall"), "height must be a positive number, got 'tall'"),
+        (lambda: draw.box_figure(1, 1, 1, origin=(0, 0)), "origin must be three numbers"),
+        (lambda: draw.box_figure(1, 1, 1, principal=np.eye(2)), "principal must be a 3x3 array"),
+        (lambda: draw.disc_figure(-1), "radius must be a positive number, got -1"),
+        (lambda: draw.rod_figure(0), "length must be a positive number, got 0"),
+        (lambda: draw.rod_figure(1, axis_at="end"), "axis_at must be a number, got 'end'"),
+    ],
+)
 def test_bad_arguments_raise_value_error(call, message):
     with pytest.raises(ValueError) as info:
         call()
@@ -101,8 +104,9 @@ def test_box_tensor_about_matches_quadrature_and_parallel_axis(origin):
     w, l, h, mass = 0.3, 0.5, 0.2, 2.0
     ours = draw.box_tensor_about(w, l, h, origin, mass)
     assert ours == pytest.approx(gauss_box_tensor(w, l, h, np.array(origin), mass), abs=1e-12)
-    exact = inertia.parallel_axis(inertia.box_inertia(mass, w, l, h), mass,
-                                  [s / 2 - o for s, o in zip((w, l, h), origin)])
+    exact = inertia.parallel_axis(
+        inertia.box_inertia(mass, w, l, h), mass, [s / 2 - o for s, o in zip((w, l, h), origin)]
+    )
     assert ours == pytest.approx(np.array(sp.Matrix(exact).evalf(), dtype=float), abs=1e-12)
 
 
@@ -114,7 +118,10 @@ def test_box_tensor_about_the_corner_is_example_3_2():
     assert tensor[1, 2] == pytest.approx(-m * l * h / 4)
 
 
-def test_box_explorer_redraws_the_state_its_sliders_show():
+def test_box_explorer_redraws_the_state_its_sliders_show(monkeypatch):
+    drawn = []
+    figure = draw.box_frame_figure
+    monkeypatch.setattr(draw, "box_frame_figure", lambda *args: drawn.append(args) or figure(*args))
     widget, default = draw.box_explorer()
     sliders, image = widget.children[0].children, widget.children[1]
     assert [s.value for s in sliders] == [0.3, 0.5, 0.2, 0.0, 0.0, 0.0]
@@ -124,15 +131,29 @@ def test_box_explorer_redraws_the_state_its_sliders_show():
     before = image.value
     sliders[3].value = 0.15
     assert image.value != before
-    assert image.value == draw.figure_png(draw.box_frame_figure(0.3, 0.5, 0.2, (0.15, 0.0, 0.0)))
+    width, length, height, origin, mass = drawn[-1]
+    assert (width, length, height, list(origin), mass) == (0.3, 0.5, 0.2, [0.15, 0.0, 0.0], 1.0)
 
 
-@pytest.mark.parametrize("call, message", [
-    (lambda: draw.box_tensor_about(0, 1, 1), "width must be a positive number, got 0"),
-    (lambda: draw.box_tensor_about(1, 1, 1, origin=(1, 2)), "origin must be three numbers"),
-    (lambda: draw.box_tensor_about(1, 1, 1, mass=-2), "mass must be a positive number, got -2"),
-    (lambda: draw.box_explorer(mass="heavy"), "mass must be a positive number, got 'heavy'"),
-])
+def test_box_frame_caption_is_the_parallel_axis_tensor():
+    """The caption's tensor against dynlib.inertia: the centroidal box tensor moved to the origin of {A}."""
+    w, l, h, origin = 0.3, 0.5, 0.2, (0.15, 0.0, 0.0)
+    centroidal = np.array(inertia.box_inertia(1.0, w, l, h), dtype=float)
+    expected = np.array(inertia.parallel_axis(centroidal, 1.0, np.subtract((w / 2, l / 2, h / 2), origin)), dtype=float)
+    fig = draw.box_frame_figure(w, l, h, origin)
+    assert str(np.round(expected, 4) + 0.0) in fig.texts[0].get_text()
+    plt.close(fig)
+
+
+@pytest.mark.parametrize(
+    "call, message",
+    [
+        (lambda: draw.box_tensor_about(0, 1, 1), "width must be a positive number, got 0"),
+        (lambda: draw.box_tensor_about(1, 1, 1, origin=(1, 2)), "origin must be three numbers"),
+        (lambda: draw.box_tensor_about(1, 1, 1, mass=-2), "mass must be a positive number, got -2"),
+        (lambda: draw.box_explorer(mass="heavy"), "mass must be a positive number, got 'heavy'"),
+    ],
+)
 def test_box_explorer_bad_arguments_raise_value_error(call, message):
     with pytest.raises(ValueError) as info:
         call()

@@ -26,9 +26,13 @@ def hand_box_centre(m, w, l, h):
 
 def hand_box_corner(m, w, l, h):
     # Example 3-2 by hand: int_0^s u**2 du = s**3/3 and int_0^W int_0^L x y = W**2 L**2 / 4.
-    return sp.Matrix([[m * (l**2 + h**2) / 3, -m * w * l / 4, -m * w * h / 4],
-                      [-m * w * l / 4, m * (w**2 + h**2) / 3, -m * l * h / 4],
-                      [-m * w * h / 4, -m * l * h / 4, m * (w**2 + l**2) / 3]])
+    return sp.Matrix(
+        [
+            [m * (l**2 + h**2) / 3, -m * w * l / 4, -m * w * h / 4],
+            [-m * w * l / 4, m * (w**2 + h**2) / 3, -m * l * h / 4],
+            [-m * w * h / 4, -m * l * h / 4, m * (w**2 + l**2) / 3],
+        ]
+    )
 
 
 # --- moments about an axis ------------------------------------------------------------------
@@ -69,8 +73,9 @@ def test_moment_of_inertia_of_a_sphere_in_spherical_coordinates():
     r, phi, theta = sp.symbols("r phi theta", positive=True)
     rho = M / (sp.Rational(4, 3) * sp.pi * R**3)
     # About z the distance squared is (r sin phi)**2; the Jacobian is r**2 sin phi; expect 2/5 M R**2.
-    value = inertia.moment_of_inertia((r * sp.sin(phi)) ** 2, rho, [(r, 0, R), (phi, 0, sp.pi), (theta, 0, 2 * sp.pi)],
-                                      jacobian=r**2 * sp.sin(phi))
+    value = inertia.moment_of_inertia(
+        (r * sp.sin(phi)) ** 2, rho, [(r, 0, R), (phi, 0, sp.pi), (theta, 0, 2 * sp.pi)], jacobian=r**2 * sp.sin(phi)
+    )
     assert sp.simplify(value - sp.Rational(2, 5) * M * R**2) == 0
 
 
@@ -85,8 +90,14 @@ def test_body_integral_gives_the_mass():
 def test_box_components_of_example_3_2():
     x, y, z = sp.symbols("x y z", real=True)
     c = inertia.inertia_components(M / (W * L * H), [(x, 0, W), (y, 0, L), (z, 0, H)])
-    expected = {"xx": M * (L**2 + H**2) / 3, "yy": M * (W**2 + H**2) / 3, "zz": M * (W**2 + L**2) / 3,
-                "xy": M * W * L / 4, "xz": M * W * H / 4, "yz": M * L * H / 4}
+    expected = {
+        "xx": M * (L**2 + H**2) / 3,
+        "yy": M * (W**2 + H**2) / 3,
+        "zz": M * (W**2 + L**2) / 3,
+        "xy": M * W * L / 4,
+        "xz": M * W * H / 4,
+        "yz": M * L * H / 4,
+    }
     for key, value in expected.items():
         assert sp.simplify(c[key] - value) == 0, key
 
@@ -101,7 +112,8 @@ def test_box_inertia_accepts_symbols_without_assumptions_and_numbers():
     m, w, l, h = sp.symbols("m w l h")
     assert (inertia.box_inertia(m, w, l, h) - hand_box_centre(m, w, l, h)).applyfunc(sp.simplify) == sp.zeros(3)
     assert numeric(inertia.box_inertia(2, 0.3, 0.5, 0.2, "corner")) == pytest.approx(
-        numeric(hand_box_corner(2, 0.3, 0.5, 0.2)), rel=1e-12)
+        numeric(hand_box_corner(2, 0.3, 0.5, 0.2)), rel=1e-12
+    )
 
 
 def test_box_corner_tensor_by_integration_equals_parallel_axis_from_centre():
@@ -128,8 +140,9 @@ def test_parallel_axis_is_even_in_the_offset():
 def test_cylinder_tensor_in_cylindrical_coordinates():
     r, t, z, h = sp.symbols("r t z h", positive=True)
     rho = M / (sp.pi * R**2 * h)
-    tensor = inertia.inertia_tensor(rho, [(r, 0, R), (t, 0, 2 * sp.pi), (z, -h / 2, h / 2)],
-                                    position=(r * sp.cos(t), r * sp.sin(t), z), jacobian=r)
+    tensor = inertia.inertia_tensor(
+        rho, [(r, 0, R), (t, 0, 2 * sp.pi), (z, -h / 2, h / 2)], position=(r * sp.cos(t), r * sp.sin(t), z), jacobian=r
+    )
     side = M * (3 * R**2 + h**2) / 12  # the textbook solid cylinder
     assert (tensor - sp.diag(side, side, M * R**2 / 2)).applyfunc(sp.simplify) == sp.zeros(3)
 
@@ -233,9 +246,9 @@ def test_symbolic_rotation_about_z_matches_hand_formula():
     Rz = sp.Matrix([[sp.cos(t), -sp.sin(t), 0], [sp.sin(t), sp.cos(t), 0], [0, 0, 1]])
     rotated = inertia.rotate_inertia(sp.diag(A, B, C), Rz)
     c, s = sp.cos(t), sp.sin(t)
-    expected = sp.Matrix([[A * c**2 + B * s**2, (A - B) * c * s, 0],
-                          [(A - B) * c * s, A * s**2 + B * c**2, 0],
-                          [0, 0, C]])
+    expected = sp.Matrix(
+        [[A * c**2 + B * s**2, (A - B) * c * s, 0], [(A - B) * c * s, A * s**2 + B * c**2, 0], [0, 0, C]]
+    )
     assert (rotated - expected).applyfunc(sp.simplify) == sp.zeros(3)
 
 
@@ -259,11 +272,14 @@ def test_pseudo_inertia_of_a_general_link_matches_the_classical_form():
     tensor = sp.Matrix([[Ixx, -Ixy, -Ixz], [-Ixy, Iyy, -Iyz], [-Ixz, -Iyz, Izz]])
     # The textbook form (Paul; Fu, Gonzalez and Lee), written with moments about the centre of
     # mass and the products I_xy = int x y dm, shifted to the frame origin by m c c^T.
-    classical = sp.Matrix([
-        [(-Ixx + Iyy + Izz) / 2 + M * cx**2, Ixy + M * cx * cy, Ixz + M * cx * cz, M * cx],
-        [Ixy + M * cx * cy, (Ixx - Iyy + Izz) / 2 + M * cy**2, Iyz + M * cy * cz, M * cy],
-        [Ixz + M * cx * cz, Iyz + M * cy * cz, (Ixx + Iyy - Izz) / 2 + M * cz**2, M * cz],
-        [M * cx, M * cy, M * cz, M]])
+    classical = sp.Matrix(
+        [
+            [(-Ixx + Iyy + Izz) / 2 + M * cx**2, Ixy + M * cx * cy, Ixz + M * cx * cz, M * cx],
+            [Ixy + M * cx * cy, (Ixx - Iyy + Izz) / 2 + M * cy**2, Iyz + M * cy * cz, M * cy],
+            [Ixz + M * cx * cz, Iyz + M * cy * cz, (Ixx + Iyy - Izz) / 2 + M * cz**2, M * cz],
+            [M * cx, M * cy, M * cz, M],
+        ]
+    )
     J = inertia.pseudo_inertia(M, (cx, cy, cz), tensor)
     assert (J - classical).applyfunc(sp.expand) == sp.zeros(4)
 
@@ -278,8 +294,11 @@ def test_pseudo_inertia_round_trip_symbolic():
 
 
 def test_pseudo_inertia_round_trip_numeric():
-    tensor = numeric(inertia.rotate_inertia(numeric(hand_box_centre(2, 0.3, 0.5, 0.2)),
-                                            Rotation.from_euler("xyz", [0.3, 0.2, 0.1]).as_matrix()))
+    tensor = numeric(
+        inertia.rotate_inertia(
+            numeric(hand_box_centre(2, 0.3, 0.5, 0.2)), Rotation.from_euler("xyz", [0.3, 0.2, 0.1]).as_matrix()
+        )
+    )
     mass, com, back = inertia.inertia_from_pseudo(inertia.pseudo_inertia(2.0, [0.1, -0.2, 0.3], tensor))
     assert float(mass) == 2.0
     assert numeric(com).ravel() == pytest.approx([0.1, -0.2, 0.3])
@@ -296,6 +315,7 @@ def test_pseudo_inertia_matches_scipy_integration_over_an_offset_box():
         def f(z, y, x):
             r = (x, y, z, 1.0)
             return r[i] * r[j] * rho
+
         value, _ = integrate.tplquad(f, lo[0], hi[0], lo[1], hi[1], lo[2], hi[2])
         return value
 
@@ -308,19 +328,25 @@ def test_pseudo_inertia_matches_scipy_integration_over_an_offset_box():
 # --- bad input --------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("tensor, message", [
-    ([[1, 0], [0, 1]], "inertia must be a 3x3 matrix, got shape (2, 2)"),
-    ("heavy", "inertia must be a 3x3 matrix"),
-    ([[1, 0, 0], [0, sp.I, 0], [0, 0, 1]], "inertia must have real entries"),
-    ([[1, 0.5, 0], [0, 1, 0], [0, 0, 1]], "inertia must be symmetric, but entry (0, 1) is 0.5"),
-    (sp.Matrix([[M, W, 0], [L, M, 0], [0, 0, M]]), "inertia must be symmetric"),
-    (np.diag([-1.0, 5.0, 5.0]), "not positive semi-definite: it has the negative principal moment -1"),
-    (np.diag([1.0, 1.0, 3.0]), "violates the triangle inequality of principal moments: 3 > 1 + 1"),
-    (np.diag([0.0, 1.0, 2.0]), "violates the triangle inequality"),
-    (sp.diag(-M, W, W), "not positive semi-definite: I_xx = -M is negative"),
-    (sp.diag(M, W, M + W + 1), "violates the triangle inequality: I_xx + I_yy < I_zz"),
-    (sp.Matrix([[M, 2 * M, 0], [2 * M, M, 0], [0, 0, M]]), "not positive semi-definite: a principal minor is negative"),
-])
+@pytest.mark.parametrize(
+    "tensor, message",
+    [
+        ([[1, 0], [0, 1]], "inertia must be a 3x3 matrix, got shape (2, 2)"),
+        ("heavy", "inertia must be a 3x3 matrix"),
+        ([[1, 0, 0], [0, sp.I, 0], [0, 0, 1]], "inertia must have real entries"),
+        ([[1, 0.5, 0], [0, 1, 0], [0, 0, 1]], "inertia must be symmetric, but entry (0, 1) is 0.5"),
+        (sp.Matrix([[M, W, 0], [L, M, 0], [0, 0, M]]), "inertia must be symmetric"),
+        (np.diag([-1.0, 5.0, 5.0]), "not positive semi-definite: it has the negative principal moment -1"),
+        (np.diag([1.0, 1.0, 3.0]), "violates the triangle inequality of principal moments: 3 > 1 + 1"),
+        (np.diag([0.0, 1.0, 2.0]), "violates the triangle inequality"),
+        (sp.diag(-M, W, W), "not positive semi-definite: I_xx = -M is negative"),
+        (sp.diag(M, W, M + W + 1), "violates the triangle inequality: I_xx + I_yy < I_zz"),
+        (
+            sp.Matrix([[M, 2 * M, 0], [2 * M, M, 0], [0, 0, M]]),
+            "not positive semi-definite: a principal minor is negative",
+        ),
+    ],
+)
 def test_check_inertia_rejects(tensor, message):
     with pytest.raises(ValueError) as info:
         inertia.check_inertia(tensor)
@@ -334,47 +360,60 @@ def test_check_inertia_names_the_argument_and_accepts_idealised_bodies():
     assert inertia.check_inertia(inertia.rod_inertia(M, L)) == inertia.rod_inertia(M, L)
 
 
-@pytest.mark.parametrize("call, message", [
-    (lambda: inertia.disc_moment(0, 1), "mass must be positive, got 0"),
-    (lambda: inertia.disc_moment(1, -2), "radius must be positive, got -2"),
-    (lambda: inertia.rod_moment(-M, L), "mass must be positive, got -M"),
-    (lambda: inertia.rod_moment(1, [1, 2]), "length must be a real scalar"),
-    (lambda: inertia.rod_moment(1, 1, axis_at=sp.I), "axis_at must be a real scalar"),
-    (lambda: inertia.box_inertia(1, 1, 0, 1), "length must be positive, got 0"),
-    (lambda: inertia.box_inertia(1, 1, 1, -H), "height must be positive, got -H"),
-    (lambda: inertia.box_inertia(1, 1, 1, 1, about="edge"), "about must be 'centre' or 'corner', got 'edge'"),
-    (lambda: inertia.parallel_axis_moment(-1, 1, 1), "moment_com must be non-negative, got -1"),
-    (lambda: inertia.parallel_axis(np.eye(3), 0, (1, 0, 0)), "mass must be positive, got 0"),
-    (lambda: inertia.parallel_axis(np.eye(3), 1, (1, 0)), "offset must be a 3-vector, got shape (2, 1)"),
-    (lambda: inertia.parallel_axis(np.diag([1, 1, 5]), 1, (1, 0, 0)), "inertia_com violates the triangle inequality"),
-    (lambda: inertia.body_integral(1, 1, []), "region must name at least one variable"),
-    (lambda: inertia.body_integral(1, 1, [(1, 0, 1)]), "region entries must be (variable, lower, upper)"),
-    (lambda: inertia.body_integral(1, 1, 5), "region must be a list of (variable, lower, upper)"),
-    (lambda: inertia.inertia_components(1, [(sp.Symbol("x"), 0, 1)]),
-     "position is needed unless region has exactly three"),
-    (lambda: inertia.tensor_from_components({"xx": 1, "yy": 1, "zz": 1}), "missing xy, xz, yz"),
-    (lambda: inertia.principal_axes(hand_box_centre(M, W, L, H)),
-     "needs a numeric tensor; substitute values for H, L, M, W"),
-    (lambda: inertia.principal_moments(hand_box_corner(M, W, L, H)), "roots of an irreducible cubic"),
-    (lambda: inertia.exact_principal_axes(corner_box_numeric()), "roots of an irreducible cubic"),
-    (lambda: inertia.pseudo_inertia(1, (0, 0, 0, 1), np.eye(3)), "com must be a 3-vector, got shape (4, 1)"),
-    (lambda: inertia.pseudo_inertia(-1, (0, 0, 0), np.eye(3)), "mass must be positive, got -1"),
-    (lambda: inertia.inertia_from_pseudo(np.eye(3)), "J must be a 4x4 matrix, got shape (3, 3)"),
-    (lambda: inertia.inertia_from_pseudo(np.diag([1, 1, 1, 0])), "J[3, 3] is the mass and must be positive, got 0"),
-    (lambda: inertia.inertia_from_pseudo(np.triu(np.ones((4, 4)))), "J must be symmetric, but entry (0, 1) is 1"),
-    (lambda: inertia.inertia_from_pseudo(np.diag([-1, 1, 1, 1])), "inertia recovered from J violates the triangle"),
-])
+@pytest.mark.parametrize(
+    "call, message",
+    [
+        (lambda: inertia.disc_moment(0, 1), "mass must be positive, got 0"),
+        (lambda: inertia.disc_moment(1, -2), "radius must be positive, got -2"),
+        (lambda: inertia.rod_moment(-M, L), "mass must be positive, got -M"),
+        (lambda: inertia.rod_moment(1, [1, 2]), "length must be a real scalar"),
+        (lambda: inertia.rod_moment(1, 1, axis_at=sp.I), "axis_at must be a real scalar"),
+        (lambda: inertia.box_inertia(1, 1, 0, 1), "length must be positive, got 0"),
+        (lambda: inertia.box_inertia(1, 1, 1, -H), "height must be positive, got -H"),
+        (lambda: inertia.box_inertia(1, 1, 1, 1, about="edge"), "about must be 'centre' or 'corner', got 'edge'"),
+        (lambda: inertia.parallel_axis_moment(-1, 1, 1), "moment_com must be non-negative, got -1"),
+        (lambda: inertia.parallel_axis(np.eye(3), 0, (1, 0, 0)), "mass must be positive, got 0"),
+        (lambda: inertia.parallel_axis(np.eye(3), 1, (1, 0)), "offset must be a 3-vector, got shape (2, 1)"),
+        (
+            lambda: inertia.parallel_axis(np.diag([1, 1, 5]), 1, (1, 0, 0)),
+            "inertia_com violates the triangle inequality",
+        ),
+        (lambda: inertia.body_integral(1, 1, []), "region must name at least one variable"),
+        (lambda: inertia.body_integral(1, 1, [(1, 0, 1)]), "region entries must be (variable, lower, upper)"),
+        (lambda: inertia.body_integral(1, 1, 5), "region must be a list of (variable, lower, upper)"),
+        (
+            lambda: inertia.inertia_components(1, [(sp.Symbol("x"), 0, 1)]),
+            "position is needed unless region has exactly three",
+        ),
+        (lambda: inertia.tensor_from_components({"xx": 1, "yy": 1, "zz": 1}), "missing xy, xz, yz"),
+        (
+            lambda: inertia.principal_axes(hand_box_centre(M, W, L, H)),
+            "needs a numeric tensor; substitute values for H, L, M, W",
+        ),
+        (lambda: inertia.principal_moments(hand_box_corner(M, W, L, H)), "roots of an irreducible cubic"),
+        (lambda: inertia.exact_principal_axes(corner_box_numeric()), "roots of an irreducible cubic"),
+        (lambda: inertia.pseudo_inertia(1, (0, 0, 0, 1), np.eye(3)), "com must be a 3-vector, got shape (4, 1)"),
+        (lambda: inertia.pseudo_inertia(-1, (0, 0, 0), np.eye(3)), "mass must be positive, got -1"),
+        (lambda: inertia.inertia_from_pseudo(np.eye(3)), "J must be a 4x4 matrix, got shape (3, 3)"),
+        (lambda: inertia.inertia_from_pseudo(np.diag([1, 1, 1, 0])), "J[3, 3] is the mass and must be positive, got 0"),
+        (lambda: inertia.inertia_from_pseudo(np.triu(np.ones((4, 4)))), "J must be symmetric, but entry (0, 1) is 1"),
+        (lambda: inertia.inertia_from_pseudo(np.diag([-1, 1, 1, 1])), "inertia recovered from J violates the triangle"),
+    ],
+)
 def test_bad_arguments_raise_value_error_naming_them(call, message):
     with pytest.raises(ValueError) as info:
         call()
     assert message in str(info.value)
 
 
-@pytest.mark.parametrize("rotation, message", [
-    ([[1, 0, 0], [0, 1, 0]], "rotation must be a 3x3 matrix, got shape (2, 3)"),
-    (2 * np.eye(3), "rotation must be orthonormal"),
-    (np.diag([1, 1, -1]), "rotation must have determinant +1"),
-])
+@pytest.mark.parametrize(
+    "rotation, message",
+    [
+        ([[1, 0, 0], [0, 1, 0]], "rotation must be a 3x3 matrix, got shape (2, 3)"),
+        (2 * np.eye(3), "rotation must be orthonormal"),
+        (np.diag([1, 1, -1]), "rotation must have determinant +1"),
+    ],
+)
 def test_rotate_inertia_rejects_non_rotations(rotation, message):
     with pytest.raises(ValueError) as info:
         inertia.rotate_inertia(np.eye(3), rotation)

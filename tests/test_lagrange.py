@@ -23,7 +23,7 @@ def cart_pendulum():
 
 
 def test_spring_with_damper_matches_hand_equation():
-    x, = coordinates("x")
+    (x,) = coordinates("x")
     m, c, k, F = sp.symbols("m c k F")
     xd = x.diff(t)
     r = lagrange.lagrange_equations(m * xd**2 / 2, k * x**2 / 2, x, dissipation=c * xd**2 / 2, W=F * x)
@@ -49,7 +49,9 @@ def test_cart_pendulum_mass_matrix_by_hand(cart_pendulum):
     form = lagrange.manipulator_form(cart_pendulum)
     assert all(_zero(e) for e in form.M - expected)
     # the only velocity term: -m l sin(theta) thetad^2 in the cart's equation
-    assert all(_zero(e) for e in form.C * sp.Matrix(form.qd) - sp.Matrix([-m * l * sp.sin(theta) * theta.diff(t) ** 2, 0]))
+    assert all(
+        _zero(e) for e in form.C * sp.Matrix(form.qd) - sp.Matrix([-m * l * sp.sin(theta) * theta.diff(t) ** 2, 0])
+    )
 
 
 def test_coefficient_form_reassembles_the_equations(cart_pendulum):
@@ -57,13 +59,13 @@ def test_coefficient_form_reassembles_the_equations(cart_pendulum):
     D = lagrange.chapter_coefficients(form)
     qd, qdd, n = form.qd, form.qdd, 2
     for i in range(n):
-        rebuilt = sum(D[f"D{i+1}{j+1}"] * qdd[j] for j in range(n))
-        rebuilt += sum(D[f"D{i+1}{j+1}{k+1}"] * qd[j] * qd[k] for j in range(n) for k in range(n))
-        rebuilt += D[f"D{i+1}"]
+        rebuilt = sum(D[f"D{i + 1}{j + 1}"] * qdd[j] for j in range(n))
+        rebuilt += sum(D[f"D{i + 1}{j + 1}{k + 1}"] * qd[j] * qd[k] for j in range(n) for k in range(n))
+        rebuilt += D[f"D{i + 1}"]
         assert _zero(rebuilt - cart_pendulum.lhs[i])
         for j in range(n):
             for k in range(n):
-                assert D[f"D{i+1}{j+1}{k+1}"] == D[f"D{i+1}{k+1}{j+1}"]
+                assert D[f"D{i + 1}{j + 1}{k + 1}"] == D[f"D{i + 1}{k + 1}{j + 1}"]
 
 
 def test_mdot_minus_2c_is_skew_symmetric(cart_pendulum):
@@ -149,7 +151,7 @@ def test_nonlinear_system_has_no_linear_form(cart_pendulum):
 
 
 def test_velocity_linear_kinetic_energy_is_rejected():
-    x, = coordinates("x")
+    (x,) = coordinates("x")
     with pytest.raises(ValueError, match="kinetic energy must be quadratic in the velocities"):
         lagrange.manipulator_form(lagrange.lagrange_equations(x.diff(t) ** 2 / 2 + x * x.diff(t) ** 3, 0, [x]))
 
@@ -164,7 +166,7 @@ def test_numeric_model_parameter_errors(cart_pendulum):
 
 
 def test_time_dependent_model_is_rejected():
-    x, = coordinates("x")
+    (x,) = coordinates("x")
     r = lagrange.lagrange_equations(x.diff(t) ** 2 / 2, sp.cos(t) * x**2, [x])
     with pytest.raises(ValueError, match="depends explicitly on time"):
         lagrange.numeric_model(r, {})
@@ -174,7 +176,9 @@ def test_numeric_model_shape_errors(cart_pendulum):
     model = lagrange.numeric_model(cart_pendulum, {"mc": 1, "m": 1, "l": 1, "g": 1})
     with pytest.raises(ValueError, match=r"q: expected shape \(2,\) or \(N, 2\), the same for q, got \(3,\)"):
         model.mass_matrix([0.0, 0.0, 0.0])
-    with pytest.raises(ValueError, match=r"qd: expected shape \(2,\) or \(N, 2\), the same for q, qd, qdd, got \(4, 2\)"):
+    with pytest.raises(
+        ValueError, match=r"qd: expected shape \(2,\) or \(N, 2\), the same for q, qd, qdd, got \(4, 2\)"
+    ):
         model.inverse_dynamics(np.zeros((5, 2)), np.zeros((4, 2)), np.zeros((5, 2)))
     with pytest.raises(ValueError, match=r"q, qd, tau: expected 2 values each, got 2, 2, 1"):
         model.acceleration(np.zeros(2), np.zeros(2), np.zeros(1))
@@ -194,14 +198,22 @@ def test_free_parameters_give_the_model_built_with_those_values(cart_pendulum, f
         substituted = lagrange.numeric_model(cart_pendulum, {**fixed, **values})
         q, qd, qdd = rng.normal(size=(3, 6, 2))
         tau = substituted.inverse_dynamics(q, qd, qdd)
-        for method, args in [("mass_matrix", (q,)), ("coriolis_matrix", (q, qd)), ("gravity_terms", (q,)),
-                             ("velocity_terms", (q, qd)), ("bias", (q, qd)), ("inverse_dynamics", (q, qd, qdd)),
-                             ("acceleration", (q, qd, tau)), ("energy", (q, qd))]:
+        for method, args in [
+            ("mass_matrix", (q,)),
+            ("coriolis_matrix", (q, qd)),
+            ("gravity_terms", (q,)),
+            ("velocity_terms", (q, qd)),
+            ("bias", (q, qd)),
+            ("inverse_dynamics", (q, qd, qdd)),
+            ("acceleration", (q, qd, tau)),
+            ("energy", (q, qd)),
+        ]:
             expected = getattr(substituted, method)(*args)
             assert np.allclose(getattr(bound, method)(*args), expected, rtol=1e-12, atol=1e-12), method
             one = tuple(a[0] for a in args)
-            assert np.allclose(getattr(bound, method)(*one), getattr(substituted, method)(*one),
-                               rtol=1e-12, atol=1e-12), method
+            assert np.allclose(
+                getattr(bound, method)(*one), getattr(substituted, method)(*one), rtol=1e-12, atol=1e-12
+            ), method
         assert bound.parameters == substituted.parameters
 
 
@@ -221,26 +233,37 @@ def test_binding_values_leaves_the_free_model_unchanged(cart_pendulum):
     assert long.mass_matrix(q)[1, 1] == pytest.approx(0.7 * 4.0)
     assert model.free == ("l",) and sp.Symbol("l") not in model.parameters
     assert long.with_parameters(l=0.5).mass_matrix(q) == pytest.approx(short.mass_matrix(q))
-    with pytest.raises(ValueError, match=r"model: the free parameters \['l'\] have no values; use "
-                                         r"model.with_parameters\(l=...\)"):
+    with pytest.raises(
+        ValueError,
+        match=r"model: the free parameters \['l'\] have no values; use "
+        r"model.with_parameters\(l=...\)",
+    ):
         model.mass_matrix(q)
     with pytest.raises(ValueError, match=r"free parameters \['l'\] have no values"):
         model.acceleration(np.zeros(2), np.zeros(2), np.zeros(2))
 
 
 def test_free_parameter_errors_name_the_parameters(cart_pendulum):
-    with pytest.raises(ValueError, match=r"free: \['L', 'mass'\] are not parameters of the model; its "
-                                         r"parameters are \['g', 'l', 'm', 'mc'\]"):
+    with pytest.raises(
+        ValueError,
+        match=r"free: \['L', 'mass'\] are not parameters of the model; its "
+        r"parameters are \['g', 'l', 'm', 'mc'\]",
+    ):
         lagrange.numeric_model(cart_pendulum, CART_VALUES, free=("L", "m", "mass"))
     with pytest.raises(ValueError, match=r"free: \['l'\] named more than once"):
         lagrange.numeric_model(cart_pendulum, {"mc": 1, "m": 1, "g": 1}, free=("l", "l"))
     with pytest.raises(ValueError, match="params: 'l' is also in free"):
         lagrange.numeric_model(cart_pendulum, CART_VALUES, free=("l",))
-    with pytest.raises(ValueError, match=r"no value for the parameter\(s\) \['g'\] \(give them, or list them in free\)"):
+    with pytest.raises(
+        ValueError, match=r"no value for the parameter\(s\) \['g'\] \(give them, or list them in free\)"
+    ):
         lagrange.numeric_model(cart_pendulum, {"mc": 1, "m": 1}, free=("l",))
     model = lagrange.numeric_model(cart_pendulum, {"mc": 1, "m": 1}, free=("l", "g"))
-    with pytest.raises(ValueError, match=r"with_parameters: \['L'\] are not free parameters of the model; its "
-                                         r"free parameters are \['l', 'g'\]"):
+    with pytest.raises(
+        ValueError,
+        match=r"with_parameters: \['L'\] are not free parameters of the model; its "
+        r"free parameters are \['l', 'g'\]",
+    ):
         model.with_parameters(l=1.0, g=9.81, L=2.0)
     with pytest.raises(ValueError, match=r"with_parameters: no value for the free parameter\(s\) \['g'\]"):
         model.with_parameters(l=1.0)

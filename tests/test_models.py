@@ -28,7 +28,7 @@ def arm():
 
 def test_pendulum_against_newton():
     result = models.simple_pendulum()
-    theta, = result.q
+    (theta,) = result.q
     r = sp.Matrix([l * sp.sin(theta), -l * sp.cos(theta)])
     a = r.diff(t, 2)
     # Newton along the tangent e_theta: rod tension has no component there, gravity
@@ -41,7 +41,7 @@ def test_pendulum_against_newton():
 
 def test_pendulum_matches_chapter_print():
     result = models.simple_pendulum()
-    theta, = result.q
+    (theta,) = result.q
     thd = theta.diff(t)
     assert _zero(result.K - m * l**2 * thd**2 / 2)
     assert _zero(result.P + m * g * l * sp.cos(theta))
@@ -68,8 +68,9 @@ def test_two_link_against_newton(arm):
 def test_two_link_energies_match_chapter_print(arm):
     th1, th2 = arm.q
     w1, w2 = th1.diff(t), th2.diff(t)
-    K_printed = ((m1 + m2) * d1**2 * w1**2 / 2 + m2 * d2**2 * (w1 + w2) ** 2 / 2
-                 + m2 * d1 * d2 * sp.cos(th2) * (w1**2 + w1 * w2))
+    K_printed = (
+        (m1 + m2) * d1**2 * w1**2 / 2 + m2 * d2**2 * (w1 + w2) ** 2 / 2 + m2 * d1 * d2 * sp.cos(th2) * (w1**2 + w1 * w2)
+    )
     P_printed = -(m1 + m2) * g * d1 * sp.cos(th1) - m2 * g * d2 * sp.cos(th1 + th2)
     assert _zero(arm.K - K_printed)
     assert _zero(arm.P - P_printed)
@@ -81,9 +82,17 @@ def test_two_link_coefficients_by_hand(arm):
     D = lagrange.chapter_coefficients(lagrange.manipulator_form(arm))
     expected = {
         "D11": (m1 + m2) * d1**2 + m2 * d2**2 + 2 * m2 * d1 * d2 * c2,
-        "D12": m2 * (d2**2 + d1 * d2 * c2), "D21": m2 * (d2**2 + d1 * d2 * c2), "D22": m2 * d2**2,
-        "D111": 0, "D122": -m2 * d1 * d2 * s2, "D211": m2 * d1 * d2 * s2, "D222": 0,
-        "D112": -m2 * d1 * d2 * s2, "D121": -m2 * d1 * d2 * s2, "D212": 0, "D221": 0,
+        "D12": m2 * (d2**2 + d1 * d2 * c2),
+        "D21": m2 * (d2**2 + d1 * d2 * c2),
+        "D22": m2 * d2**2,
+        "D111": 0,
+        "D122": -m2 * d1 * d2 * s2,
+        "D211": m2 * d1 * d2 * s2,
+        "D222": 0,
+        "D112": -m2 * d1 * d2 * s2,
+        "D121": -m2 * d1 * d2 * s2,
+        "D212": 0,
+        "D221": 0,
         "D1": (m1 + m2) * g * d1 * sp.sin(th1) + m2 * g * d2 * sp.sin(th1 + th2),
         "D2": m2 * g * d2 * sp.sin(th1 + th2),
     }
@@ -100,7 +109,7 @@ def test_two_link_mdot_minus_2c_skew(arm):
 
 def test_spring_mass_fixed_support_by_hand():
     result = models.spring_mass_damper()
-    x1, = result.q
+    (x1,) = result.q
     expected = M1 * x1.diff(t, 2) + c * x1.diff(t) + k * x1 - M1 * g - F
     assert _zero(result.lhs[0] - result.Q[0] - expected)
     Mm, C, K, f = lagrange.linear_form(result)
@@ -146,11 +155,14 @@ def test_pendulum_period_against_series_and_known_value():
     assert models.pendulum_period(np.pi / 2, 1.0, 1.0) == pytest.approx(4 * 1.8540746773013719, rel=1e-14)
 
 
-@pytest.mark.parametrize("kwargs, message", [
-    (dict(amplitude=np.pi), r"amplitude: expected finite angles with \|amplitude\| < pi"),
-    (dict(l=0.0), r"l: expected a finite number > 0, got 0.0"),
-    (dict(g=-9.81), r"g: expected a finite number > 0"),
-])
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        (dict(amplitude=np.pi), r"amplitude: expected finite angles with \|amplitude\| < pi"),
+        (dict(l=0.0), r"l: expected a finite number > 0, got 0.0"),
+        (dict(g=-9.81), r"g: expected a finite number > 0"),
+    ],
+)
 def test_pendulum_period_bad_input(kwargs, message):
     args = dict(amplitude=1.0, l=1.0, g=9.81) | kwargs
     with pytest.raises(ValueError, match=message):

@@ -37,7 +37,12 @@ def test_torque_split_total_is_the_models_inverse_dynamics(arm, motion):
     assert [ax.get_title() for ax in fig.axes] == ["shoulder", "elbow"]
     for j, ax in enumerate(fig.axes):
         lines = ax.get_lines()
-        assert [line.get_label().split()[0] for line in lines] == ["inertia", "centripetal/Coriolis", "gravity", "total"]
+        assert [line.get_label().split()[0] for line in lines] == [
+            "inertia",
+            "centripetal/Coriolis",
+            "gravity",
+            "total",
+        ]
         for line, expected in zip(lines, (inertia, velocity, gravity, tau)):
             assert line.get_xdata() == pytest.approx(t)
             assert line.get_ydata() == pytest.approx(expected[:, j], abs=1e-12)
@@ -58,14 +63,22 @@ def test_torque_split_of_one_joint_accepts_1d_arrays():
         (dict(velocity_terms=np.zeros((4, 2))), r"velocity_terms: expected shape \(5, n\)"),
         (dict(gravity_terms=np.zeros((5, 3))), "gravity_terms: expected 2 joint columns"),
         (dict(inertia_terms=np.full((5, 2), np.nan)), r"inertia_terms: non-finite value at t\[0\], joint 1"),
-        (dict(gravity_terms=np.array([[0, 0]] * 4 + [[0, np.inf]])), r"gravity_terms: non-finite value at t\[4\], joint 2"),
+        (
+            dict(gravity_terms=np.array([[0, 0]] * 4 + [[0, np.inf]])),
+            r"gravity_terms: non-finite value at t\[4\], joint 2",
+        ),
         (dict(t=np.zeros((5, 1))), "t: expected a 1-D array"),
         (dict(joint_names=["only one"]), "joint_names: expected 2 names"),
     ],
 )
 def test_torque_split_bad_input_names_the_argument(change, message):
-    args = dict(t=np.linspace(0, 1, 5), inertia_terms=np.zeros((5, 2)), velocity_terms=np.zeros((5, 2)),
-                gravity_terms=np.ones((5, 2)), joint_names=None)
+    args = dict(
+        t=np.linspace(0, 1, 5),
+        inertia_terms=np.zeros((5, 2)),
+        velocity_terms=np.zeros((5, 2)),
+        gravity_terms=np.ones((5, 2)),
+        joint_names=None,
+    )
     args.update(change)
     with pytest.raises(ValueError, match=message):
         plots.plot_torque_split(**args)

@@ -21,8 +21,19 @@ def test_pendulum_by_hand():
 
 def test_vertical_slider_by_hand():
     """A prismatic joint along the base z axis, gravity along -z: f = (m + I_a) qdd + m g."""
-    chain = SerialChain([Link(dh=(0.4, 0.1, 0, 0), joint="prismatic", mass=3.0, com=(0.2, 0.1, -0.3),
-                              inertia=np.diag([0.1, 0.2, 0.25]), actuator_inertia=0.5)], gravity=(0, 0, -9.81))
+    chain = SerialChain(
+        [
+            Link(
+                dh=(0.4, 0.1, 0, 0),
+                joint="prismatic",
+                mass=3.0,
+                com=(0.2, 0.1, -0.3),
+                inertia=np.diag([0.1, 0.2, 0.25]),
+                actuator_inertia=0.5,
+            )
+        ],
+        gravity=(0, 0, -9.81),
+    )
     q, qd, qdd = np.array([[0.5], [1.5]]), np.array([[2.0], [-1.0]]), np.array([[1.0], [-3.0]])
     assert np.allclose(chain.inverse_dynamics(q, qd, qdd), 3.5 * qdd + 3.0 * 9.81, atol=1e-12)
 
@@ -34,12 +45,20 @@ def test_two_link_arm_by_hand(random_states):
     q, qd, qdd = random_states(11, 2)
     s1, s2, c2, s12 = np.sin(q[:, 0]), np.sin(q[:, 1]), np.cos(q[:, 1]), np.sin(q[:, 0] + q[:, 1])
     t1, t2 = qd[:, 0], qd[:, 1]
-    tau1 = (((m1 + m2) * d1**2 + m2 * d2**2 + 2 * m2 * d1 * d2 * c2) * qdd[:, 0]
-            + (m2 * d2**2 + m2 * d1 * d2 * c2) * qdd[:, 1]
-            - 2 * m2 * d1 * d2 * s2 * t1 * t2 - m2 * d1 * d2 * s2 * t2**2
-            + (m1 + m2) * g * d1 * s1 + m2 * g * d2 * s12)
-    tau2 = ((m2 * d2**2 + m2 * d1 * d2 * c2) * qdd[:, 0] + m2 * d2**2 * qdd[:, 1]
-            + m2 * d1 * d2 * s2 * t1**2 + m2 * g * d2 * s12)
+    tau1 = (
+        ((m1 + m2) * d1**2 + m2 * d2**2 + 2 * m2 * d1 * d2 * c2) * qdd[:, 0]
+        + (m2 * d2**2 + m2 * d1 * d2 * c2) * qdd[:, 1]
+        - 2 * m2 * d1 * d2 * s2 * t1 * t2
+        - m2 * d1 * d2 * s2 * t2**2
+        + (m1 + m2) * g * d1 * s1
+        + m2 * g * d2 * s12
+    )
+    tau2 = (
+        (m2 * d2**2 + m2 * d1 * d2 * c2) * qdd[:, 0]
+        + m2 * d2**2 * qdd[:, 1]
+        + m2 * d1 * d2 * s2 * t1**2
+        + m2 * g * d2 * s12
+    )
     assert np.allclose(chain.inverse_dynamics(q, qd, qdd), np.stack([tau1, tau2], axis=-1), atol=1e-12)
 
 
@@ -68,8 +87,13 @@ def test_gravity_terms_are_the_gradient_of_the_potential_energy(random_chain, ra
     chain = random_chain(3)
     q, _, _ = random_states(3, chain.n)
     step = 1e-6
-    gradient = np.stack([(chain.potential_energy(q + step * e) - chain.potential_energy(q - step * e)) / (2 * step)
-                         for e in np.eye(chain.n)], axis=-1)
+    gradient = np.stack(
+        [
+            (chain.potential_energy(q + step * e) - chain.potential_energy(q - step * e)) / (2 * step)
+            for e in np.eye(chain.n)
+        ],
+        axis=-1,
+    )
     assert np.allclose(chain.gravity_terms(q), gradient, atol=1e-7)
 
 

@@ -154,7 +154,10 @@ def test_bad_inputs_name_the_argument(arm):
     cases = [
         (dict(q0=[np.nan, 0.0]), r"q0: expected finite values"),
         (dict(qd0=[0.0]), r"qd0: expected 2 values \(one per coordinate\), got shape \(1,\)"),
-        (dict(q0=[0.0, 0.0, 0.0], qd0=[0.0, 0.0, 0.0]), r"q0: expected 2 values \(one per coordinate\), got shape \(3,\)"),
+        (
+            dict(q0=[0.0, 0.0, 0.0], qd0=[0.0, 0.0, 0.0]),
+            r"q0: expected 2 values \(one per coordinate\), got shape \(3,\)",
+        ),
         (dict(rtol=0.0), r"rtol: expected a finite number > 0, got 0.0"),
         (dict(atol=-1e-9), r"atol: expected a finite number > 0"),
         (dict(t=times[::-1]), r"t: expected finite, strictly increasing"),
@@ -172,8 +175,11 @@ def test_bad_inputs_name_the_argument(arm):
 
 
 def test_model_without_dynamics_is_rejected():
-    with pytest.raises(ValueError, match=r"model: expected a numeric model with n, acceleration, bias, energy, "
-                                         r"inverse_dynamics, mass_matrix, got object"):
+    with pytest.raises(
+        ValueError,
+        match=r"model: expected a numeric model with n, acceleration, bias, energy, "
+        r"inverse_dynamics, mass_matrix, got object",
+    ):
         simulate.forward_dynamics_trajectory(object(), [0.0], [0.0], [0.0, 1.0])
 
 
