@@ -271,8 +271,12 @@ class CompiledChain(GeneratedModel):
         self._sizes = (n * n, n * n + n)
         tape, tau = Tape(), sp.symbols(f"tau_1:{n + 1}")
         qdd = solve_on_tape(form.D, [t - b for t, b in zip(tau, form.h + form.c)], tape)
-        self._qdd = sp.lambdify((*form.q, *form.qd, *tau), qdd, modules="math",
-                                cse=lambda found: (needed_steps(form.steps + tape.steps, qdd), found))
+        self._qdd = sp.lambdify(
+            (*form.q, *form.qd, *tau),
+            qdd,
+            modules="math",
+            cse=lambda found: (needed_steps(form.steps + tape.steps, qdd), found),
+        )
 
     def terms(self, q: object, qd: object) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(D, h, c)`` for one state (arrays (n, n), (n,), (n,)) or many ((N, ...)). See the class docstring."""

@@ -189,7 +189,7 @@ def _check_symbolic_moments(matrix, name, triangle):
         raise ValueError(f"{name} is not positive semi-definite: a principal minor is negative")
 
 
-def check_rotation(rotation, name="rotation"):
+def check_rotation(rotation: object, name: str = "rotation") -> sp.Matrix:
     """Check that ``rotation`` is a proper rotation matrix (``R^T R = E``, ``det R = +1``).
 
     Numeric matrices are checked with a tolerance of 1e-9; symbolic ones are simplified.
@@ -218,7 +218,7 @@ def check_rotation(rotation, name="rotation"):
 # --- integration over a body --------------------------------------------------------------
 
 
-def body_integral(integrand, density, region, jacobian=1):
+def body_integral(integrand: object, density: object, region: object, jacobian: object = 1) -> sp.Expr:
     """Integrate ``integrand * density * jacobian`` over a region, exactly.
 
     This is the "integral of f dm" of section 3.1 with ``dm = density * jacobian * du dv ...``.
@@ -241,7 +241,7 @@ def body_integral(integrand, density, region, jacobian=1):
     return sp.simplify(sp.integrate(integrand * density * jacobian, *limits))
 
 
-def moment_of_inertia(distance_squared, density, region, jacobian=1):
+def moment_of_inertia(distance_squared: object, density: object, region: object, jacobian: object = 1) -> sp.Expr:
     """Moment of inertia about an axis, ``I = integral of r**2 dm`` (3.3).
 
     Parameters
@@ -259,7 +259,7 @@ def moment_of_inertia(distance_squared, density, region, jacobian=1):
     return body_integral(distance_squared, density, region, jacobian)
 
 
-def disc_moment(mass, radius):
+def disc_moment(mass: object, radius: object) -> sp.Expr:
     """Moment of inertia of a uniform disc about its axis of symmetry, by integration (3.4).
 
     The disc has surface density ``mass / (pi radius**2)``; the integral is taken in polar
@@ -274,7 +274,7 @@ def disc_moment(mass, radius):
     return moment_of_inertia(r**2, mass / (sp.pi * radius**2), [(r, 0, radius), (theta, 0, 2 * sp.pi)], r)
 
 
-def rod_moment(mass, length, axis_at=0):
+def rod_moment(mass: object, length: object, axis_at: object = 0) -> sp.Expr:
     """Moment of inertia of a uniform slender rod about a perpendicular axis, by integration.
 
     The rod lies on ``-length/2 <= x <= length/2`` with line density ``mass / length``; the
@@ -293,7 +293,7 @@ def rod_moment(mass, length, axis_at=0):
     return moment_of_inertia((x - axis_at) ** 2, mass / length, [(x, -length / 2, length / 2)])
 
 
-def parallel_axis_moment(moment_com, mass, distance):
+def parallel_axis_moment(moment_com: object, mass: object, distance: object) -> sp.Expr:
     """Parallel-axis theorem for a moment, ``I = cI + M d**2`` (3.5).
 
     Parameters
@@ -315,7 +315,7 @@ def parallel_axis_moment(moment_com, mass, distance):
 # --- the inertia tensor ------------------------------------------------------------------
 
 
-def inertia_components(density, region, position=None, jacobian=1):
+def inertia_components(density: object, region: object, position: object = None, jacobian: object = 1) -> dict:
     """The six integrals of (3.8): moments ``xx, yy, zz`` and products ``xy, xz, yz``.
 
     ``I_xx = integral of (y**2 + z**2) dm`` and so on; ``I_xy = integral of x*y dm`` with
@@ -348,7 +348,7 @@ def inertia_components(density, region, position=None, jacobian=1):
     return {key: body_integral(integrands[key], density, limits, jacobian) for key in _COMPONENTS}
 
 
-def tensor_from_components(components):
+def tensor_from_components(components: object) -> sp.Matrix:
     """Assemble the inertia tensor (3.7) from the six integrals of (3.8).
 
     ``components`` maps ``"xx", "yy", "zz", "xy", "xz", "yz"`` to values; the products
@@ -367,7 +367,7 @@ def tensor_from_components(components):
     return sp.Matrix([[c["xx"], -c["xy"], -c["xz"]], [-c["xy"], c["yy"], -c["yz"]], [-c["xz"], -c["yz"], c["zz"]]])
 
 
-def inertia_tensor(density, region, position=None, jacobian=1):
+def inertia_tensor(density: object, region: object, position: object = None, jacobian: object = 1) -> sp.Matrix:
     """Inertia tensor (3.7) of a body about the origin of its coordinates, by integration (3.8).
 
     Arguments as for :func:`inertia_components`. The result is checked with
@@ -385,7 +385,7 @@ def inertia_tensor(density, region, position=None, jacobian=1):
     return check_inertia(tensor_from_components(inertia_components(density, region, position, jacobian)))
 
 
-def box_inertia(mass, width, length, height, about="centre"):
+def box_inertia(mass: object, width: object, length: object, height: object, about: str = "centre") -> sp.Matrix:
     """Inertia tensor of a uniform box (example 3-2), by triple integration.
 
     The box has edges ``width`` along x, ``length`` along y, ``height`` along z, and the
@@ -412,7 +412,7 @@ def box_inertia(mass, width, length, height, about="centre"):
     return inertia_tensor(mass / (sides[0] * sides[1] * sides[2]), region)
 
 
-def rod_inertia(mass, length):
+def rod_inertia(mass: object, length: object) -> sp.Matrix:
     """Inertia tensor of a uniform slender rod along x, about its centre, by integration.
 
     The rod has no thickness, so its moment about its own axis is zero.
@@ -429,7 +429,7 @@ def rod_inertia(mass, length):
     return inertia_tensor(mass / length, [(x, -length / 2, length / 2)], position=(x, 0, 0))
 
 
-def disc_inertia(mass, radius):
+def disc_inertia(mass: object, radius: object) -> sp.Matrix:
     """Inertia tensor of a uniform thin disc in the xy plane, about its centre, by integration.
 
     Polar coordinates, ``position = (r cos(theta), r sin(theta), 0)``, Jacobian ``r``.
@@ -447,7 +447,7 @@ def disc_inertia(mass, radius):
     return inertia_tensor(mass / (sp.pi * radius**2), [(r, 0, radius), (theta, 0, 2 * sp.pi)], position, jacobian=r)
 
 
-def parallel_axis(inertia_com, mass, offset):
+def parallel_axis(inertia_com: object, mass: object, offset: object) -> sp.Matrix:
     """Parallel-axis theorem for the tensor: ``A_I = C_I + M (p^T p E - p p^T)``.
 
     ``C_I`` is the tensor about the centre of mass and ``A_I`` the tensor about the origin of a
@@ -479,7 +479,7 @@ def parallel_axis(inertia_com, mass, offset):
 # --- principal axes and change of frame ----------------------------------------------------
 
 
-def principal_moments(tensor):
+def principal_moments(tensor: object) -> list:
     """Exact principal moments: the eigenvalues of the tensor, with multiplicity.
 
     Sorted ascending when they are numbers, else in SymPy's canonical order. A symbolic tensor
@@ -513,7 +513,7 @@ def _ascending(items, moment):
     return sorted(items, key=lambda item: sp.default_sort_key(moment(item)))
 
 
-def exact_principal_axes(tensor):
+def exact_principal_axes(tensor: object) -> tuple:
     """Exact principal moments and axes, where SymPy can find them: ``tensor = Q diag Q^T``.
 
     The exact counterpart of :func:`principal_axes`. Equal moments share an eigenspace, in
@@ -562,7 +562,7 @@ def exact_principal_axes(tensor):
     return moments, axes
 
 
-def principal_axes(tensor):
+def principal_axes(tensor: object) -> tuple:
     """Numeric principal moments and axes: ``tensor = R diag(moments) R^T``.
 
     Parameters
@@ -596,7 +596,7 @@ def principal_axes(tensor):
     return moments, axes
 
 
-def rotate_inertia(tensor, rotation):
+def rotate_inertia(tensor: object, rotation: object) -> sp.Matrix:
     """Re-express a tensor in rotated axes: ``B_I = R A_I R^T`` with ``R = B_R_A``.
 
     ``rotation`` maps coordinates in {A} to coordinates in {B} (its columns are A's axes
@@ -653,7 +653,7 @@ def pseudo_inertia(mass: object, com: object, inertia: object, triangle: bool = 
     return top.col_join((mass * c.T).row_join(sp.Matrix([[mass]]))).applyfunc(sp.simplify)
 
 
-def inertia_from_pseudo(J):
+def inertia_from_pseudo(J: object) -> tuple:
     """Recover ``(mass, com, inertia_about_com)`` from a pseudo-inertia matrix.
 
     The inverse of :func:`pseudo_inertia`: ``m = J[3, 3]``, ``c = J[:3, 3] / m``,

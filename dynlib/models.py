@@ -21,10 +21,10 @@ import numpy as np
 import sympy as sp
 from scipy.special import ellipk
 
-from dynlib.lagrange import coordinates, lagrange_equations, t
+from dynlib.lagrange import LagrangeResult, coordinates, lagrange_equations, t
 
 
-def point_kinetic_energy(mass, x, y):
+def point_kinetic_energy(mass: object, x: sp.Expr, y: sp.Expr) -> sp.Expr:
     """Kinetic energy ``mass (xd^2 + yd^2) / 2`` of a point mass at ``(x(t), y(t))`` in the plane.
 
     ``x`` and ``y`` are expressions in the coordinates ``q_i(t)``; the result is expanded
@@ -38,7 +38,7 @@ def point_kinetic_energy(mass, x, y):
     return sp.trigsimp(sp.expand(mass * (x.diff(t) ** 2 + y.diff(t) ** 2) / 2))
 
 
-def spring_mass_damper(free_support=False):
+def spring_mass_damper(free_support: bool = False) -> LagrangeResult:
     """Fig 3-5: Lagrange's equations of the spring-mass-damper, in either choice of coordinates.
 
     Energies as in section 3.2.1, with the damping coefficient ``c`` that the
@@ -77,7 +77,7 @@ def spring_mass_damper(free_support=False):
     return lagrange_equations(K, P, q, dissipation=D, W=F * x1 - F * x0)
 
 
-def pendulum_position(theta, l):
+def pendulum_position(theta: sp.Expr, l: object) -> tuple[sp.Expr, sp.Expr]:
     """Position of the pendulum's mass, ``(l sin(theta), -l cos(theta))``, as a SymPy 2x1 matrix.
 
     (Numeric positions for drawing: :func:`dynlib.animate.arm_points`, same convention.)
@@ -89,7 +89,7 @@ def pendulum_position(theta, l):
     return sp.Matrix([l * sp.sin(theta), -l * sp.cos(theta)])
 
 
-def simple_pendulum():
+def simple_pendulum() -> LagrangeResult:
     """Fig 3-6: the simple pendulum, a mass ``m`` at the end of a massless rod ``l``.
 
     Coordinate ``theta`` from the downward vertical; the potential energy is zero at
@@ -110,7 +110,7 @@ def simple_pendulum():
     return lagrange_equations(point_kinetic_energy(m, x, y), m * g * y, [theta], forces=[tau])
 
 
-def pendulum_period(amplitude, l, g):
+def pendulum_period(amplitude: float, l: float, g: float) -> float:
     """Exact period (s) of the undamped simple pendulum released at rest from ``amplitude`` (rad).
 
     ``T = 4 sqrt(l / g) K(sin^2(amplitude / 2))`` with ``K`` the complete elliptic
@@ -139,7 +139,7 @@ def pendulum_period(amplitude, l, g):
     return 4 * np.sqrt(l / g) * ellipk(np.sin(amplitude / 2) ** 2)
 
 
-def two_link_positions(theta1, theta2, d1, d2):
+def two_link_positions(theta1: sp.Expr, theta2: sp.Expr, d1: object, d2: object) -> tuple:
     """Elbow and tip positions of the two-link arm of Fig 3-7, as SymPy 2x1 matrices.
 
     ``elbow = (d1 sin theta1, -d1 cos theta1)``, ``tip = elbow + (d2 sin(theta1 + theta2),
@@ -154,7 +154,7 @@ def two_link_positions(theta1, theta2, d1, d2):
     return elbow, elbow + pendulum_position(theta1 + theta2, d2)
 
 
-def two_link_arm():
+def two_link_arm() -> LagrangeResult:
     """Fig 3-7: the two-link arm with point masses ``m1, m2`` at the link ends.
 
     Coordinates ``theta1`` (link 1 from the downward vertical) and ``theta2`` (link 2

@@ -6,9 +6,11 @@ Torques in N m (or N for a prismatic joint), angles in rad, energies in J.
 """
 
 import io
+from collections.abc import Sequence
 
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.figure import Figure
 from PIL import Image
 
 from dynlib.animate import arm_points, draw_arm
@@ -57,7 +59,13 @@ def _joint_axes(n):
     return fig, axes[:, 0]
 
 
-def plot_torque_split(t, inertia_terms, velocity_terms, gravity_terms, joint_names=None):
+def plot_torque_split(
+    t: object,
+    inertia_terms: object,
+    velocity_terms: object,
+    gravity_terms: object,
+    joint_names: Sequence[str] | None = None,
+) -> Figure:
     """Plot the joint torques along a trajectory, split into their three physical terms.
 
     For ``M(q) qdd + C(q, qd) qd + G(q) = tau`` (the chapter's D_ij, D_ijk, D_i form)
@@ -115,7 +123,7 @@ def plot_torque_split(t, inertia_terms, velocity_terms, gravity_terms, joint_nam
     return fig
 
 
-def torque_shares(inertia_terms, velocity_terms, gravity_terms):
+def torque_shares(inertia_terms: object, velocity_terms: object, gravity_terms: object) -> np.ndarray:
     """Share of each term in the joint torques: its RMS over the sum of the three RMS.
 
     Parameters
@@ -150,7 +158,9 @@ def torque_shares(inertia_terms, velocity_terms, gravity_terms):
     return rms / sums
 
 
-def plot_phase_portrait(q, qd, joint_names=None, title=None):
+def plot_phase_portrait(
+    q: object, qd: object, joint_names: Sequence[str] | None = None, title: str | None = None
+) -> Figure:
     """Plot each joint's velocity against its angle (phase portrait), one panel per joint.
 
     Parameters
@@ -189,7 +199,7 @@ def plot_phase_portrait(q, qd, joint_names=None, title=None):
     return fig
 
 
-def plot_energy(t, kinetic, potential):
+def plot_energy(t: object, kinetic: object, potential: object) -> Figure:
     """Plot kinetic, potential and total energy, and the drift of the total from its start.
 
     Parameters
@@ -229,7 +239,13 @@ def plot_energy(t, kinetic, potential):
     return fig
 
 
-def plot_divergence(t, q_a, q_b, labels=("run a", "run b"), joint_names=None):
+def plot_divergence(
+    t: object,
+    q_a: object,
+    q_b: object,
+    labels: tuple[str, str] = ("run a", "run b"),
+    joint_names: Sequence[str] | None = None,
+) -> Figure:
     """Compare two runs of the same system: their angles, and how far apart they drift.
 
     Parameters
@@ -374,7 +390,9 @@ class ArmMotionPlot:
         return buffer.getvalue()
 
 
-def plot_arm_motion(t, q, lengths, snapshots=6, joint_names=None):
+def plot_arm_motion(
+    t: object, q: object, lengths: Sequence[float], snapshots: int = 6, joint_names: Sequence[str] | None = None
+) -> "ArmMotionPlot":
     """Plot a planar arm's motion, as :class:`ArmMotionPlot` does, and return the figure.
 
     Parameters

@@ -21,6 +21,7 @@ symbols to build the closed-form equations, passing a ``let`` hook that names ev
 intermediate component (shared subexpressions, as a compiler would keep them).
 """
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -122,7 +123,16 @@ def _identity(value):
     return value
 
 
-def recursion(p, q, qd, qdd, gravity, sin=np.sin, cos=np.cos, let=_identity):
+def recursion(
+    p: Parameters,
+    q: Sequence,
+    qd: Sequence,
+    qdd: Sequence,
+    gravity: Sequence,
+    sin: Callable = np.sin,
+    cos: Callable = np.cos,
+    let: Callable = _identity,
+) -> list:
     """Joint forces of the recursive Newton-Euler algorithm, for any kind of number.
 
     Parameters
@@ -200,7 +210,7 @@ def recursion(p, q, qd, qdd, gravity, sin=np.sin, cos=np.cos, let=_identity):
     return tau
 
 
-def rnea(p, q, qd, qdd, gravity):
+def rnea(p: Parameters, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, gravity: Sequence) -> np.ndarray:
     """Inverse dynamics by recursive Newton-Euler for a batch of states, with NumPy.
 
     Parameters

@@ -77,7 +77,7 @@ def _puma_links(count):
     return links
 
 
-def puma560():
+def puma560() -> SerialChain:
     """The PUMA 560 (six revolute joints), parameters of the Robotics Toolbox (module docstring).
 
     Two published values cannot be used as printed:
@@ -99,7 +99,7 @@ def puma560():
     return SerialChain(_puma_links(6), gravity=GRAVITY)
 
 
-def puma560_arm():
+def puma560_arm() -> SerialChain:
     """The PUMA 560's first three links and joints (waist, shoulder, elbow): a 3-DOF arm.
 
     The same parameters as :func:`puma560` (with its two caveats); the wrist links are left
@@ -111,7 +111,7 @@ def puma560_arm():
     return SerialChain(_puma_links(3), gravity=GRAVITY)
 
 
-def stanford_arm():
+def stanford_arm() -> SerialChain:
     """The Stanford arm: joints R, R, P (a sliding boom), R, R, R; Robotics Toolbox parameters.
 
     As published in the Toolbox (module docstring), with two remarks:
@@ -164,7 +164,7 @@ def two_link_chain() -> SerialChain:
     return SerialChain(links, gravity=(g, 0, 0))
 
 
-def parameter_table(chain):
+def parameter_table(chain: SerialChain) -> str:
     """The chain's parameters as a Markdown table, one row per link, numbers to 5 significant digits.
 
     Columns: joint type, DH offsets ``theta, d, a, alpha``, mass, centre of mass, the diagonal
@@ -204,7 +204,7 @@ def parameter_table(chain):
     return "\n".join(rows)
 
 
-def joint_move(q_start, q_end, t, duration):
+def joint_move(q_start: object, q_end: object, t: object, duration: float) -> tuple[np.ndarray, ...]:
     """A rest-to-rest move ``q = q_start + (q_end - q_start) (1 - cos(pi t / duration)) / 2``.
 
     Returns ``(q, qd, qdd)``, arrays of shape ``(len(t), n)``; times beyond ``duration`` hold
@@ -246,7 +246,7 @@ def _vector(value, name):
     return vector
 
 
-def random_arm(n, seed=0, prismatic=()):
+def random_arm(n: int, seed: int = 0, prismatic: tuple = ()) -> SerialChain:
     """An n-link arm with seeded random parameters, for tests and timings (not a real machine).
 
     Random DH rows, off-axis centres of mass, full (non-diagonal) physical inertia tensors,

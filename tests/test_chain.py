@@ -323,9 +323,14 @@ def test_changing_gravity_or_links_is_refused_and_a_new_chain_sees_the_change():
     assert pendulum.c()[0].subs(pendulum.q[0], sp.pi / 2) == pytest.approx(9.81)
     weightless = SerialChain(pendulum.links, gravity=(0, 0, 0))
     q = [np.pi / 2]
-    answers = [weightless.gravity_terms(q), weightless.bias(q, [0.0]), weightless.inverse_dynamics(q, [0.0], [0.0]),
-               weightless.inverse_dynamics(q, [0.0], [0.0], method="trace"),
-               weightless.inverse_dynamics(q, [0.0], [0.0], method="closed_form"), weightless.compile().gravity_terms(q)]
+    answers = [
+        weightless.gravity_terms(q),
+        weightless.bias(q, [0.0]),
+        weightless.inverse_dynamics(q, [0.0], [0.0]),
+        weightless.inverse_dynamics(q, [0.0], [0.0], method="trace"),
+        weightless.inverse_dynamics(q, [0.0], [0.0], method="closed_form"),
+        weightless.compile().gravity_terms(q),
+    ]
     assert [float(a[0]) for a in answers] == [0.0] * 6
     assert weightless.c() == sp.zeros(1, 1)
     assert float(weightless.potential_energy(q)) == 0.0
