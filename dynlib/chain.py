@@ -12,7 +12,8 @@ call of a free function that takes the description:
 - :mod:`dynlib.newton_euler`: numerics on arrays of states of shape ``(n,)`` or ``(N, n)``
   (zero-based columns) by recursive Newton-Euler (:mod:`dynlib.rnea`);
 - :mod:`dynlib.codegen`: the closed form, its compilation and operation counts;
-- :mod:`dynlib.crosscheck`: the same chain as a Pinocchio model.
+- :mod:`dynlib.crosscheck`: the same chain as a Pinocchio model (:func:`pinocchio_model`,
+  re-exported here).
 
 Equations of motion ``tau = D(q) qdd + h(q, qd) + c(q)`` with the chapter's coefficients:
 ``D_ik`` (inertia), ``h_ikm`` (velocity: ``h_i = sum_k sum_m h_ikm qd_k qd_m``) and ``c_i``
@@ -26,10 +27,12 @@ import numpy as np
 import sympy as sp
 
 from dynlib import checks, codegen, kinematics, newton_euler, trace_form
+from dynlib.crosscheck import pinocchio_model
 from dynlib.description import PRISMATIC, REVOLUTE, ChainDescription, Link
 from dynlib.simulate import Trajectory, forward_dynamics_trajectory
 
-__all__ = ["PRISMATIC", "REVOLUTE", "Link", "SerialChain"]
+# Link and pinocchio_model are part of this face: the chapters import them from here.
+__all__ = ["PRISMATIC", "REVOLUTE", "Link", "SerialChain", "pinocchio_model"]
 
 _METHODS = ("rnea", "trace", "closed_form")
 

@@ -535,8 +535,13 @@ class NumericModel(GeneratedModel):
     def with_parameters(self, **values: float) -> "NumericModel":
         """The same model with values (SI units) for its free parameters, as keyword arguments.
 
-        Every free parameter needs a value; the model itself is left unchanged. See
-        :func:`numeric_model` for an example.
+        Every free parameter needs a value; the model itself is left unchanged.
+
+        >>> theta, = coordinates("theta")
+        >>> m, l, g = sp.symbols("m l g")
+        >>> r = lagrange_equations(m*l**2*theta.diff(t)**2/2, -m*g*l*sp.cos(theta), [theta])
+        >>> numeric_model(r, {"m": 2.0, "g": 9.81}, free=["l"]).with_parameters(l=2.0).mass_matrix([0.0])
+        array([[8.]])
 
         Raises
         ------
