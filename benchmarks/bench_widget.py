@@ -37,7 +37,7 @@ def main():
 
     def simulate_only():
         model = any_arm.with_parameters(m1=p["m1"], m2=p["m2"], d1=p["d1"], d2=p["d2"])
-        return simulate.forward_dynamics(model, [p["theta1"], p["theta2"]], [0.0, 0.0], TIMES,
+        return simulate.forward_dynamics_trajectory(model, [p["theta1"], p["theta2"]], [0.0, 0.0], TIMES,
                                          tau=[p["tau1"], 0.0], damping=p["damping"], rtol=1e-8, atol=1e-8)
 
     motion = simulate_only()
