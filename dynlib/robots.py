@@ -26,6 +26,7 @@ and the choice made is listed there; nothing else is changed.
 import numpy as np
 import sympy as sp
 
+from dynlib import checks
 from dynlib.chain import Link, SerialChain
 
 GRAVITY = (0, 0, -9.81)
@@ -214,16 +215,10 @@ def joint_move(q_start: object, q_end: object, t: object, duration: float) -> tu
     >>> q[:, 0].round(6).tolist(), qd[:, 0].round(6).tolist()
     ([0.0, 1.0, 2.0], [0.0, 3.141593, 0.0])
     """
-    start, end, t = (_vector(value, name) for value, name in ((q_start, "q_start"), (q_end, "q_end"), (t, "t")))
+    start, end, t = (checks.vector(name, value) for value, name in ((q_start, "q_start"), (q_end, "q_end"), (t, "t")))
     if start.shape != end.shape:
         raise ValueError(f"q_end: expected {start.size} joint values like q_start, got {end.size}")
-    try:
-        seconds = float(duration)
-    except (TypeError, ValueError):
-        seconds = float("nan")
-    if not (np.isfinite(seconds) and seconds > 0):
-        raise ValueError(f"duration must be a positive number of seconds, got {duration!r}")
-    duration = seconds
+    duration = checks.positive_number("duration", duration)
     delta = end - start
     phase = np.pi * np.clip(t, 0.0, duration)[:, None] / duration
     rate = np.pi / duration
@@ -232,18 +227,6 @@ def joint_move(q_start: object, q_end: object, t: object, duration: float) -> tu
     qd = delta * rate * np.sin(phase) / 2 * moving
     qdd = delta * rate**2 * np.cos(phase) / 2 * moving
     return q, qd, qdd
-
-
-def _vector(value, name):
-    try:
-        vector = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected a list of numbers, got {value!r}") from None
-    if vector.ndim != 1:
-        raise ValueError(f"{name}: expected a one-dimensional list of numbers, got shape {vector.shape}")
-    if not np.all(np.isfinite(vector)):
-        raise ValueError(f"{name}: expected finite numbers, got {value!r}")
-    return vector
 
 
 def random_arm(n: int, seed: int = 0, prismatic: tuple = ()) -> SerialChain:

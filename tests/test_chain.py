@@ -282,9 +282,9 @@ def test_joint_move_velocity_and_acceleration_are_derivatives_of_the_path():
     "args, message",
     [
         (([0.0], [1.0, 2.0], [0.0], 1.0), "q_end: expected 1 joint values like q_start, got 2"),
-        (([0.0], [1.0], [0.0], 0.0), "duration must be a positive number of seconds, got 0.0"),
-        (([0.0], [1.0], [0.0], "long"), "duration must be a positive number of seconds, got 'long'"),
-        (([0.0], [np.inf], [0.0], 1.0), "q_end: expected finite numbers"),
+        (([0.0], [1.0], [0.0], 0.0), "duration: expected a finite number > 0, got 0.0"),
+        (([0.0], [1.0], [0.0], "long"), "duration: expected a finite number > 0, got 'long'"),
+        (([0.0], [np.inf], [0.0], 1.0), "q_end: expected finite values"),
         (([0.0], [1.0], [[0.0]], 1.0), "t: expected a one-dimensional list"),
         ((["up"], [1.0], [0.0], 1.0), "q_start: expected a list of numbers, got ['up']"),
     ],
