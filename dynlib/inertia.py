@@ -80,8 +80,10 @@ def _symmetric(matrix, name):
     for i in range(matrix.rows):
         for j in range(i + 1, matrix.cols):
             if not _vanishes(matrix[i, j] - matrix[j, i], scale):
-                raise ValueError(f"{name} must be symmetric, but entry ({i}, {j}) is {matrix[i, j]} "
-                                 f"and entry ({j}, {i}) is {matrix[j, i]}")
+                raise ValueError(
+                    f"{name} must be symmetric, but entry ({i}, {j}) is {matrix[i, j]} "
+                    f"and entry ({j}, {i}) is {matrix[j, i]}"
+                )
     return matrix
 
 
@@ -113,11 +115,13 @@ def _check_region(region):
     return limits
 
 
-def check_inertia(tensor, name="inertia"):
+def check_inertia(tensor: object, name: str = "inertia", triangle: bool = True) -> sp.Matrix:
     """Check that ``tensor`` can be the inertia tensor of a rigid body; return it as a Matrix.
 
     A physical tensor is a real symmetric 3x3 matrix whose principal moments are non-negative
-    and obey the triangle inequality (each is at most the sum of the other two). Zero
+    and obey the triangle inequality (each is at most the sum of the other two); with
+    ``triangle=False`` the inequality is not checked (published data that break it are still
+    usable in the equations of motion, which need only symmetry and semi-definiteness). Zero
     principal moments are allowed, because the usual idealisations have them: a point mass
     has the zero tensor about itself, a slender rod has no moment about its own axis.
 
@@ -131,6 +135,8 @@ def check_inertia(tensor, name="inertia"):
     tensor : 3x3 matrix-like (SymPy Matrix, NumPy array, nested lists)
     name : str
         What to call the argument in the error message.
+    triangle : bool
+        Whether to check the triangle inequality.
 
     Raises
     ------
@@ -147,31 +153,34 @@ def check_inertia(tensor, name="inertia"):
     Traceback (most recent call last):
     ...
     ValueError: inertia violates the triangle inequality of principal moments: 3 > 1 + 1
+    >>> check_inertia([[1, 0, 0], [0, 1, 0], [0, 0, 3]], triangle=False)[2, 2]
+    3
     """
     matrix = _symmetric(_matrix(tensor, (3, 3), name), name)
     if _is_numeric(matrix):
-        _check_numeric_moments(np.linalg.eigvalsh(np.array(matrix.evalf(), dtype=float)), name)
+        _check_numeric_moments(np.linalg.eigvalsh(np.array(matrix.evalf(), dtype=float)), name, triangle)
     else:
-        _check_symbolic_moments(matrix, name)
+        _check_symbolic_moments(matrix, name, triangle)
     return matrix
 
 
-def _check_numeric_moments(moments, name):
+def _check_numeric_moments(moments, name, triangle):
     low, mid, high = np.sort(moments)
     tol = _TOL * max(abs(high), abs(low))
     if low < -tol:
         raise ValueError(f"{name} is not positive semi-definite: it has the negative principal moment {low:.6g}")
-    if high > low + mid + tol:
-        raise ValueError(f"{name} violates the triangle inequality of principal moments: "
-                         f"{high:.6g} > {low:.6g} + {mid:.6g}")
+    if triangle and high > low + mid + tol:
+        raise ValueError(
+            f"{name} violates the triangle inequality of principal moments: {high:.6g} > {low:.6g} + {mid:.6g}"
+        )
 
 
-def _check_symbolic_moments(matrix, name):
+def _check_symbolic_moments(matrix, name, triangle):
     labels = ("I_xx", "I_yy", "I_zz")
     for k in range(3):
         if sp.simplify(matrix[k, k]).is_negative:
             raise ValueError(f"{name} is not positive semi-definite: {labels[k]} = {matrix[k, k]} is negative")
-    for k in range(3):
+    for k in range(3 if triangle else 0):
         i, j = (k + 1) % 3, (k + 2) % 3
         if sp.simplify(matrix[i, i] + matrix[j, j] - matrix[k, k]).is_negative:
             raise ValueError(f"{name} violates the triangle inequality: {labels[i]} + {labels[j]} < {labels[k]}")
@@ -180,7 +189,7 @@ def _check_symbolic_moments(matrix, name):
         raise ValueError(f"{name} is not positive semi-definite: a principal minor is negative")
 
 
-def check_rotation(rotation, name="rotation"):
+def check_rotation(rotation: object, name: str = "rotation") -> sp.Matrix:
     """Check that ``rotation`` is a proper rotation matrix (``R^T R = E``, ``det R = +1``).
 
     Numeric matrices are checked with a tolerance of 1e-9; symbolic ones are simplified.
@@ -209,7 +218,7 @@ def check_rotation(rotation, name="rotation"):
 # --- integration over a body --------------------------------------------------------------
 
 
-def body_integral(integrand, density, region, jacobian=1):
+def body_integral(integrand: object, density: object, region: object, jacobian: object = 1) -> sp.Expr:
     """Integrate ``integrand * density * jacobian`` over a region, exactly.
 
     This is the "integral of f dm" of section 3.1 with ``dm = density * jacobian * du dv ...``.
@@ -232,7 +241,7 @@ def body_integral(integrand, density, region, jacobian=1):
     return sp.simplify(sp.integrate(integrand * density * jacobian, *limits))
 
 
-def moment_of_inertia(distance_squared, density, region, jacobian=1):
+def moment_of_inertia(distance_squared: object, density: object, region: object, jacobian: object = 1) -> sp.Expr:
     """Moment of inertia about an axis, ``I = integral of r**2 dm`` (3.3).
 
     Parameters
@@ -250,7 +259,7 @@ def moment_of_inertia(distance_squared, density, region, jacobian=1):
     return body_integral(distance_squared, density, region, jacobian)
 
 
-def disc_moment(mass, radius):
+def disc_moment(mass: object, radius: object) -> sp.Expr:
     """Moment of inertia of a uniform disc about its axis of symmetry, by integration (3.4).
 
     The disc has surface density ``mass / (pi radius**2)``; the integral is taken in polar
@@ -265,7 +274,7 @@ def disc_moment(mass, radius):
     return moment_of_inertia(r**2, mass / (sp.pi * radius**2), [(r, 0, radius), (theta, 0, 2 * sp.pi)], r)
 
 
-def rod_moment(mass, length, axis_at=0):
+def rod_moment(mass: object, length: object, axis_at: object = 0) -> sp.Expr:
     """Moment of inertia of a uniform slender rod about a perpendicular axis, by integration.
 
     The rod lies on ``-length/2 <= x <= length/2`` with line density ``mass / length``; the
@@ -284,7 +293,7 @@ def rod_moment(mass, length, axis_at=0):
     return moment_of_inertia((x - axis_at) ** 2, mass / length, [(x, -length / 2, length / 2)])
 
 
-def parallel_axis_moment(moment_com, mass, distance):
+def parallel_axis_moment(moment_com: object, mass: object, distance: object) -> sp.Expr:
     """Parallel-axis theorem for a moment, ``I = cI + M d**2`` (3.5).
 
     Parameters
@@ -306,7 +315,7 @@ def parallel_axis_moment(moment_com, mass, distance):
 # --- the inertia tensor ------------------------------------------------------------------
 
 
-def inertia_components(density, region, position=None, jacobian=1):
+def inertia_components(density: object, region: object, position: object = None, jacobian: object = 1) -> dict:
     """The six integrals of (3.8): moments ``xx, yy, zz`` and products ``xy, xz, yz``.
 
     ``I_xx = integral of (y**2 + z**2) dm`` and so on; ``I_xy = integral of x*y dm`` with
@@ -339,7 +348,7 @@ def inertia_components(density, region, position=None, jacobian=1):
     return {key: body_integral(integrands[key], density, limits, jacobian) for key in _COMPONENTS}
 
 
-def tensor_from_components(components):
+def tensor_from_components(components: object) -> sp.Matrix:
     """Assemble the inertia tensor (3.7) from the six integrals of (3.8).
 
     ``components`` maps ``"xx", "yy", "zz", "xy", "xz", "yz"`` to values; the products
@@ -355,12 +364,10 @@ def tensor_from_components(components):
     if missing:
         raise ValueError(f"components must give {', '.join(_COMPONENTS)}; missing {', '.join(missing)}")
     c = {key: _scalar(components[key], f"components[{key!r}]") for key in _COMPONENTS}
-    return sp.Matrix([[c["xx"], -c["xy"], -c["xz"]],
-                      [-c["xy"], c["yy"], -c["yz"]],
-                      [-c["xz"], -c["yz"], c["zz"]]])
+    return sp.Matrix([[c["xx"], -c["xy"], -c["xz"]], [-c["xy"], c["yy"], -c["yz"]], [-c["xz"], -c["yz"], c["zz"]]])
 
 
-def inertia_tensor(density, region, position=None, jacobian=1):
+def inertia_tensor(density: object, region: object, position: object = None, jacobian: object = 1) -> sp.Matrix:
     """Inertia tensor (3.7) of a body about the origin of its coordinates, by integration (3.8).
 
     Arguments as for :func:`inertia_components`. The result is checked with
@@ -378,7 +385,7 @@ def inertia_tensor(density, region, position=None, jacobian=1):
     return check_inertia(tensor_from_components(inertia_components(density, region, position, jacobian)))
 
 
-def box_inertia(mass, width, length, height, about="centre"):
+def box_inertia(mass: object, width: object, length: object, height: object, about: str = "centre") -> sp.Matrix:
     """Inertia tensor of a uniform box (example 3-2), by triple integration.
 
     The box has edges ``width`` along x, ``length`` along y, ``height`` along z, and the
@@ -405,7 +412,7 @@ def box_inertia(mass, width, length, height, about="centre"):
     return inertia_tensor(mass / (sides[0] * sides[1] * sides[2]), region)
 
 
-def rod_inertia(mass, length):
+def rod_inertia(mass: object, length: object) -> sp.Matrix:
     """Inertia tensor of a uniform slender rod along x, about its centre, by integration.
 
     The rod has no thickness, so its moment about its own axis is zero.
@@ -422,7 +429,7 @@ def rod_inertia(mass, length):
     return inertia_tensor(mass / length, [(x, -length / 2, length / 2)], position=(x, 0, 0))
 
 
-def disc_inertia(mass, radius):
+def disc_inertia(mass: object, radius: object) -> sp.Matrix:
     """Inertia tensor of a uniform thin disc in the xy plane, about its centre, by integration.
 
     Polar coordinates, ``position = (r cos(theta), r sin(theta), 0)``, Jacobian ``r``.
@@ -440,7 +447,7 @@ def disc_inertia(mass, radius):
     return inertia_tensor(mass / (sp.pi * radius**2), [(r, 0, radius), (theta, 0, 2 * sp.pi)], position, jacobian=r)
 
 
-def parallel_axis(inertia_com, mass, offset):
+def parallel_axis(inertia_com: object, mass: object, offset: object) -> sp.Matrix:
     """Parallel-axis theorem for the tensor: ``A_I = C_I + M (p^T p E - p p^T)``.
 
     ``C_I`` is the tensor about the centre of mass and ``A_I`` the tensor about the origin of a
@@ -472,7 +479,7 @@ def parallel_axis(inertia_com, mass, offset):
 # --- principal axes and change of frame ----------------------------------------------------
 
 
-def principal_moments(tensor):
+def principal_moments(tensor: object) -> list:
     """Exact principal moments: the eigenvalues of the tensor, with multiplicity.
 
     Sorted ascending when they are numbers, else in SymPy's canonical order. A symbolic tensor
@@ -484,8 +491,10 @@ def principal_moments(tensor):
     """
     matrix = check_inertia(tensor)
     if matrix.free_symbols and _has_cubic_factor(matrix):
-        raise ValueError("the principal moments of this symbolic tensor are roots of an irreducible cubic; "
-                         "substitute numbers, or use principal_axes")
+        raise ValueError(
+            "the principal moments of this symbolic tensor are roots of an irreducible cubic; "
+            "substitute numbers, or use principal_axes"
+        )
     moments = [sp.simplify(value) for value, count in matrix.eigenvals().items() for _ in range(count)]
     return _ascending(moments, lambda m: m)
 
@@ -504,7 +513,7 @@ def _ascending(items, moment):
     return sorted(items, key=lambda item: sp.default_sort_key(moment(item)))
 
 
-def exact_principal_axes(tensor):
+def exact_principal_axes(tensor: object) -> tuple:
     """Exact principal moments and axes, where SymPy can find them: ``tensor = Q diag Q^T``.
 
     The exact counterpart of :func:`principal_axes`. Equal moments share an eigenspace, in
@@ -530,13 +539,16 @@ def exact_principal_axes(tensor):
     """
     matrix = check_inertia(tensor)
     if _has_cubic_factor(matrix):
-        raise ValueError("the principal moments are roots of an irreducible cubic, so exact axes would be "
-                         "unwieldy; use principal_axes with numbers instead")
+        raise ValueError(
+            "the principal moments are roots of an irreducible cubic, so exact axes would be "
+            "unwieldy; use principal_axes with numbers instead"
+        )
     moments, columns = [], []
     for value, count, vectors in _ascending(matrix.eigenvects(), lambda triple: triple[0]):
         if len(vectors) != count:
-            raise ValueError("SymPy found no complete set of principal axes for this tensor; "
-                             "use principal_axes with numbers instead")
+            raise ValueError(
+                "SymPy found no complete set of principal axes for this tensor; use principal_axes with numbers instead"
+            )
         moments += [sp.simplify(value)] * count
         columns += sp.GramSchmidt(vectors, orthonormal=True)
     axes = sp.Matrix.hstack(*columns).applyfunc(sp.simplify)
@@ -544,12 +556,13 @@ def exact_principal_axes(tensor):
     if det == -1:
         axes[:, 2] = -axes[:, 2]
     elif det != 1:
-        raise ValueError(f"could not orient the principal axes as a rotation (det = {det}); "
-                         "use principal_axes with numbers instead")
+        raise ValueError(
+            f"could not orient the principal axes as a rotation (det = {det}); use principal_axes with numbers instead"
+        )
     return moments, axes
 
 
-def principal_axes(tensor):
+def principal_axes(tensor: object) -> tuple:
     """Numeric principal moments and axes: ``tensor = R diag(moments) R^T``.
 
     Parameters
@@ -583,7 +596,7 @@ def principal_axes(tensor):
     return moments, axes
 
 
-def rotate_inertia(tensor, rotation):
+def rotate_inertia(tensor: object, rotation: object) -> sp.Matrix:
     """Re-express a tensor in rotated axes: ``B_I = R A_I R^T`` with ``R = B_R_A``.
 
     ``rotation`` maps coordinates in {A} to coordinates in {B} (its columns are A's axes
@@ -605,7 +618,7 @@ def rotate_inertia(tensor, rotation):
 # --- the pseudo-inertia matrix (used in section 3.3) --------------------------------------
 
 
-def pseudo_inertia(mass, com, inertia):
+def pseudo_inertia(mass: object, com: object, inertia: object, triangle: bool = True) -> sp.Matrix:
     """The 4x4 pseudo-inertia matrix ``J = integral of r r^T dm``, ``r = [x, y, z, 1]^T``.
 
     Built from the mass ``m``, the centre of mass ``c`` and the tensor ``C_I`` about the centre
@@ -622,6 +635,7 @@ def pseudo_inertia(mass, com, inertia):
     com : 3-vector, centre of mass in the body frame
     inertia : 3x3 tensor ABOUT THE CENTRE OF MASS, in the body frame's axes (the convention
         of (3.7); a point mass has the zero tensor)
+    triangle : whether the tensor must obey the triangle inequality (:func:`check_inertia`)
 
     >>> m, a = sp.symbols("m a", positive=True)
     >>> pseudo_inertia(m, (a, 0, 0), sp.zeros(3))
@@ -633,13 +647,13 @@ def pseudo_inertia(mass, com, inertia):
     """
     mass = _positive(mass, "mass")
     c = _vector3(com, "com")
-    inertia = check_inertia(inertia)
+    inertia = check_inertia(inertia, triangle=triangle)
     spread = inertia.trace() / 2 * sp.eye(3) - inertia + mass * c * c.T
     top = spread.row_join(mass * c)
     return top.col_join((mass * c.T).row_join(sp.Matrix([[mass]]))).applyfunc(sp.simplify)
 
 
-def inertia_from_pseudo(J):
+def inertia_from_pseudo(J: object) -> tuple:
     """Recover ``(mass, com, inertia_about_com)`` from a pseudo-inertia matrix.
 
     The inverse of :func:`pseudo_inertia`: ``m = J[3, 3]``, ``c = J[:3, 3] / m``,

@@ -6,13 +6,15 @@
   consensus among model parameters reported for the PUMA 560 robot", Proc. IEEE ICRA 1994,
   pp. 1608-1613 (itself drawing on Armstrong, Khatib and Burdick 1986).
 - :func:`puma560_arm`: its first three links and joints, the positioning arm (a 3-DOF arm).
-- :func:`two_link_arm`: the two-link arm of section 3.2.2 (the chapter's own example).
+- :func:`two_link_chain`: the two-link arm of section 3.2.2 (the chapter's own example) as a
+  chain (:func:`dynlib.models.two_link_arm` is the same arm derived by Lagrange's equations).
 - :func:`stanford_arm`: the Stanford arm (revolute, revolute, prismatic, then a wrist), as in
   the same Toolbox's ``models/DH/Stanford.py``, which cites R. P. Paul, *Robot
   Manipulators*, MIT Press 1981, Tables 6.5 and 6.6 for the dynamic data.
 
-All in SI units and the standard DH convention of :mod:`dynlib.chain`; gravity is
-``(0, 0, -9.81)``, the base z axis pointing up. The Toolbox lists a tensor about the centre of
+All in SI units and the standard DH convention of :mod:`dynlib.description`; the published
+arms have gravity ``(0, 0, -9.81)``, the base z axis pointing up (the two-link chain keeps
+the chapter's frame, gravity along its base x axis). The Toolbox lists a tensor about the centre of
 mass as ``[I_xx, I_yy, I_zz, I_xy, I_yz, I_xz]``; all published products are zero. The
 actuator inertia ``I_ai`` is the motor's ``J_m`` reflected through the gear ratio ``G``,
 ``I_ai = G**2 J_m``.
@@ -24,6 +26,7 @@ and the choice made is listed there; nothing else is changed.
 import numpy as np
 import sympy as sp
 
+from dynlib import checks
 from dynlib.chain import Link, SerialChain
 
 GRAVITY = (0, 0, -9.81)
@@ -61,13 +64,21 @@ _STANFORD = (
 def _puma_links(count):
     links = []
     for k, (d, a, alpha, mass, r, moments, Jm, G) in enumerate(_PUMA[:count], start=1):
-        links.append(Link(dh=(0, d, a, alpha), mass=mass if k > 1 else PUMA_LINK1_MASS, com=r,
-                          inertia=sp.diag(*moments), actuator_inertia=G**2 * Jm,
-                          name=f"PUMA 560 link {k}", physical=k not in (1, 3)))
+        links.append(
+            Link(
+                dh=(0, d, a, alpha),
+                mass=mass if k > 1 else PUMA_LINK1_MASS,
+                com=r,
+                inertia=sp.diag(*moments),
+                actuator_inertia=G**2 * Jm,
+                name=f"PUMA 560 link {k}",
+                physical=k not in (1, 3),
+            )
+        )
     return links
 
 
-def puma560():
+def puma560() -> SerialChain:
     """The PUMA 560 (six revolute joints), parameters of the Robotics Toolbox (module docstring).
 
     Two published values cannot be used as printed:
@@ -89,7 +100,7 @@ def puma560():
     return SerialChain(_puma_links(6), gravity=GRAVITY)
 
 
-def puma560_arm():
+def puma560_arm() -> SerialChain:
     """The PUMA 560's first three links and joints (waist, shoulder, elbow): a 3-DOF arm.
 
     The same parameters as :func:`puma560` (with its two caveats); the wrist links are left
@@ -101,7 +112,7 @@ def puma560_arm():
     return SerialChain(_puma_links(3), gravity=GRAVITY)
 
 
-def stanford_arm():
+def stanford_arm() -> SerialChain:
     """The Stanford arm: joints R, R, P (a sliding boom), R, R, R; Robotics Toolbox parameters.
 
     As published in the Toolbox (module docstring), with two remarks:
@@ -120,13 +131,23 @@ def stanford_arm():
     >>> [link.joint for link in arm.links][:3]
     ['revolute', 'revolute', 'prismatic']
     """
-    links = [Link(dh=(theta, d, a, alpha), joint=joint, mass=mass, com=r, inertia=sp.diag(*moments),
-                  actuator_inertia=Jm, name=f"Stanford arm link {k}", physical=k != 5)
-             for k, (joint, theta, d, a, alpha, mass, r, moments, Jm) in enumerate(_STANFORD, start=1)]
+    links = [
+        Link(
+            dh=(theta, d, a, alpha),
+            joint=joint,
+            mass=mass,
+            com=r,
+            inertia=sp.diag(*moments),
+            actuator_inertia=Jm,
+            name=f"Stanford arm link {k}",
+            physical=k != 5,
+        )
+        for k, (joint, theta, d, a, alpha, mass, r, moments, Jm) in enumerate(_STANFORD, start=1)
+    ]
     return SerialChain(links, gravity=GRAVITY)
 
 
-def two_link_arm():
+def two_link_chain() -> SerialChain:
     """The two-link arm of section 3.2.2 (Fig 3-7) as a chain: point masses at the link ends.
 
     Symbols ``m1, m2, d1, d2, g`` (no assumptions, as in :mod:`dynlib.models`). The base
@@ -135,17 +156,16 @@ def two_link_arm():
     ``(d1 sin theta1 + d2 sin(theta1 + theta2), -d1 cos theta1 - d2 cos(theta1 + theta2))``
     in the chapter's (right, up) coordinates; gravity is ``(g, 0, 0)`` in base coordinates.
 
-    >>> arm = two_link_arm()
+    >>> arm = two_link_chain()
     >>> sp.trigsimp(arm.D()[1, 1])
     d2**2*m2
     """
     m1, m2, d1, d2, g = sp.symbols("m1 m2 d1 d2 g")
-    links = [Link(dh=(0, 0, d1, 0), mass=m1, name="1 (upper arm)"),
-             Link(dh=(0, 0, d2, 0), mass=m2, name="2 (forearm)")]
+    links = [Link(dh=(0, 0, d1, 0), mass=m1, name="1 (upper arm)"), Link(dh=(0, 0, d2, 0), mass=m2, name="2 (forearm)")]
     return SerialChain(links, gravity=(g, 0, 0))
 
 
-def parameter_table(chain):
+def parameter_table(chain: SerialChain) -> str:
     """The chain's parameters as a Markdown table, one row per link, numbers to 5 significant digits.
 
     Columns: joint type, DH offsets ``theta, d, a, alpha``, mass, centre of mass, the diagonal
@@ -155,6 +175,7 @@ def parameter_table(chain):
     >>> print(parameter_table(puma560_arm()).splitlines()[2])
     | 1 | R | 0 | 0.672 | 0 | pi/2 | 1 | (0, 0, 0) | (0, 0.35, 0) | 0.78403 |
     """
+
     def number(x):
         x = sp.sympify(x)
         return f"{float(x):.5g}" if x.is_Float else str(x)
@@ -162,20 +183,29 @@ def parameter_table(chain):
     def vector(values):
         return "(" + ", ".join(number(sp.sympify(v)) for v in values) + ")"
 
-    rows = ["| link | joint | theta | d | a | alpha | m (kg) | centre of mass (m) | I_xx, I_yy, I_zz (kg m^2) | I_a |",
-            "|---|---|---|---|---|---|---|---|---|---|"]
+    rows = [
+        "| link | joint | theta | d | a | alpha | m (kg) | centre of mass (m) | I_xx, I_yy, I_zz (kg m^2) | I_a |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for k, link in enumerate(chain.links, start=1):
         tensor = link.inertia
         moments = vector([tensor[i, i] for i in range(3)])
         if any(tensor[i, j] != 0 for i in range(3) for j in range(3) if i != j):
             moments += " + products"
-        cells = [str(k), "R" if link.revolute else "P", *(number(v) for v in link.dh), number(link.mass),
-                 vector(link.com), moments, number(sp.sympify(link.actuator_inertia))]
+        cells = [
+            str(k),
+            "R" if link.revolute else "P",
+            *(number(v) for v in link.dh),
+            number(link.mass),
+            vector(link.com),
+            moments,
+            number(sp.sympify(link.actuator_inertia)),
+        ]
         rows.append("| " + " | ".join(cells) + " |")
     return "\n".join(rows)
 
 
-def joint_move(q_start, q_end, t, duration):
+def joint_move(q_start: object, q_end: object, t: object, duration: float) -> tuple[np.ndarray, ...]:
     """A rest-to-rest move ``q = q_start + (q_end - q_start) (1 - cos(pi t / duration)) / 2``.
 
     Returns ``(q, qd, qdd)``, arrays of shape ``(len(t), n)``; times beyond ``duration`` hold
@@ -185,16 +215,10 @@ def joint_move(q_start, q_end, t, duration):
     >>> q[:, 0].round(6).tolist(), qd[:, 0].round(6).tolist()
     ([0.0, 1.0, 2.0], [0.0, 3.141593, 0.0])
     """
-    start, end, t = (_vector(value, name) for value, name in ((q_start, "q_start"), (q_end, "q_end"), (t, "t")))
+    start, end, t = (checks.vector(name, value) for value, name in ((q_start, "q_start"), (q_end, "q_end"), (t, "t")))
     if start.shape != end.shape:
         raise ValueError(f"q_end: expected {start.size} joint values like q_start, got {end.size}")
-    try:
-        seconds = float(duration)
-    except (TypeError, ValueError):
-        seconds = float("nan")
-    if not (np.isfinite(seconds) and seconds > 0):
-        raise ValueError(f"duration must be a positive number of seconds, got {duration!r}")
-    duration = seconds
+    duration = checks.positive_number("duration", duration)
     delta = end - start
     phase = np.pi * np.clip(t, 0.0, duration)[:, None] / duration
     rate = np.pi / duration
@@ -205,19 +229,7 @@ def joint_move(q_start, q_end, t, duration):
     return q, qd, qdd
 
 
-def _vector(value, name):
-    try:
-        vector = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected a list of numbers, got {value!r}") from None
-    if vector.ndim != 1:
-        raise ValueError(f"{name}: expected a one-dimensional list of numbers, got shape {vector.shape}")
-    if not np.all(np.isfinite(vector)):
-        raise ValueError(f"{name}: expected finite numbers, got {value!r}")
-    return vector
-
-
-def random_arm(n, seed=0, prismatic=()):
+def random_arm(n: int, seed: int = 0, prismatic: tuple = ()) -> SerialChain:
     """An n-link arm with seeded random parameters, for tests and timings (not a real machine).
 
     Random DH rows, off-axis centres of mass, full (non-diagonal) physical inertia tensors,
@@ -234,8 +246,15 @@ def random_arm(n, seed=0, prismatic=()):
         axes, _ = np.linalg.qr(rng.normal(size=(3, 3)))
         a, b = rng.uniform(0.05, 1.0, size=2)
         c = rng.uniform(abs(a - b) + 0.01, a + b - 0.01)  # the triangle inequality holds
-        links.append(Link(dh=tuple(rng.normal(size=4)), joint="prismatic" if i in prismatic else "revolute",
-                          mass=rng.uniform(0.5, 3.0), com=rng.normal(scale=0.3, size=3),
-                          inertia=axes @ np.diag([a, b, c]) @ axes.T, actuator_inertia=rng.uniform(0.0, 0.5)))
+        links.append(
+            Link(
+                dh=tuple(rng.normal(size=4)),
+                joint="prismatic" if i in prismatic else "revolute",
+                mass=rng.uniform(0.5, 3.0),
+                com=rng.normal(scale=0.3, size=3),
+                inertia=axes @ np.diag([a, b, c]) @ axes.T,
+                actuator_inertia=rng.uniform(0.0, 0.5),
+            )
+        )
     direction = rng.normal(size=3)
     return SerialChain(links, gravity=9.81 * direction / np.linalg.norm(direction))

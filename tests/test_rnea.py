@@ -6,7 +6,6 @@ import sympy as sp
 
 from dynlib import rnea
 from dynlib.chain import Link, SerialChain
-from test_chain import random_chain, random_states
 
 
 def test_pendulum_by_hand():
@@ -22,29 +21,48 @@ def test_pendulum_by_hand():
 
 def test_vertical_slider_by_hand():
     """A prismatic joint along the base z axis, gravity along -z: f = (m + I_a) qdd + m g."""
-    chain = SerialChain([Link(dh=(0.4, 0.1, 0, 0), joint="prismatic", mass=3.0, com=(0.2, 0.1, -0.3),
-                              inertia=np.diag([0.1, 0.2, 0.25]), actuator_inertia=0.5)], gravity=(0, 0, -9.81))
+    chain = SerialChain(
+        [
+            Link(
+                dh=(0.4, 0.1, 0, 0),
+                joint="prismatic",
+                mass=3.0,
+                com=(0.2, 0.1, -0.3),
+                inertia=np.diag([0.1, 0.2, 0.25]),
+                actuator_inertia=0.5,
+            )
+        ],
+        gravity=(0, 0, -9.81),
+    )
     q, qd, qdd = np.array([[0.5], [1.5]]), np.array([[2.0], [-1.0]]), np.array([[1.0], [-3.0]])
     assert np.allclose(chain.inverse_dynamics(q, qd, qdd), 3.5 * qdd + 3.0 * 9.81, atol=1e-12)
 
 
-def test_two_link_arm_by_hand():
+def test_two_link_arm_by_hand(random_states):
     """The equations of section 3.2.2 (T_1, T_2 with the corrected velocity terms), numerically."""
     m1, m2, d1, d2, g = 1.5, 0.8, 0.6, 0.4, 9.81
     chain = SerialChain([Link(dh=(0, 0, d1, 0), mass=m1), Link(dh=(0, 0, d2, 0), mass=m2)], gravity=(g, 0, 0))
     q, qd, qdd = random_states(11, 2)
     s1, s2, c2, s12 = np.sin(q[:, 0]), np.sin(q[:, 1]), np.cos(q[:, 1]), np.sin(q[:, 0] + q[:, 1])
     t1, t2 = qd[:, 0], qd[:, 1]
-    tau1 = (((m1 + m2) * d1**2 + m2 * d2**2 + 2 * m2 * d1 * d2 * c2) * qdd[:, 0]
-            + (m2 * d2**2 + m2 * d1 * d2 * c2) * qdd[:, 1]
-            - 2 * m2 * d1 * d2 * s2 * t1 * t2 - m2 * d1 * d2 * s2 * t2**2
-            + (m1 + m2) * g * d1 * s1 + m2 * g * d2 * s12)
-    tau2 = ((m2 * d2**2 + m2 * d1 * d2 * c2) * qdd[:, 0] + m2 * d2**2 * qdd[:, 1]
-            + m2 * d1 * d2 * s2 * t1**2 + m2 * g * d2 * s12)
+    tau1 = (
+        ((m1 + m2) * d1**2 + m2 * d2**2 + 2 * m2 * d1 * d2 * c2) * qdd[:, 0]
+        + (m2 * d2**2 + m2 * d1 * d2 * c2) * qdd[:, 1]
+        - 2 * m2 * d1 * d2 * s2 * t1 * t2
+        - m2 * d1 * d2 * s2 * t2**2
+        + (m1 + m2) * g * d1 * s1
+        + m2 * g * d2 * s12
+    )
+    tau2 = (
+        (m2 * d2**2 + m2 * d1 * d2 * c2) * qdd[:, 0]
+        + m2 * d2**2 * qdd[:, 1]
+        + m2 * d1 * d2 * s2 * t1**2
+        + m2 * g * d2 * s12
+    )
     assert np.allclose(chain.inverse_dynamics(q, qd, qdd), np.stack([tau1, tau2], axis=-1), atol=1e-12)
 
 
-def test_batch_equals_one_state_at_a_time():
+def test_batch_equals_one_state_at_a_time(random_chain, random_states):
     chain = random_chain(0)
     q, qd, qdd = random_states(1, chain.n)
     batch = chain.inverse_dynamics(q, qd, qdd)
@@ -53,10 +71,10 @@ def test_batch_equals_one_state_at_a_time():
     assert np.max(np.abs(batch - one_by_one)) < 1e-12
 
 
-def test_recursion_on_symbols_equals_numbers():
+def test_recursion_on_symbols_equals_numbers(random_chain):
     chain = random_chain(2, n=3, prismatic=(1,))
-    p_num, gravity = chain._numeric()
-    p_sym = chain._parameters(numeric=False)
+    p_num, gravity = chain.description.numeric_parameters
+    p_sym = chain.description.symbolic_parameters
     q, qd, qdd = (sp.symbols(f"{name}0:3") for name in ("q", "v", "a"))
     tau = rnea.recursion(p_sym, q, qd, qdd, tuple(chain.gravity), sp.sin, sp.cos)
     values = dict(zip(q + qd + qdd, (0.1, -0.5, 0.9, 1.0, 2.0, -1.0, 0.3, 0.2, 0.1)))
@@ -64,17 +82,32 @@ def test_recursion_on_symbols_equals_numbers():
     assert np.allclose([float(t.subs(values)) for t in tau], numbers, atol=1e-12)
 
 
-def test_gravity_terms_are_the_static_torques():
-    """c(q) is what holds the chain still: inverse dynamics at rest with no acceleration."""
+def test_gravity_terms_are_the_gradient_of_the_potential_energy(random_chain, random_states):
+    """c(q) = dP/dq: Newton-Euler's static torques against central differences of P(q) from the frames."""
     chain = random_chain(3)
     q, _, _ = random_states(3, chain.n)
-    zero = np.zeros_like(q)
-    assert np.allclose(chain.gravity_terms(q), chain.inverse_dynamics(q, zero, zero), atol=1e-12)
-    assert np.allclose(chain.bias(q, q) - chain.gravity_terms(q), chain.velocity_terms(q, q), atol=1e-12)
+    step = 1e-6
+    gradient = np.stack(
+        [
+            (chain.potential_energy(q + step * e) - chain.potential_energy(q - step * e)) / (2 * step)
+            for e in np.eye(chain.n)
+        ],
+        axis=-1,
+    )
+    assert np.allclose(chain.gravity_terms(q), gradient, atol=1e-7)
+
+
+def test_velocity_terms_are_the_trace_form_h_ikm_sums(random_chain, random_states):
+    """h_i = sum_km h_ikm qd_k qd_m with the trace form's h_ikm; bias = h + c."""
+    chain = random_chain(4)
+    q, qd, _ = random_states(4, chain.n)
+    _, H, c = chain.trace_terms(q)
+    assert np.allclose(chain.velocity_terms(q, qd), np.einsum("nikm,nk,nm->ni", H, qd, qd), atol=1e-10)
+    assert np.allclose(chain.bias(q, qd), np.einsum("nikm,nk,nm->ni", H, qd, qd) + c, atol=1e-10)
 
 
 @pytest.mark.parametrize("seed", [4, 5])
-def test_forward_dynamics_inverts_inverse_dynamics(seed):
+def test_forward_dynamics_inverts_inverse_dynamics(seed, random_chain, random_states):
     chain = random_chain(seed)
     q, qd, qdd = random_states(seed, chain.n)
     tau = chain.inverse_dynamics(q, qd, qdd)
