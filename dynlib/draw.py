@@ -1,4 +1,4 @@
-"""Figures of the bodies of section 3.1: the disc, the rod, the box with its frames.
+"""Figures: the bodies of section 3.1, the spring-mass-damper of 3.2.1, serial chains of 3.3.
 
 Each ``*_figure`` function takes plain numbers (substitute values for symbols first) and
 returns a new Matplotlib ``Figure``; it does not show it. Lines that a test or a caller may
@@ -197,6 +197,204 @@ def box_figure(width, length, height, origin=(0.0, 0.0, 0.0), principal=None, ti
     ax.set_title(title or "Uniform box, frame {A} and principal axes (figure 3-4)")
     if caption:
         fig.text(0.5, 0.0, caption, ha="center", va="top", family="monospace", fontsize=9)
+    return fig
+
+
+def _arrow(ax, tail, tip, gid, label=None, color="black", offset=(0.04, 0.0)):
+    """An arrow from ``tail`` to ``tip`` (an annotation with that gid), labelled beside its middle."""
+    arrow = ax.annotate("", xy=tip, xytext=tail, arrowprops={"arrowstyle": "-|>", "color": color, "lw": 1.5})
+    arrow.set_gid(gid)
+    if label:
+        middle = (np.asarray(tail, dtype=float) + np.asarray(tip, dtype=float)) / 2
+        ax.text(middle[0] + offset[0], middle[1] + offset[1], label, color=color, va="center", fontsize=10)
+    return arrow
+
+
+def _zigzag(top, bottom, x, turns=6, width=0.06):
+    """Points of a spring drawn as a zigzag from height ``top`` down to ``bottom`` at ``x``."""
+    heights = np.linspace(top, bottom, 2 * turns + 3)
+    offsets = np.zeros_like(heights)
+    offsets[1:-1] = width * (-1.0) ** np.arange(len(heights) - 2)
+    offsets[1] = offsets[-2] = 0.0
+    return x + offsets, heights
+
+
+def spring_mass_damper_figure():
+    """Figure 3-5 redrawn: the support ``M_0`` over the body ``M_1``, with the spring ``k`` and damper ``c``.
+
+    The page is the plane of the motion with *down* the positive direction of both coordinates
+    ``x_0`` (support) and ``x_1`` (body), as in section 3.2.1: they are measured from a fixed datum,
+    along gravity. The arrows show the forces of the chapter's work ``W = F x_1 - F x_0``: ``F`` pushes
+    the body down (``+x_1``) and the support up (``-x_0``); the weights ``M_0 g``, ``M_1 g`` point down.
+
+    Every element carries a gid: the blocks ``"support"`` and ``"body"`` (rectangles), the
+    ``"spring"`` and ``"damper"`` lines, and the arrows (annotations) ``"coordinate-x0"``,
+    ``"coordinate-x1"``, ``"force-support"``, ``"force-body"``, ``"weight-support"``,
+    ``"weight-body"``. Page coordinates: y up, so *down* is ``-y``.
+
+    >>> fig = spring_mass_damper_figure()
+    >>> arrow = next(a for a in fig.axes[0].texts if a.get_gid() == "force-body")
+    >>> bool(arrow.xy[1] < arrow.xyann[1])  # the force on the body points down
+    True
+    >>> plt.close(fig)
+    """
+    fig, ax = plt.subplots(figsize=(4.6, 4.4))
+    support = plt.Rectangle((-0.5, 0.8), 1.0, 0.25, facecolor="lightgray", edgecolor="black", gid="support")
+    body = plt.Rectangle((-0.3, -0.25), 0.6, 0.3, facecolor="lightsteelblue", edgecolor="black", gid="body")
+    for block, label in ((support, "$M_0$"), (body, "$M_1$")):
+        ax.add_patch(block)
+        x, y = block.get_xy()
+        ax.text(x + block.get_width() / 2, y + block.get_height() / 2, label, ha="center", va="center")
+    top, bottom = 0.8, 0.05  # the support's lower face and the body's upper face
+    ax.plot(*_zigzag(top, bottom, -0.15), color="black", gid="spring")
+    ax.text(-0.3, (top + bottom) / 2, "$k$", ha="right", va="center")
+    piston = (top + bottom) / 2
+    damper_x = np.array([0.15, 0.15, np.nan, 0.09, 0.21, np.nan, 0.09, 0.09, 0.21, 0.21, np.nan, 0.15, 0.15])
+    damper_y = np.array([top, piston + 0.05, np.nan, piston + 0.05, piston + 0.05, np.nan,
+                         piston + 0.15, piston - 0.1, piston - 0.1, piston + 0.15, np.nan, piston - 0.1, bottom])
+    ax.plot(damper_x, damper_y, color="black", gid="damper")
+    ax.text(0.26, piston, "$c$", va="center")
+    datum = 1.35
+    ax.plot([-1.0, -0.7], [datum, datum], color="black", linestyle="-.", lw=1)
+    ax.text(-1.0, datum + 0.05, "datum", fontsize=8)
+    _arrow(ax, (-0.85, datum), (-0.85, 0.925), "coordinate-x0", "$x_0$", offset=(-0.13, 0.0))
+    _arrow(ax, (-0.6, datum), (-0.6, -0.1), "coordinate-x1", "$x_1$", offset=(0.04, 0.0))
+    for x, y in ((-0.85, 0.925), (-0.6, -0.1)):
+        ax.plot([x - 0.03, x + 0.35], [y, y], color="gray", lw=0.8)
+    _arrow(ax, (0.0, -0.25), (0.0, -0.6), "force-body", "$F$", color="tab:red")
+    _arrow(ax, (0.0, 1.05), (0.0, 1.4), "force-support", "$F$", color="tab:red")
+    _arrow(ax, (0.7, 0.925), (0.7, 0.5), "weight-support", "$M_0 g$", color="tab:blue")
+    _arrow(ax, (0.45, -0.1), (0.45, -0.5), "weight-body", "$M_1 g$", color="tab:blue")
+    ax.set_xlim(-1.1, 1.1)
+    ax.set_ylim(-0.7, 1.55)
+    ax.set_aspect("equal")
+    ax.set_axis_off()
+    ax.set_title("Support and body on a spring and damper (figure 3-5)\n"
+                 "$x_0$, $x_1$ and gravity point down", fontsize=10)
+    return fig
+
+
+def _frames(chain, q):
+    """Numeric ``T_0 ... T_n`` of a chain at one state, with a clear message for a bad ``q``."""
+    q = np.asarray(q, dtype=float)
+    if q.shape != (chain.n,):
+        raise ValueError(f"q must be {chain.n} joint values, one per joint of the chain, got shape {q.shape}")
+    return chain.transforms(q)
+
+
+def chain_figure(chain, q, point=None, title=None):
+    """A serial chain drawn in 3D from its DH table: links, the frames {0} ... {n} and the joint axes.
+
+    Parameters
+    ----------
+    chain : :class:`dynlib.chain.SerialChain` with numeric DH entries (masses do not matter)
+    q : the n joint values of the pose drawn (rad, or m for a prismatic joint)
+    point : optional ``(i, r)``: a point ``r`` (3 values, frame i) of link i, marked ``P``
+    title : optional title
+
+    Frame i sits at the far end of link i (standard DH, :mod:`dynlib.chain`), so the links are
+    the segments between successive frame origins; a short dashed line along ``z_{i-1}`` marks the
+    axis of joint i. Lines carry gids: ``"links"`` (through the origins of frames 0 ... n),
+    ``"frame-i-x"`` (and ``-y``, ``-z``) for the axes of frame i, ``"joint-i"`` for joint i's axis,
+    ``"point"`` for ``P``.
+
+    >>> from dynlib.chain import Link, SerialChain
+    >>> arm = SerialChain([Link(dh=(0, 0.5, 0, np.pi / 2)), Link(dh=(0, 0, 0.4, 0))])
+    >>> fig = chain_figure(arm, [0.0, 0.0])
+    >>> line = next(l for l in fig.axes[0].lines if l.get_gid() == "links")
+    >>> np.round(np.array(line.get_data_3d()).T, 6) + 0.0
+    array([[0. , 0. , 0. ],
+           [0. , 0. , 0.5],
+           [0.4, 0. , 0.5]])
+    >>> plt.close(fig)
+    """
+    T = _frames(chain, q)
+    origins = T[:, :3, 3]
+    reach = max(float(np.max(np.linalg.norm(origins - origins[0], axis=1))), 1e-3)
+    scale = 0.18 * reach
+    fig = plt.figure(figsize=(5.4, 5.0))
+    ax = fig.add_subplot(projection="3d")
+    ax.plot(*origins.T, color="dimgray", linewidth=4, marker="o", markersize=5, gid="links")
+    for i, frame in enumerate(T):
+        for k, name in enumerate("xyz"):
+            tip = frame[:3, 3] + scale * frame[:3, k]
+            ax.plot(*zip(frame[:3, 3], tip), color=_FRAME_COLOURS[k], linewidth=1.5, gid=f"frame-{i}-{name}")
+        ax.text(*(frame[:3, 3] + 0.5 * scale * (frame[:3, 0] + frame[:3, 1])), f"{{{i}}}", fontsize=9)
+        if i < chain.n:
+            axis = frame[:3, 2]
+            ax.plot(*zip(frame[:3, 3] - 0.6 * scale * axis, frame[:3, 3] + 0.6 * scale * axis),
+                    color="black", linestyle="--", linewidth=1, gid=f"joint-{i + 1}")
+    if point is not None:
+        i, r = point
+        if i not in range(1, chain.n + 1):
+            raise ValueError(f"point: link index must be from 1 to {chain.n}, got {i!r}")
+        where = T[i] @ np.append(_point(r, "point r"), 1.0)
+        ax.plot(*[[v] for v in where[:3]], marker="o", color="tab:orange", markersize=7, gid="point")
+        ax.text(*where[:3], f"  $P$ (link {i})", color="tab:orange")
+    low, high = origins.min(axis=0) - scale, origins.max(axis=0) + scale
+    centre, half = (low + high) / 2, max(high - low) / 2
+    ax.set_xlim(centre[0] - half, centre[0] + half)
+    ax.set_ylim(centre[1] - half, centre[1] + half)
+    ax.set_zlim(centre[2] - half, centre[2] + half)
+    ax.set_box_aspect((1, 1, 1))
+    ax.locator_params(nbins=4)
+    ax.set_xlabel("$x_0$")
+    ax.set_ylabel("$y_0$")
+    ax.set_zlabel("$z_0$")
+    ax.view_init(elev=20, azim=-60)
+    ax.set_title(title or f"{chain.n}-link chain and its DH frames", fontsize=10)
+    return fig
+
+
+def planar_chain_figure(chain, q, gravity=True, title=None):
+    """A planar chain seen along its joint axes: links, every frame's x and y axes, and gravity.
+
+    For chains whose joint axes are all parallel to the base ``z_0`` (DH twists 0), drawn in the
+    base ``x_0 y_0`` plane. ``q`` as for :func:`chain_figure`. Frame i's x axis runs along link i
+    (standard DH), so the figure shows where each joint angle is measured from: ``q_i`` turns
+    ``x_{i-1}`` into ``x_i``. With ``gravity`` an arrow shows the direction of the chain's gravity
+    vector. Gids: ``"links"``, ``"frame-i-x"``, ``"frame-i-y"`` and ``"gravity"`` (an annotation).
+
+    >>> from dynlib.chain import Link, SerialChain
+    >>> arm = SerialChain([Link(dh=(0, 0, 1, 0))], gravity=(0, -9.81, 0))
+    >>> fig = planar_chain_figure(arm, [np.pi / 2])
+    >>> line = next(l for l in fig.axes[0].lines if l.get_gid() == "links")
+    >>> np.round(line.get_xydata(), 6) + 0.0
+    array([[0., 0.],
+           [0., 1.]])
+    >>> plt.close(fig)
+    """
+    T = _frames(chain, q)
+    if not np.allclose(T[:, :3, 2], [0.0, 0.0, 1.0]):
+        raise ValueError("chain: planar_chain_figure needs every joint axis along the base z_0 axis; use chain_figure")
+    origins = T[:, :2, 3]
+    reach = max(float(np.max(np.linalg.norm(origins - origins[0], axis=1))), 1e-3)
+    scale = 0.25 * reach
+    fig, ax = plt.subplots(figsize=(5.0, 5.0))
+    ax.plot(*origins.T, color="dimgray", linewidth=5, marker="o", markersize=7, zorder=1, gid="links")
+    for i, frame in enumerate(T):
+        for k, name in enumerate("xy"):
+            tip = frame[:2, 3] + scale * frame[:2, k]
+            ax.annotate("", xy=tip, xytext=frame[:2, 3],
+                        arrowprops={"arrowstyle": "-|>", "color": _FRAME_COLOURS[k], "lw": 1.5})
+            ax.plot(*zip(frame[:2, 3], tip), color=_FRAME_COLOURS[k], linewidth=0, gid=f"frame-{i}-{name}")
+            ax.text(*(frame[:2, 3] + 1.12 * scale * frame[:2, k]), f"${name}_{i}$", color=_FRAME_COLOURS[k],
+                    ha="center", va="center")
+    if gravity:
+        g = np.array(chain.gravity, dtype=float).reshape(-1)[:2]
+        if np.linalg.norm(g) > 0:
+            corner = origins.min(axis=0) - 0.2 * reach
+            arrow = ax.annotate("", xy=corner + scale * g / np.linalg.norm(g), xytext=corner,
+                                arrowprops={"arrowstyle": "-|>", "color": "black", "lw": 2})
+            arrow.set_gid("gravity")
+            ax.text(*(corner + 0.5 * scale * g / np.linalg.norm(g) + [0.05 * reach, 0]), "$g$")
+    points = np.vstack([origins, origins.min(axis=0) - 0.45 * reach, origins.max(axis=0) + 0.35 * reach])
+    ax.set_xlim(points[:, 0].min(), points[:, 0].max())
+    ax.set_ylim(points[:, 1].min(), points[:, 1].max())
+    ax.set_aspect("equal")
+    ax.set_xlabel("base $x_0$ (m)")
+    ax.set_ylabel("base $y_0$ (m)")
+    ax.set_title(title or "The chain in its plane, with its DH frames", fontsize=10)
     return fig
 
 
