@@ -330,7 +330,7 @@ def chain_figure(chain, q, point=None, title=None):
             raise ValueError(f"point: link index must be from 1 to {chain.n}, got {i!r}")
         where = T[i] @ np.append(_point(r, "point r"), 1.0)
         ax.plot(*[[v] for v in where[:3]], marker="o", color="tab:orange", markersize=7, gid="point")
-        ax.text(*where[:3], f"  $P$ (link {i})", color="tab:orange")
+        ax.text(*where[:3], "  $P$", color="tab:orange", va="top")
     low, high = origins.min(axis=0) - scale, origins.max(axis=0) + scale
     centre, half = (low + high) / 2, max(high - low) / 2
     ax.set_xlim(centre[0] - half, centre[0] + half)
