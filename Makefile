@@ -1,7 +1,8 @@
 # Robot Dynamics, executable. Two commands do everything on a fresh machine:
-#   make book   set up .venv and build the HTML book into _build/html
+#   make book   set up .venv and build the HTML book into _build/html (中文版: _build/html/zh)
 #   make test   set up .venv and run every test (library, notebooks, book build, browser)
-# Also: make lab, make notebooks, make bench, make exercises, make book-instructor, make grade.
+# Also: make lab, make notebooks, make bench, make exercises, make book-instructor, make grade,
+#       make translations (after editing an English page: see CONTRIBUTING.md, "Translations").
 
 PYTHON ?= python3
 VENV   := .venv
@@ -10,7 +11,7 @@ JB     := $(VENV)/bin/jupyter-book
 STAMP  := $(VENV)/.installed
 JOBS   ?= 2
 
-.PHONY: book test test-lib test-notebooks test-book test-browser lab notebooks bench chromium clean
+.PHONY: book book-zh translations test test-lib test-notebooks test-book test-browser lab notebooks bench chromium clean
 
 $(STAMP): requirements.txt pyproject.toml
 	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info < (3, 11) and "Python 3.11 or newer is needed (set PYTHON=...)")'
@@ -21,7 +22,19 @@ $(STAMP): requirements.txt pyproject.toml
 
 book: $(STAMP)
 	$(JB) build --quiet .
+	$(PY) tools/zh_edition.py build
 	@echo "The book is in _build/html/index.html"
+
+# The Chinese edition alone, into _build/html/zh (after translating: see CONTRIBUTING.md).
+book-zh: $(STAMP)
+	$(PY) tools/zh_edition.py build
+
+# After editing an English page: extract its messages and merge them into its Chinese catalogue
+# (new messages empty, changed ones marked fuzzy), then translate them; see CONTRIBUTING.md.
+translations: $(STAMP)
+	rm -rf _build/gettext
+	$(PY) tools/zh_edition.py pot _build/gettext
+	$(VENV)/bin/sphinx-intl update --pot-dir _build/gettext --locale-dir locale --language zh_CN
 
 test: test-lib test-notebooks test-book test-browser
 
@@ -32,8 +45,9 @@ test-notebooks: $(STAMP)
 	$(PY) -m pytest -n $(JOBS) --dist loadfile -q -p no:cacheprovider --nbval chapters exercises/src
 
 test-book: $(STAMP)
-	rm -rf _build/html _build/.doctrees
+	rm -rf _build/html _build/.doctrees _build/.doctrees-zh
 	$(JB) build --quiet --warningiserror --keep-going .
+	$(PY) tools/zh_edition.py build --strict
 
 test-browser: $(STAMP) chromium
 	$(PY) -m pytest -q tests/test_book_pages.py

@@ -31,6 +31,7 @@ launch_buttons:
 sphinx:
   local_extensions:
     offline_book: book/_ext
+    editions: book/_ext
   config:
     # Served from the book itself (copied from the pinned django-static-mathjax wheel at build
     # time), so pages typeset with no network; relative paths are relative to _static.
@@ -43,3 +44,9 @@ sphinx:
     html_context:
       default_mode: light
     suppress_warnings: ["myst.domains"]
+    # The Chinese edition (tools/zh_edition.py, CONTRIBUTING.md "Translations"): one message
+    # catalogue per page, locale/zh_CN/LC_MESSAGES/<page>.po, so translators can work on
+    # different pages at once; no source line numbers in them, which would change on every edit.
+    locale_dirs: [locale]
+    gettext_compact: false
+    gettext_location: false

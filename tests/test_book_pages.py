@@ -1,10 +1,14 @@
 """The built book, as a reader sees it: every page in headless Chromium, offline.
 
-Run after the book is built (``make test`` builds it first). Each page must show typeset
-math, load every image, reach no other host than the local server, and log no console
-error. Screenshots are saved under ``_build/screenshots/`` for a person to look at.
+Run after the book is built (``make test`` builds it first). Each page of both editions
+(English in ``_build/html``, Chinese in ``_build/html/zh``) must show typeset math, load
+every image, reach no other host than the local server, and log no console error; each
+must declare its language and link to its twin in the other edition. Screenshots are saved
+under ``_build/screenshots/`` (``zh/`` for the Chinese edition) for a person to look at.
 """
 
+import posixpath
+import re
 import sys
 from pathlib import Path
 
@@ -21,6 +25,9 @@ PAGES = sorted(
     for p in HTML.rglob("*.html")
     if "_static" not in p.parts and p.name not in ("genindex.html", "search.html")
 )
+ENGLISH = [page for page in PAGES if not page.startswith("zh/")]
+EDITIONS = {"": "en", "zh/": "zh-CN"}  # page prefix: the <html lang> of its pages
+REDIRECTS = {"index.html", "zh/index.html"}  # Jupyter Book's one-line redirects to the first page
 
 
 @pytest.fixture(scope="module")
@@ -37,6 +44,21 @@ def test_the_book_has_its_pages():
     names = set(PAGES)
     for page in ("book/preface.html", "book/notation.html", "book/errata.html", "book/references.html"):
         assert page in names
+    assert [page.removeprefix("zh/") for page in PAGES if page.startswith("zh/")] == ENGLISH, (
+        "the Chinese edition (_build/html/zh) must have the pages of the English one"
+    )
+
+
+@pytest.mark.parametrize("page", [page for page in PAGES if page not in REDIRECTS])
+def test_page_declares_its_language_and_links_its_twin(page):
+    prefix = "zh/" if page.startswith("zh/") else ""
+    twin = ("" if prefix else "zh/") + page.removeprefix(prefix)
+    html = (HTML / page).read_text(encoding="utf-8")
+    assert re.search(r"<html[^>]* lang=\"([^\"]+)\"", html).group(1) == EDITIONS[prefix]
+    links = re.findall(r'<a class="btn btn-sm language-switch" href="([^"]+)"', html)
+    assert len(links) == 1, f"{page}: expected one language switch in the header, found {len(links)}"
+    assert posixpath.normpath(posixpath.join(posixpath.dirname(page), links[0])) == twin
+    assert (HTML / twin).is_file()
 
 
 @pytest.mark.parametrize("page", PAGES)
@@ -45,8 +67,9 @@ def test_page_renders_offline(reports, page):
     assert report.problems == [], "\n".join(report.problems)
 
 
-def test_math_is_typeset_somewhere(reports):
-    assert reports["book/notation.html"].math_elements > 20
+@pytest.mark.parametrize("edition", EDITIONS)
+def test_math_is_typeset_somewhere(reports, edition):
+    assert reports[f"{edition}book/notation.html"].math_elements > 20
 
 
 def test_check_detects_raw_tex(tmp_path):
@@ -76,9 +99,10 @@ def test_check_detects_math_that_mathjax_rejects(tmp_path):
     assert any("MathJax could not typeset" in problem for problem in report.problems), report.problems
 
 
-def test_animations_play(reports):
-    assert reports["chapters/3_2_2_pendulum.html"].animations >= 1
-    assert reports["chapters/3_2_3_two_link_simulation.html"].animations >= 2
+@pytest.mark.parametrize("edition", EDITIONS)
+def test_animations_play(reports, edition):
+    assert reports[f"{edition}chapters/3_2_2_pendulum.html"].animations >= 1
+    assert reports[f"{edition}chapters/3_2_3_two_link_simulation.html"].animations >= 2
 
 
 def test_check_detects_an_animation_that_does_not_play(tmp_path):

@@ -1,0 +1,53 @@
+"""The two editions of the book, English and Chinese, built from the same pages.
+
+The English edition is built into ``_build/html`` and the Chinese one (tools/zh_edition.py)
+into ``_build/html/zh`` with the same page paths. This extension:
+
+- links every page to the same page of the other edition, in the article header before the
+  download and search buttons, labelled in the twin's own language. The twin is found by
+  walking up to this edition's root and down into the other's: ``language_switch_twin`` is
+  the step between the two roots ("zh/" in the English edition, "../" in the Chinese one);
+- keeps displayed math out of the message catalogues: Sphinx would offer each ``$$`` block
+  and each typeset cell output for translation, yet math reads the same in both languages.
+  (Math inside a sentence stays in its message; tests/test_translations.py checks that a
+  translation keeps it unchanged.)
+"""
+
+from pathlib import Path
+
+from docutils import nodes
+
+TEMPLATES = Path(__file__).parent / "templates"
+STATIC = Path(__file__).parent / "static"
+
+
+def _add_to_header(app, config):
+    config.templates_path.append(str(TEMPLATES))
+    config.html_static_path.append(str(STATIC))
+    items = config.html_theme_options.get("article_header_end", ["article-header-buttons.html"])
+    if isinstance(items, str):
+        items = [item.strip() for item in items.split(",")]
+    config.html_theme_options["article_header_end"] = ["language-switch.html", *items]
+
+
+def _twin_link(app, pagename, templatename, context, doctree):
+    to_root = "../" * pagename.count("/")
+    context["language_switch_url"] = f"{to_root}{app.config.language_switch_twin}{pagename}.html"
+    context["language_switch_label"] = app.config.language_switch_label
+    context["language_switch_lang"] = app.config.language_switch_lang
+
+
+def _math_is_not_a_message(app, doctree):
+    for block in doctree.findall(nodes.math_block):
+        block["translatable"] = False
+
+
+def setup(app):
+    app.add_config_value("language_switch_twin", "zh/", "html", str)
+    app.add_config_value("language_switch_label", "中文", "html", str)
+    app.add_config_value("language_switch_lang", "zh-CN", "html", str)
+    app.connect("config-inited", _add_to_header)
+    app.add_css_file("editions.css")
+    app.connect("html-page-context", _twin_link)
+    app.connect("doctree-read", _math_is_not_a_message)
+    return {"parallel_read_safe": True, "parallel_write_safe": True}
