@@ -34,7 +34,7 @@ book-zh: $(STAMP)
 translations: $(STAMP)
 	rm -rf _build/gettext
 	$(PY) tools/zh_edition.py pot _build/gettext
-	$(VENV)/bin/sphinx-intl update --pot-dir _build/gettext --locale-dir locale --language zh_CN
+	$(VENV)/bin/sphinx-intl update --pot-dir _build/gettext --locale-dir locale --language zh_CN --no-obsolete
 
 test: test-lib test-notebooks test-book test-browser
 

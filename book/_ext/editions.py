@@ -7,10 +7,11 @@ into ``_build/html/zh`` with the same page paths. This extension:
   download and search buttons, labelled in the twin's own language. The twin is found by
   walking up to this edition's root and down into the other's: ``language_switch_twin`` is
   the step between the two roots ("zh/" in the English edition, "../" in the Chinese one);
-- keeps displayed math out of the message catalogues: Sphinx would offer each ``$$`` block
-  and each typeset cell output for translation, yet math reads the same in both languages.
-  (Math inside a sentence stays in its message; tests/test_translations.py checks that a
-  translation keeps it unchanged.)
+- keeps displayed math and cell outputs out of the message catalogues: Sphinx would offer
+  each ``$$`` block, each typeset result and each table a cell prints for translation, yet
+  they read the same in both languages and change whenever a notebook is re-run. (Math inside
+  a sentence stays in its message; tests/test_translations.py checks that a translation keeps
+  it unchanged.)
 """
 
 from pathlib import Path
@@ -37,9 +38,16 @@ def _twin_link(app, pagename, templatename, context, doctree):
     context["language_switch_lang"] = app.config.language_switch_lang
 
 
-def _math_is_not_a_message(app, doctree):
+def _is_cell_output(node):
+    return isinstance(node, nodes.container) and "cell_output" in node["classes"]
+
+
+def _not_messages(app, doctree):
     for block in doctree.findall(nodes.math_block):
         block["translatable"] = False
+    for output in doctree.findall(_is_cell_output):
+        for element in output.findall(nodes.TextElement):
+            element["translatable"] = False
 
 
 def setup(app):
@@ -49,5 +57,5 @@ def setup(app):
     app.connect("config-inited", _add_to_header)
     app.add_css_file("editions.css")
     app.connect("html-page-context", _twin_link)
-    app.connect("doctree-read", _math_is_not_a_message)
+    app.connect("doctree-read", _not_messages)
     return {"parallel_read_safe": True, "parallel_write_safe": True}
