@@ -39,7 +39,7 @@ translations: $(STAMP)
 test: test-lib test-notebooks test-book test-browser
 
 test-lib: $(STAMP)
-	$(PY) -m pytest -n $(JOBS) -q tests dynlib --ignore=tests/test_book_pages.py
+	$(PY) -m pytest -n $(JOBS) -q tests dynlib --ignore=tests/test_book_pages.py --ignore=tests/test_search.py
 
 test-notebooks: $(STAMP)
 	$(PY) -m pytest -n $(JOBS) --dist loadfile -q -p no:cacheprovider --nbval chapters exercises/src
@@ -50,7 +50,7 @@ test-book: $(STAMP)
 	$(PY) tools/zh_edition.py build --strict
 
 test-browser: $(STAMP) chromium
-	$(PY) -m pytest -q tests/test_book_pages.py
+	$(PY) -m pytest -q tests/test_book_pages.py tests/test_search.py
 
 # Debian's Chromium for the browser check; installed when missing and we may (root + apt).
 chromium:

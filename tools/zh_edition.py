@@ -29,8 +29,11 @@ DOCTREES = ROOT / "_build" / ".doctrees-zh"
 ZH_SETTINGS = {
     "language": "zh_CN",
     "html_title": "机器人动力学 · 可执行版",
-    # Sphinx splits Chinese into words for the search index with jieba (requirements.txt).
+    # Sphinx splits Chinese into words for the search index with jieba (requirements.txt);
+    # the book's terms are added to its dictionary, so that 惯性张量 is indexed as one word
+    # (besides 惯性 and 张量), and a reader who searches for it finds it.
     "html_search_language": "zh",
+    "html_search_options": {"dict": (ROOT / "locale" / "zh_CN" / "search_words.txt").as_posix()},
     # See book/_ext/editions.py: the English twin of zh/X.html is ../X.html.
     "language_switch_twin": "../",
     "language_switch_label": "English",
