@@ -12,11 +12,18 @@ into ``_build/html/zh`` with the same page paths. This extension:
   they read the same in both languages and change whenever a notebook is re-run. (Math inside
   a sentence stays in its message; tests/test_translations.py checks that a translation keeps
   it unchanged.)
+- translates the part captions of ``_toc.yml`` (Front matter, 3.1 ..., Exercises, ...):
+  sphinx-external-toc inserts them into the root page after Sphinx has translated it, so
+  they are extracted as messages of that page but would otherwise stay English.
 """
 
 from pathlib import Path
 
 from docutils import nodes
+from sphinx import addnodes
+from sphinx.locale import init as init_locale
+from sphinx.transforms import SphinxTransform
+from sphinx.util.i18n import docname_to_domain
 
 TEMPLATES = Path(__file__).parent / "templates"
 STATIC = Path(__file__).parent / "static"
@@ -50,6 +57,20 @@ def _not_messages(app, doctree):
             element["translatable"] = False
 
 
+class TranslateTocCaptions(SphinxTransform):
+    default_priority = 101  # just after sphinx-external-toc's InsertToctrees (100)
+
+    def apply(self):
+        domain = docname_to_domain(self.env.docname, self.config.gettext_compact)
+        dirs = [str(Path(self.env.srcdir) / directory) for directory in self.config.locale_dirs]
+        catalogue, found = init_locale(dirs, self.config.language, domain)
+        if not found:
+            return
+        for toctree in self.document.findall(addnodes.toctree):
+            if toctree.get("caption"):
+                toctree["caption"] = catalogue.gettext(toctree["caption"])
+
+
 def setup(app):
     app.add_config_value("language_switch_twin", "zh/", "html", str)
     app.add_config_value("language_switch_label", "中文", "html", str)
@@ -58,4 +79,5 @@ def setup(app):
     app.add_css_file("editions.css")
     app.connect("html-page-context", _twin_link)
     app.connect("doctree-read", _not_messages)
+    app.add_transform(TranslateTocCaptions)
     return {"parallel_read_safe": True, "parallel_write_safe": True}
