@@ -4,6 +4,10 @@ Stored notebook outputs are compared with a fresh run by nbval, so everything th
 could make two runs print differently is fixed here, once: SymPy prints LaTeX in a
 stable order, NumPy prints a fixed number of digits, Matplotlib draws PNGs at a fixed
 size and resolution with no timestamp.
+
+Interactive figures have one pattern, :func:`live_figure` shown by :func:`show_interactive`:
+the figure is an image the controls redraw through an observer, so it shows as soon as the
+cell runs in Jupyter and after every move, and the HTML book shows its still default state.
 """
 
 import base64
