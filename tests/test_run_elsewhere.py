@@ -72,8 +72,8 @@ def environment():
 
 def run_notebook(environment, relative):
     """Copy a served notebook into its own folder outside the repository and run it there."""
-    folder = environment["home"] / "notebooks" / relative.replace("/", "__")
-    folder.mkdir(parents=True)
+    (environment["home"] / "notebooks").mkdir(exist_ok=True)
+    folder = Path(tempfile.mkdtemp(prefix=Path(relative).stem + "-", dir=environment["home"] / "notebooks"))
     notebook = folder / Path(relative).name
     shutil.copy2(HTML / relative, notebook)
     return subprocess.run([str(environment["venv"] / "bin" / "python"), str(environment["runner"]), notebook.name],
