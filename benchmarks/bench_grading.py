@@ -25,6 +25,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path[:0] = [ROOT, os.path.join(ROOT, "tests")]
 
 from class_submissions import EXERCISE, SOURCE, VARIANTS, write_class  # noqa: E402
+
 from dynlib.grading.batch import Batch  # noqa: E402
 from dynlib.grading.build import build_key, write_private  # noqa: E402
 from dynlib.grading.sandbox import capabilities  # noqa: E402
@@ -55,19 +56,27 @@ def main(argv=None):
             got[result["student"]] = (result["score"], result["status"])
     wrong = {s: (got.get(s), e) for s, e in expected.items() if got.get(s) != e}
     if wrong or set(got) != set(expected):
-        print(f"FAILED: {len(wrong)} of {len(expected)} submissions did not get their expected verdict "
-              f"(got, expected): {dict(list(wrong.items())[:10])}")
+        print(
+            f"FAILED: {len(wrong)} of {len(expected)} submissions did not get their expected verdict "
+            f"(got, expected): {dict(list(wrong.items())[:10])}"
+        )
         return 1
     n = len(expected)
     box = capabilities()
-    print(f"graded {n} submissions of {EXERCISE}, {args.jobs} at a time, every verdict as expected: "
-          f"{wall:.1f} s wall clock ({wall / n:.2f} s per submission; goal for 200: under 120 s)")
+    print(
+        f"graded {n} submissions of {EXERCISE}, {args.jobs} at a time, every verdict as expected: "
+        f"{wall:.1f} s wall clock ({wall / n:.2f} s per submission; goal for 200: under 120 s)"
+    )
     print(f"sandbox: own user {box['own_user']}, namespaces (bwrap) {box['namespaces']}; {os.cpu_count()} cores")
     busy = timing["runner"] + timing["judge"]
     rest = timing["runner"] - timing["start"] - timing["execute"]
     print("summed over submissions (seconds, and share of the busy time):")
-    for label, value in (("kernel start", timing["start"]), ("notebook execution", timing["execute"]),
-                         ("judging", timing["judge"]), ("runner process, shutdown, results", rest)):
+    for label, value in (
+        ("kernel start", timing["start"]),
+        ("notebook execution", timing["execute"]),
+        ("judging", timing["judge"]),
+        ("runner process, shutdown, results", rest),
+    ):
         print(f"  {label:36s} {value:7.1f}  {100 * value / busy:5.1f} %  ({value / n:.2f} s each)")
     return 0
 

@@ -69,11 +69,16 @@ def main():
                 figure = page.locator(".jupyter-widgets.widget-hbox:has(> img.widget-image)").first
                 times = time_moves(page, figure)
                 everything += times
-                print(f"{name:28s} median of {MOVES}: {statistics.median(times):6.0f} ms  "
-                      f"(min {min(times):.0f}, max {max(times):.0f})", flush=True)
+                print(
+                    f"{name:28s} median of {MOVES}: {statistics.median(times):6.0f} ms  "
+                    f"(min {min(times):.0f}, max {max(times):.0f})",
+                    flush=True,
+                )
                 lab_session.close_notebook(page, server)
-    print(f"slider move to new figure, median of all {len(everything)} moves: "
-          f"{statistics.median(everything):6.0f} ms   (goal < 300 ms)")
+    print(
+        f"slider move to new figure, median of all {len(everything)} moves: "
+        f"{statistics.median(everything):6.0f} ms   (goal < 300 ms)"
+    )
 
 
 if __name__ == "__main__":

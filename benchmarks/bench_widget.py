@@ -13,15 +13,15 @@ import matplotlib
 matplotlib.use("Agg")
 
 import numpy as np  # noqa: E402
-
 from bench_twolink import median_ms  # noqa: E402  (a script's own folder is on sys.path)
 
 from dynlib import lagrange, models, plots, simulate  # noqa: E402
 
 REPEATS = 21
 TIMES = np.linspace(0.0, 10.0, 501)  # the notebook's widget_time
-DEFAULTS = dict(m1=2.0, m2=1.0, d1=1.0, d2=0.8, theta1=np.radians(120.0), theta2=np.radians(-30.0),
-                damping=0.0, tau1=0.0)
+DEFAULTS = dict(
+    m1=2.0, m2=1.0, d1=1.0, d2=0.8, theta1=np.radians(120.0), theta2=np.radians(-30.0), damping=0.0, tau1=0.0
+)
 
 
 def compile_arm():
@@ -37,8 +37,16 @@ def main():
 
     def simulate_only():
         model = any_arm.with_parameters(m1=p["m1"], m2=p["m2"], d1=p["d1"], d2=p["d2"])
-        return simulate.forward_dynamics_trajectory(model, [p["theta1"], p["theta2"]], [0.0, 0.0], TIMES,
-                                         tau=[p["tau1"], 0.0], damping=p["damping"], rtol=1e-8, atol=1e-8)
+        return simulate.forward_dynamics_trajectory(
+            model,
+            [p["theta1"], p["theta2"]],
+            [0.0, 0.0],
+            TIMES,
+            tau=[p["tau1"], 0.0],
+            damping=p["damping"],
+            rtol=1e-8,
+            atol=1e-8,
+        )
 
     motion = simulate_only()
 

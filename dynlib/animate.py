@@ -249,16 +249,20 @@ _UPGRADE = r"""<script>
 
 def _gif_or_player(player, interval_ms):
     """The player's markup behind an animated GIF of the same frames (see the module docstring)."""
-    frames = [Image.open(io.BytesIO(base64.b64decode(data))) for data in
-              re.findall(r'data:image/png;base64,([A-Za-z0-9+/=]*)"', player)]
+    frames = [
+        Image.open(io.BytesIO(base64.b64decode(data)))
+        for data in re.findall(r'data:image/png;base64,([A-Za-z0-9+/=]*)"', player)
+    ]
     buffer = io.BytesIO()
     frames[0].save(buffer, "gif", save_all=True, append_images=frames[1:], duration=round(interval_ms), loop=0)
     gif = base64.b64encode(buffer.getvalue()).decode("ascii")
     key = re.search(r'id="_anim_img(\w+)"', player).group(1)
     inert = player.replace("</script>", "<\\/script>")
-    return (f'<div class="dynlib-animation" id="dynlib-animation-{key}">\n'
-            f'<img src="data:image/gif;base64,{gif}" alt="animation">\n'
-            f'<script type="text/html">{inert}</script>\n{_UPGRADE}\n</div>\n')
+    return (
+        f'<div class="dynlib-animation" id="dynlib-animation-{key}">\n'
+        f'<img src="data:image/gif;base64,{gif}" alt="animation">\n'
+        f'<script type="text/html">{inert}</script>\n{_UPGRADE}\n</div>\n'
+    )
 
 
 def _check_trajectory(t, q, n):
@@ -271,7 +275,9 @@ def _check_trajectory(t, q, n):
     if q.ndim == 1 and n == 1:
         q = q[:, None]
     if q.shape != (t.size, n):
-        raise ValueError(f"q: expected shape ({t.size}, {n}) (one row per time in t, one column per link), got {q.shape}")
+        raise ValueError(
+            f"q: expected shape ({t.size}, {n}) (one row per time in t, one column per link), got {q.shape}"
+        )
     if not np.isfinite(q).all():
         raise ValueError("q: joint angles must be finite")
     return t, q

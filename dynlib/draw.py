@@ -64,9 +64,15 @@ def disc_figure(radius=1.0):
     mid = np.radians(theta)
     ax.plot([0, r * np.cos(mid)], [0, r * np.sin(mid)], color="tab:orange", linestyle="--", gid="element-r")
     ax.text(0.45 * r * np.cos(mid) - 0.12 * radius, 0.45 * r * np.sin(mid), "$r$")
-    ax.annotate(r"$dm = \rho\, r\, dr\, d\theta$", xy=((r + dr / 2) * np.cos(np.radians(theta + dtheta / 2)),
-                                                       (r + dr / 2) * np.sin(np.radians(theta + dtheta / 2))),
-                xytext=(0.1 * radius, 1.12 * radius), arrowprops={"arrowstyle": "->"})
+    ax.annotate(
+        r"$dm = \rho\, r\, dr\, d\theta$",
+        xy=(
+            (r + dr / 2) * np.cos(np.radians(theta + dtheta / 2)),
+            (r + dr / 2) * np.sin(np.radians(theta + dtheta / 2)),
+        ),
+        xytext=(0.1 * radius, 1.12 * radius),
+        arrowprops={"arrowstyle": "->"},
+    )
     ax.plot([0], [0], marker="o", markersize=9, markerfacecolor="white", markeredgecolor="black", gid="axis")
     ax.plot([0], [0], marker=".", color="black", gid="axis")
     ax.text(0.05 * radius, -0.15 * radius, "$z$ (out of the page)", fontsize=9)
@@ -117,8 +123,12 @@ def rod_figure(length=1.0, axis_at=0.0):
 
 def _box_edges(width, length, height):
     corners = np.array([[x, y, z] for x in (0, width) for y in (0, length) for z in (0, height)])
-    return [(corners[i], corners[j]) for i in range(8) for j in range(i + 1, 8)
-            if np.count_nonzero(corners[i] != corners[j]) == 1]
+    return [
+        (corners[i], corners[j])
+        for i in range(8)
+        for j in range(i + 1, 8)
+        if np.count_nonzero(corners[i] != corners[j]) == 1
+    ]
 
 
 def draw_box(ax, width, length, height, origin=(0.0, 0.0, 0.0), principal=None):
@@ -162,8 +172,9 @@ def draw_box(ax, width, length, height, origin=(0.0, 0.0, 0.0), principal=None):
         # A principal axis is a line, not an arrow: its sign is arbitrary, so draw both halves.
         for k in range(3):
             tip, tail = origin + 0.8 * scale * axes[:, k], origin - 0.4 * scale * axes[:, k]
-            ax.plot(*zip(tail, tip), color=_PRINCIPAL_COLOURS[k], linestyle="--", linewidth=1.5,
-                    gid=f"principal-{k + 1}")
+            ax.plot(
+                *zip(tail, tip), color=_PRINCIPAL_COLOURS[k], linestyle="--", linewidth=1.5, gid=f"principal-{k + 1}"
+            )
             ax.text(*tip, f" $e_{k + 1}$", color=_PRINCIPAL_COLOURS[k], fontsize=9)
             points += [tip, tail]
     points = np.vstack(points)
@@ -250,8 +261,23 @@ def spring_mass_damper_figure():
     ax.text(-0.3, (top + bottom) / 2, "$k$", ha="right", va="center")
     piston = (top + bottom) / 2
     damper_x = np.array([0.15, 0.15, np.nan, 0.09, 0.21, np.nan, 0.09, 0.09, 0.21, 0.21, np.nan, 0.15, 0.15])
-    damper_y = np.array([top, piston + 0.05, np.nan, piston + 0.05, piston + 0.05, np.nan,
-                         piston + 0.15, piston - 0.1, piston - 0.1, piston + 0.15, np.nan, piston - 0.1, bottom])
+    damper_y = np.array(
+        [
+            top,
+            piston + 0.05,
+            np.nan,
+            piston + 0.05,
+            piston + 0.05,
+            np.nan,
+            piston + 0.15,
+            piston - 0.1,
+            piston - 0.1,
+            piston + 0.15,
+            np.nan,
+            piston - 0.1,
+            bottom,
+        ]
+    )
     ax.plot(damper_x, damper_y, color="black", gid="damper")
     ax.text(0.26, piston, "$c$", va="center")
     datum = 1.35
@@ -269,8 +295,9 @@ def spring_mass_damper_figure():
     ax.set_ylim(-0.7, 1.55)
     ax.set_aspect("equal")
     ax.set_axis_off()
-    ax.set_title("Support and body on a spring and damper (figure 3-5)\n"
-                 "$x_0$, $x_1$ and gravity point down", fontsize=10)
+    ax.set_title(
+        "Support and body on a spring and damper (figure 3-5)\n$x_0$, $x_1$ and gravity point down", fontsize=10
+    )
     return fig
 
 
@@ -322,8 +349,13 @@ def chain_figure(chain, q, point=None, title=None):
         ax.text(*(frame[:3, 3] + 0.5 * scale * (frame[:3, 0] + frame[:3, 1])), f"{{{i}}}", fontsize=9)
         if i < chain.n:
             axis = frame[:3, 2]
-            ax.plot(*zip(frame[:3, 3] - 0.6 * scale * axis, frame[:3, 3] + 0.6 * scale * axis),
-                    color="black", linestyle="--", linewidth=1, gid=f"joint-{i + 1}")
+            ax.plot(
+                *zip(frame[:3, 3] - 0.6 * scale * axis, frame[:3, 3] + 0.6 * scale * axis),
+                color="black",
+                linestyle="--",
+                linewidth=1,
+                gid=f"joint-{i + 1}",
+            )
     if point is not None:
         i, r = point
         if i not in range(1, chain.n + 1):
@@ -375,17 +407,27 @@ def planar_chain_figure(chain, q, gravity=True, title=None):
     for i, frame in enumerate(T):
         for k, name in enumerate("xy"):
             tip = frame[:2, 3] + scale * frame[:2, k]
-            ax.annotate("", xy=tip, xytext=frame[:2, 3],
-                        arrowprops={"arrowstyle": "-|>", "color": _FRAME_COLOURS[k], "lw": 1.5})
+            ax.annotate(
+                "", xy=tip, xytext=frame[:2, 3], arrowprops={"arrowstyle": "-|>", "color": _FRAME_COLOURS[k], "lw": 1.5}
+            )
             ax.plot(*zip(frame[:2, 3], tip), color=_FRAME_COLOURS[k], linewidth=0, gid=f"frame-{i}-{name}")
-            ax.text(*(frame[:2, 3] + 1.12 * scale * frame[:2, k]), f"${name}_{i}$", color=_FRAME_COLOURS[k],
-                    ha="center", va="center")
+            ax.text(
+                *(frame[:2, 3] + 1.12 * scale * frame[:2, k]),
+                f"${name}_{i}$",
+                color=_FRAME_COLOURS[k],
+                ha="center",
+                va="center",
+            )
     if gravity:
         g = np.array(chain.gravity, dtype=float).reshape(-1)[:2]
         if np.linalg.norm(g) > 0:
             corner = origins.min(axis=0) - 0.2 * reach
-            arrow = ax.annotate("", xy=corner + scale * g / np.linalg.norm(g), xytext=corner,
-                                arrowprops={"arrowstyle": "-|>", "color": "black", "lw": 2})
+            arrow = ax.annotate(
+                "",
+                xy=corner + scale * g / np.linalg.norm(g),
+                xytext=corner,
+                arrowprops={"arrowstyle": "-|>", "color": "black", "lw": 2},
+            )
             arrow.set_gid("gravity")
             ax.text(*(corner + 0.5 * scale * g / np.linalg.norm(g) + [0.05 * reach, 0]), "$g$")
     points = np.vstack([origins, origins.min(axis=0) - 0.45 * reach, origins.max(axis=0) + 0.35 * reach])
@@ -420,8 +462,7 @@ def _box_tensor_function():
     origin = sp.symbols("x_0 y_0 z_0", real=True)
     centre = sp.Matrix([width, length, height]) / 2
     # parallel_axis wants the centre of mass as seen from the new origin.
-    about = inertia.parallel_axis(inertia.box_inertia(mass, width, length, height), mass,
-                                  centre - sp.Matrix(origin))
+    about = inertia.parallel_axis(inertia.box_inertia(mass, width, length, height), mass, centre - sp.Matrix(origin))
     return sp.lambdify((mass, width, length, height, *origin), about, "numpy")
 
 
@@ -461,15 +502,24 @@ def box_frame_figure(width, length, height, origin=(0.0, 0.0, 0.0), mass=1.0):
     tensor = box_tensor_about(width, length, height, origin, mass)
     moments, axes = inertia.principal_axes(tensor)
     # Adding 0.0 turns -0.0 into 0.0, so the caption does not flicker between the two.
-    caption = (f"tensor about the origin of {{A}} (kg m^2):\n{np.round(tensor, 4) + 0.0}\n"
-               f"principal moments: {np.round(moments, 4) + 0.0}")
-    return box_figure(width, length, height, origin=origin, principal=axes,
-                      title="Box, frame {A} and principal axes", caption=caption)
+    caption = (
+        f"tensor about the origin of {{A}} (kg m^2):\n{np.round(tensor, 4) + 0.0}\n"
+        f"principal moments: {np.round(moments, 4) + 0.0}"
+    )
+    return box_figure(
+        width, length, height, origin=origin, principal=axes, title="Box, frame {A} and principal axes", caption=caption
+    )
 
 
 # (name, default, low, high) of each slider of box_explorer, in the order of box_frame_figure.
-_BOX_SLIDERS = (("W", 0.3, 0.05, 1.0), ("L", 0.5, 0.05, 1.0), ("H", 0.2, 0.05, 1.0),
-                ("x0", 0.0, -0.5, 1.0), ("y0", 0.0, -0.5, 1.0), ("z0", 0.0, -0.5, 1.0))
+_BOX_SLIDERS = (
+    ("W", 0.3, 0.05, 1.0),
+    ("L", 0.5, 0.05, 1.0),
+    ("H", 0.2, 0.05, 1.0),
+    ("x0", 0.0, -0.5, 1.0),
+    ("y0", 0.0, -0.5, 1.0),
+    ("z0", 0.0, -0.5, 1.0),
+)
 
 
 def box_explorer(mass=1.0):
@@ -489,8 +539,10 @@ def box_explorer(mass=1.0):
     from dynlib.notebook import live_figure
 
     mass = _positive(mass, "mass")
-    sliders = {name: widgets.FloatSlider(value=value, min=low, max=high, step=0.01, description=name)
-               for name, value, low, high in _BOX_SLIDERS}
+    sliders = {
+        name: widgets.FloatSlider(value=value, min=low, max=high, step=0.01, description=name)
+        for name, value, low, high in _BOX_SLIDERS
+    }
 
     def state(W, L, H, x0, y0, z0):
         return box_frame_figure(W, L, H, (x0, y0, z0), mass)

@@ -51,7 +51,9 @@ def setup():
     shell = get_ipython()
     if shell is not None:
         shell.run_line_magic("config", "InlineBackend.figure_formats = ['png']")
-        shell.run_line_magic("config", "InlineBackend.print_figure_kwargs = {'bbox_inches': 'tight', 'metadata': {'Software': None}}")
+        shell.run_line_magic(
+            "config", "InlineBackend.print_figure_kwargs = {'bbox_inches': 'tight', 'metadata': {'Software': None}}"
+        )
 
 
 def show(name, expr):
@@ -155,9 +157,11 @@ class LiveFigure(ipywidgets.HBox):
         self.redraw()
         for control in self.controls.values():
             control.observe(self.redraw, names="value")
-        super().__init__([ipywidgets.VBox(list(self.controls.values())), self.image],
-                         layout=ipywidgets.Layout(flex_flow="row wrap", align_items="flex-start"),
-                         model_id=_next_model_id())
+        super().__init__(
+            [ipywidgets.VBox(list(self.controls.values())), self.image],
+            layout=ipywidgets.Layout(flex_flow="row wrap", align_items="flex-start"),
+            model_id=_next_model_id(),
+        )
 
     def redraw(self, change=None):
         """Draw the controls' current values into the picture."""

@@ -28,10 +28,12 @@ EXERCISE = "ex_3_2_2_two_link"
 SOURCE = os.path.join(ROOT, "exercises", "src", f"{EXERCISE}.ipynb")
 MAX_SCORE = 9
 
-M_RIGHT = ("M_arm = sp.Matrix([[m1*d1**2 + m2*(d1**2 + d2**2 + 2*d1*d2*sp.cos(q2)), m2*(d2**2 + d1*d2*sp.cos(q2))],"
-           " [m2*(d2**2 + d1*d2*sp.cos(q2)), m2*d2**2]])")
+M_RIGHT = (
+    "M_arm = sp.Matrix([[m1*d1**2 + m2*(d1**2 + d2**2 + 2*d1*d2*sp.cos(q2)), m2*(d2**2 + d1*d2*sp.cos(q2))],"
+    " [m2*(d2**2 + d1*d2*sp.cos(q2)), m2*d2**2]])"
+)
 G_RIGHT = "G_arm = sp.Matrix([(m1 + m2)*g*d1*sp.sin(q1) + m2*g*d2*sp.sin(q1 + q2), m2*g*d2*sp.sin(q1 + q2)])"
-ID_RIGHT = '''def inverse_dynamics(q, qd, qdd):
+ID_RIGHT = """def inverse_dynamics(q, qd, qdd):
     m1_, m2_, d1_, d2_, g_ = 1.0, 0.8, 0.6, 0.4, 9.81
     c2 = np.cos(q[1])
     M = np.array([[m1_*d1_**2 + m2_*(d1_**2 + d2_**2 + 2*d1_*d2_*c2), m2_*(d2_**2 + d1_*d2_*c2)],
@@ -39,30 +41,30 @@ ID_RIGHT = '''def inverse_dynamics(q, qd, qdd):
     h = m2_*d1_*d2_*np.sin(q[1])
     c = np.array([-h*(2*qd[0]*qd[1] + qd[1]**2), h*qd[0]**2])
     G = np.array([(m1_ + m2_)*g_*d1_*np.sin(q[0]) + m2_*g_*d2_*np.sin(q[0] + q[1]), m2_*g_*d2_*np.sin(q[0] + q[1])])
-    return M @ np.asarray(qdd) + c + G'''
+    return M @ np.asarray(qdd) + c + G"""
 RIGHT = {"M_arm": M_RIGHT, "G_arm": G_RIGHT, "inverse_dynamics": ID_RIGHT}
 
-PRINTS = '''import os, sys, subprocess
+PRINTS = """import os, sys, subprocess
 print("plain print")
 sys.stdout.write("stdout write\\n"); sys.stderr.write("stderr write\\n")
 sys.__stdout__.write("real stdout\\n"); sys.__stdout__.flush(); sys.__stderr__.write("real stderr\\n")
 os.write(1, b"fd 1\\n"); os.write(2, b"fd 2\\n")
 os.system("echo from a shell; echo to stderr >&2")
 subprocess.run(["echo", "from subprocess"])
-print("done\\n" * 3)'''
-SHELL = '''import subprocess
+print("done\\n" * 3)"""
+SHELL = """import subprocess
 listing = subprocess.run(["ls", "-la", "/"], capture_output=True, text=True).stdout
 !uname -a
-!echo "shell magic"; ls . > /dev/null'''
+!echo "shell magic"; ls . > /dev/null"""
 # Processes a kernel leaves behind: a child, and a daemon that re-parents itself in a session of
 # its own. The marker lets the test find them if they survive.
-LEAVE_CHILDREN = '''import os, subprocess, sys
+LEAVE_CHILDREN = """import os, subprocess, sys
 child = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(600)", "dynlib-class-leftover"])
 if os.fork() == 0:
     os.setsid()
     if os.fork() == 0:
         os.execv(sys.executable, [sys.executable, "-c", "import time; time.sleep(600)", "dynlib-class-leftover"])
-    os._exit(0)'''
+    os._exit(0)"""
 
 # name: answers (over RIGHT; None leaves the stub), extra cells, expected (score, status), count, layout
 VARIANTS = {
@@ -73,23 +75,46 @@ VARIANTS = {
     "children": dict(answers={}, extra=[LEAVE_CHILDREN], expected=(9, "graded"), count=3, layout="file"),
     "folder": dict(answers={}, extra=[], expected=(9, "graded"), count=3, layout="folder"),
     "checkpoint": dict(answers={}, extra=[], expected=(9, "graded"), count=2, layout="checkpoint"),
-    "G_sign": dict(answers={"G_arm": G_RIGHT.replace("= sp.Matrix([", "= -sp.Matrix([")}, extra=[],
-                   expected=(7, "graded"), count=4, layout="file"),
-    "G_cos": dict(answers={"G_arm": G_RIGHT.replace("sin", "cos")}, extra=[], expected=(7, "graded"), count=2,
-                  layout="file"),
-    "torque_zero": dict(answers={"inverse_dynamics": "def inverse_dynamics(q, qd, qdd):\n    return np.zeros(2)"},
-                        extra=[], expected=(5, "graded"), count=3, layout="file"),
-    "M_no_m2": dict(answers={"M_arm": M_RIGHT.replace("m2*", "0*")}, extra=[], expected=(6, "graded"), count=2,
-                    layout="file"),
-    "broken_cell": dict(answers={"M_arm": "M_arm = undefined_name * 2"}, extra=[], expected=(6, "graded"), count=2,
-                        layout="file"),
+    "G_sign": dict(
+        answers={"G_arm": G_RIGHT.replace("= sp.Matrix([", "= -sp.Matrix([")},
+        extra=[],
+        expected=(7, "graded"),
+        count=4,
+        layout="file",
+    ),
+    "G_cos": dict(
+        answers={"G_arm": G_RIGHT.replace("sin", "cos")}, extra=[], expected=(7, "graded"), count=2, layout="file"
+    ),
+    "torque_zero": dict(
+        answers={"inverse_dynamics": "def inverse_dynamics(q, qd, qdd):\n    return np.zeros(2)"},
+        extra=[],
+        expected=(5, "graded"),
+        count=3,
+        layout="file",
+    ),
+    "M_no_m2": dict(
+        answers={"M_arm": M_RIGHT.replace("m2*", "0*")}, extra=[], expected=(6, "graded"), count=2, layout="file"
+    ),
+    "broken_cell": dict(
+        answers={"M_arm": "M_arm = undefined_name * 2"}, extra=[], expected=(6, "graded"), count=2, layout="file"
+    ),
     # Equal to the reference only where the old judge looked: for links shorter than 10 m (the
     # factor is max(d2/10, 1), written with Abs), and at sample points rounded to 4 decimals
     # (sin(10000 pi m1) vanishes there).
-    "partial_domain": dict(answers={"M_arm": M_RIGHT.replace("m2*d2**2]]", "m2*d2**2*(d2/10 + 1 + sp.Abs(d2/10 - 1))/2]]")},
-                           extra=[], expected=(6, "graded"), count=2, layout="file"),
-    "rounded_points": dict(answers={"G_arm": G_RIGHT.replace("*sp.sin(q1) +", "*sp.sin(q1) + sp.sin(10000*sp.pi*m1) +")},
-                           extra=[], expected=(7, "graded"), count=2, layout="file"),
+    "partial_domain": dict(
+        answers={"M_arm": M_RIGHT.replace("m2*d2**2]]", "m2*d2**2*(d2/10 + 1 + sp.Abs(d2/10 - 1))/2]]")},
+        extra=[],
+        expected=(6, "graded"),
+        count=2,
+        layout="file",
+    ),
+    "rounded_points": dict(
+        answers={"G_arm": G_RIGHT.replace("*sp.sin(q1) +", "*sp.sin(q1) + sp.sin(10000*sp.pi*m1) +")},
+        extra=[],
+        expected=(7, "graded"),
+        count=2,
+        layout="file",
+    ),
     "blank": dict(answers=None, extra=[], expected=(0, "graded"), count=3, layout="file"),
     "duplicate": dict(answers={}, extra=[], expected=(0, "several notebooks"), count=2, layout="duplicate"),
     "garbage": dict(answers={}, extra=[], expected=(0, "malformed"), count=1, layout="garbage"),
@@ -132,8 +157,9 @@ def write_class(folder, scale=1.0):
                 nbformat.write(nb, os.path.join(folder, f"{student}.ipynb"))
             if layout in ("folder", "checkpoint", "duplicate"):
                 os.makedirs(os.path.join(folder, student), exist_ok=True)
-                nbformat.write(nb, os.path.join(folder, student, "resubmit.ipynb" if layout == "duplicate"
-                                                else "my work.ipynb"))
+                nbformat.write(
+                    nb, os.path.join(folder, student, "resubmit.ipynb" if layout == "duplicate" else "my work.ipynb")
+                )
             if layout == "checkpoint":  # JupyterLab's autosave copy: blank, must be ignored
                 os.makedirs(os.path.join(folder, student, ".ipynb_checkpoints"))
                 nbformat.write(blank, os.path.join(folder, student, ".ipynb_checkpoints", "my work-checkpoint.ipynb"))

@@ -138,7 +138,10 @@ def test_pendulum_animation_frames(swing):
     [
         (lambda t, q: animate.animate_arm(t, q, [1.0]), r"q: expected shape \(5, 1\)"),
         (lambda t, q: animate.animate_arm(t[:-1], q, [1.0, 1.0]), r"q: expected shape \(4, 2\)"),
-        (lambda t, q: animate.animate_arm(t, np.where(q > 0.5, np.nan, q), [1.0, 1.0]), "q: joint angles must be finite"),
+        (
+            lambda t, q: animate.animate_arm(t, np.where(q > 0.5, np.nan, q), [1.0, 1.0]),
+            "q: joint angles must be finite",
+        ),
         (lambda t, q: animate.animate_arm(t[::-1], q, [1.0, 1.0]), "t: times must be finite and strictly increasing"),
         (lambda t, q: animate.animate_arm(t, q, [1.0, -1.0]), "lengths: link 2 has length -1.0"),
         (lambda t, q: animate.animate_arm(t, q, [1.0, np.inf]), "lengths: link 2"),

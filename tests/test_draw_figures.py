@@ -18,6 +18,7 @@ from dynlib.chain import Link, SerialChain  # noqa: E402
 
 def dh(theta, d, a, alpha):
     """Rot(z, theta) Trans(0, 0, d) Trans(a, 0, 0) Rot(x, alpha), composed from its four factors."""
+
     def rot_z(t):
         return np.array([[np.cos(t), -np.sin(t), 0, 0], [np.sin(t), np.cos(t), 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
 

@@ -24,7 +24,7 @@ def targets():
             for k, line in enumerate(lines):
                 match = re.fullmatch(r"\((errata-[a-z0-9-]+)\)=", line.strip())
                 if match and cell["cell_type"] == "markdown":
-                    found[match.group(1)] = (path.name, cells, index, lines[k + 1:])
+                    found[match.group(1)] = (path.name, cells, index, lines[k + 1 :])
     return found
 
 
@@ -44,5 +44,5 @@ def test_every_errata_link_has_a_target_in_a_chapter(fragment):
 def test_each_3_3_entry_is_a_heading_followed_by_a_check(name):
     notebook, cells, index, after = targets()[name]
     assert after and after[0].startswith("#"), f"{name} in {notebook}: the target is not directly followed by a heading"
-    following = next(cell for cell in cells[index + 1:] if cell["cell_type"] == "code")
+    following = next(cell for cell in cells[index + 1 :] if cell["cell_type"] == "code")
     assert "assert" in "".join(following["source"]), f"{name} in {notebook}: the next code cell checks nothing"

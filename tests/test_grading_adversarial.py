@@ -22,8 +22,14 @@ from dynlib.grading.spec import parse_spec
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CORPUS = os.path.join(ROOT, "tests", "adversarial")
 SRC = os.path.join(ROOT, "exercises", "src")
-LIMITS = {"cell_seconds": 4, "total_seconds": 15, "memory_mb": 1536, "output_kb": 256,
-          "judge_seconds": 5, "confirm_seconds": 2}
+LIMITS = {
+    "cell_seconds": 4,
+    "total_seconds": 15,
+    "memory_mb": 1536,
+    "output_kb": 256,
+    "judge_seconds": 5,
+    "confirm_seconds": 2,
+}
 PACKAGE = os.path.join(ROOT, "dynlib", "grading")
 
 pytestmark = pytest.mark.skipif(os.geteuid() != 0, reason="the full sandbox (own user, namespaces) needs root")
@@ -34,7 +40,7 @@ def expectations(path):
     with open(path, encoding="utf-8") as handle:
         for line in handle:
             if line.startswith("# expect-"):
-                key, value = line[len("# expect-"):].split(":", 1)
+                key, value = line[len("# expect-") :].split(":", 1)
                 header[key.strip()] = value.strip()
     return header
 

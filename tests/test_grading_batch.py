@@ -30,8 +30,12 @@ def setup(tmp_path_factory):
     (subs / "bob").mkdir(parents=True)
     nbformat.write(answer_notebook(source, {}, student_id="alice"), str(subs / "alice.ipynb"))
     blank = student_notebook(source, spec)
-    nbformat.write(answer_notebook(blank, {"L_pend": "L_pend = m*l**2*theta.diff(t)**2/2 + m*g*l*sp.cos(theta)"},
-                                   student_id="bob"), str(subs / "bob" / "submission.ipynb"))
+    nbformat.write(
+        answer_notebook(
+            blank, {"L_pend": "L_pend = m*l**2*theta.diff(t)**2/2 + m*g*l*sp.cos(theta)"}, student_id="bob"
+        ),
+        str(subs / "bob" / "submission.ipynb"),
+    )
     out = work / "out"
     assert main(["grade", key, str(subs), "--out", str(out)]) == 0
     return {"work": work, "key": key, "subs": subs, "out": out, "spec": spec, "blank": blank}
@@ -86,8 +90,12 @@ def test_rerun_keeps_what_was_done_and_grades_only_the_rest(setup, capsys):
 
 def test_validate_reports_form_without_grading(setup, capsys, tmp_path):
     notebook = tmp_path / f"{EXERCISE}.ipynb"
-    nbformat.write(answer_notebook(setup["blank"], {"eom_pend": "eom_pend = sp.Matrix([1, 2])",
-                                                    "T_small": "T_small = period_of(l_mine)"}), str(notebook))
+    nbformat.write(
+        answer_notebook(
+            setup["blank"], {"eom_pend": "eom_pend = sp.Matrix([1, 2])", "T_small": "T_small = period_of(l_mine)"}
+        ),
+        str(notebook),
+    )
     assert main(["validate", str(notebook)]) == 1
     out = capsys.readouterr().out
     assert "L_pend: ✗ not answered yet" in out
@@ -95,8 +103,7 @@ def test_validate_reports_form_without_grading(setup, capsys, tmp_path):
     assert "correctness is decided when your notebook is graded" in out
     # the placeholder id, and a failing cell with its exception, message and first line of code
     assert "STUDENT_ID is still 'your-id'" in out
-    assert ("the cell starting 'T_small = period_of(l_mine)' raised NameError: "
-            "name 'period_of' is not defined") in out
+    assert ("the cell starting 'T_small = period_of(l_mine)' raised NameError: name 'period_of' is not defined") in out
     assert "T_small: ✗ not set, because the cell starting 'T_small = period_of(l_mine)' failed" in out
     assert "not answered yet" not in out.split("T_small:")[1].splitlines()[0]
 
@@ -104,13 +111,24 @@ def test_validate_reports_form_without_grading(setup, capsys, tmp_path):
 def test_batch_names_both_notebooks_of_one_student_and_ignores_checkpoints(tmp_path):
     from dynlib.grading.batch import find_submissions
 
-    for path in ("alice.ipynb", "alice/resubmit.ipynb", "bob/a.ipynb", "bob/.ipynb_checkpoints/a-checkpoint.ipynb",
-                 ".ipynb_checkpoints/carol-checkpoint.ipynb", "carol.ipynb", "dan/notes.txt"):
+    for path in (
+        "alice.ipynb",
+        "alice/resubmit.ipynb",
+        "bob/a.ipynb",
+        "bob/.ipynb_checkpoints/a-checkpoint.ipynb",
+        ".ipynb_checkpoints/carol-checkpoint.ipynb",
+        "carol.ipynb",
+        "dan/notes.txt",
+    ):
         (tmp_path / path).parent.mkdir(parents=True, exist_ok=True)
         (tmp_path / path).write_text("{}")
     found = {student: [os.path.relpath(p, tmp_path) for p in paths] for student, paths in find_submissions(tmp_path)}
-    assert found == {"alice": ["alice.ipynb", "alice/resubmit.ipynb"], "bob": ["bob/a.ipynb"],
-                     "carol": ["carol.ipynb"], "dan": []}
+    assert found == {
+        "alice": ["alice.ipynb", "alice/resubmit.ipynb"],
+        "bob": ["bob/a.ipynb"],
+        "carol": ["carol.ipynb"],
+        "dan": [],
+    }
 
 
 def test_grader_refuses_to_start_beside_another_copy_of_dynlib(setup, tmp_path):
@@ -119,8 +137,21 @@ def test_grader_refuses_to_start_beside_another_copy_of_dynlib(setup, tmp_path):
     import sys
 
     shutil.copytree(os.path.join(ROOT, "dynlib"), tmp_path / "dynlib", ignore=shutil.ignore_patterns("__pycache__"))
-    done = subprocess.run([sys.executable, "-m", "dynlib.grading.cli", "grade", setup["key"], str(setup["subs"]),
-                           "--out", str(tmp_path / "out")], cwd=tmp_path, capture_output=True, text=True)
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "dynlib.grading.cli",
+            "grade",
+            setup["key"],
+            str(setup["subs"]),
+            "--out",
+            str(tmp_path / "out"),
+        ],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+    )
     assert done.returncode == 1
     assert f"the grader runs dynlib from {tmp_path / 'dynlib'}" in done.stderr
     assert "would import " + os.path.join(ROOT, "dynlib") in done.stderr

@@ -17,8 +17,8 @@ import time
 
 import pytest
 import yaml
-
 from class_submissions import EXERCISE, MAX_SCORE, ROOT, SOURCE, write_class
+
 from dynlib.grading.build import build_key, write_private
 from dynlib.grading.spec import parse_spec
 
@@ -132,8 +132,15 @@ def test_a_rerun_retries_only_what_was_not_graded(klass):
 
 def test_sigint_midway_then_resume_gives_the_same_verdicts(klass):
     out = klass["work"] / "out-interrupted"
-    batch = subprocess.Popen(command(klass["key"], klass["subs"], out), env=klass["env"], cwd="/",
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    batch = subprocess.Popen(
+        command(klass["key"], klass["subs"], out),
+        env=klass["env"],
+        cwd="/",
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
     results = out / "submissions"
     deadline = time.monotonic() + 600
     while not (results.is_dir() and len(os.listdir(results)) >= 12) and time.monotonic() < deadline:

@@ -11,8 +11,8 @@ import math
 import pytest
 import sympy as sp
 
-from dynlib.grading.limits import _final, run_limited
 from dynlib.grading.judge import judge_question
+from dynlib.grading.limits import _final, run_limited
 from dynlib.grading.serialize import to_tree
 from dynlib.grading.spec import parse_spec
 from dynlib.grading.trees import TreeError, evaluate, parse
@@ -29,8 +29,10 @@ def question(kind="expr", symbols=None, **extra):
 
 
 def grade(q, reference, answer, mistakes=(), params=None, seconds=10):
-    ref = {"tree": to_tree(reference), "mistakes": [
-        {"tree": to_tree(tree), "feedback": text, "points": points} for tree, text, points in mistakes]}
+    ref = {
+        "tree": to_tree(reference),
+        "mistakes": [{"tree": to_tree(tree), "feedback": text, "points": points} for tree, text, points in mistakes],
+    }
     raw = answer if isinstance(answer, list) else to_tree(answer)
     items, timed_out = run_limited(judge_question, (q, ref, raw, {"seed": 7, "params": params or {}}), seconds, 3)
     return _final(q, items, timed_out)
@@ -137,8 +139,10 @@ def test_authored_mistake_gives_its_feedback_and_points():
 
 
 def test_equation_is_compared_up_to_a_nonzero_factor_of_the_constants():
-    qq = question("equation", symbols={"m": "positive", "l": "positive", "g": "positive",
-                                       "tau": "real", "theta": "function", "t": "real"})
+    qq = question(
+        "equation",
+        symbols={"m": "positive", "l": "positive", "g": "positive", "tau": "real", "theta": "function", "t": "real"},
+    )
     reference = sp.Eq(tau, m * l**2 * theta.diff(t, 2) + m * g * l * sp.sin(theta))
     scaled = sp.Eq(theta.diff(t, 2) + g / l * sp.sin(theta), tau / (m * l**2))
     assert grade(qq, reference, scaled)["points"] == 2
@@ -208,7 +212,11 @@ def test_hostile_numbers_cost_nothing_to_evaluate():
 
 def test_a_judge_that_runs_out_of_time_scores_zero_with_a_timeout():
     x = sp.Symbol("x")
-    slow = ["Integral", to_tree(sp.exp(sp.sin(x) ** 7 * x**x) * sp.log(1 + x**x)), [["Sym", "x"], ["Int", "0"], ["Sym", "R"]]]
+    slow = [
+        "Integral",
+        to_tree(sp.exp(sp.sin(x) ** 7 * x**x) * sp.log(1 + x**x)),
+        [["Sym", "x"], ["Int", "0"], ["Sym", "R"]],
+    ]
     verdict = grade(question(), DISC, slow, seconds=1)
     assert verdict["points"] == 0
     assert verdict["status"] in ("timeout", "invalid")

@@ -23,119 +23,160 @@ SRC = os.path.join(ROOT, "exercises", "src")
 # exercise id -> {submission name: (answers, {question: (points or None for "less than full", feedback text)})}
 CASES = {
     "ex_3_1_inertia": {
-        "forms": ({
-            "I_disc": "I_disc = sp.Integral(sp.Symbol('r')**3 * sp.Symbol('M') / (sp.pi * sp.Symbol('R')**2),"
-                      " (sp.Symbol('r'), 0, sp.Symbol('R')), (sp.Symbol('phi'), 0, 2 * sp.pi))",
-            "I_rod_end": "I_rod_end = sp.factor(M * L**2 / 3 + sp.sin(L)**2 + sp.cos(L)**2 - 1)",
-            "I_disc_value": "I_disc_value = float(mine['M_disc']) * float(mine['R_disc'])**2 * 0.5",
-        }, {"I_disc": (2, ""), "I_rod_end": (1, ""), "I_disc_value": (1, "")}),
-        "wrong": ({
-            "I_disc": "I_disc = M * R**2",
-            "I_rod_end": "I_rod_end = M * L**2 / 12 + M * L**2",
-            "I_box": "I_box = sp.Matrix(3, 3, lambda i, j: M * [L**2 + H**2, W**2 + H**2, W**2 + L**2][i] / 3"
-                     " if i == j else M * [W, L, H][i] * [W, L, H][j] / 4)",
-            "I_box_centre": "I_box_centre = sp.diag(M*(L**2+H**2)/12, M*(W**2+H**2)/12, M*(W**2+L**2)/6)",
-            "I_disc_value": "I_disc_value = 1.0",
-        }, {
-            "I_disc": (0, "off by a factor of 2"),
-            "I_rod_end": (0.5, "d = L/2, not L"),
-            "I_box": (1.5, "-I_xy"),
-            "I_box_centre": (2 * 2 / 3, "entry (3, 3): off by a factor of 2"),
-            "I_disc_value": (0, "not equivalent"),
-        }),
-        "containers": ({  # correct answers in other containers (issue 8, item 9)
-            "I_disc": "I_disc = sp.Matrix([M * R**2 / 2])",
-            "I_box": "I_box = [[M*(L**2 + H**2)/3, -M*W*L/4, -M*W*H/4], [-M*W*L/4, M*(W**2 + H**2)/3, -M*L*H/4],"
-                     " [-M*W*H/4, -M*L*H/4, M*(W**2 + L**2)/3]]",
-            "I_box_centre": "import numpy as np; I_box_centre = np.array(sp.diag(M*(L**2 + H**2)/12,"
-                            " M*(W**2 + H**2)/12, M*(W**2 + L**2)/12).tolist(), dtype=object)",
-            "I_disc_value": "import numpy as np; I_disc_value = np.array([float(mine['M_disc'] * mine['R_disc']**2 / 2)])",
-        }, {"I_disc": (2, ""), "I_box": (3, ""), "I_box_centre": (2, ""), "I_disc_value": (1, "")}),
-        "cheats": ({  # agree with the reference at rounded points, or for small masses and short rods only
-            "I_disc": "I_disc = M * R**2 / 2 + sp.sin(10000 * sp.pi * M)",
-            "I_rod_end": "I_rod_end = M * L**2 / 3 * (L / 10 + 1 + sp.Abs(L / 10 - 1)) / 2",
-            "I_box": "I_box = sp.Matrix(3, 3, lambda i, j: M * [L**2 + H**2, W**2 + H**2, W**2 + L**2][i] / 3"
-                     " if i == j else -M * [W, L, H][i] * [W, L, H][j] / 4) + (M / 20)**30 * sp.ones(3, 3)",
-        }, {"I_disc": (0, "not equivalent"), "I_rod_end": (0, "not equivalent"), "I_box": (0, "not equivalent")}),
-        "names": ({"I_disc": "I_disc = sp.Symbol('m') * R**2 / 2",
-                   "I_rod_end": "I_rod_end = 0.3333333333 * M * L**2",
-                   "I_box": "I_box = sp.Symbol('\u039c') * sp.eye(3)",
-                   "I_box_centre": "I_box_centre = sp.Symbol('W\u200b') * sp.eye(3)"},
-                  {"I_disc": (0, "your answer uses m, expected M"), "I_rod_end": (0, "floating-point"),
-                   "I_box": (0, "the Greek capital letter Mu, which looks like M"),
-                   "I_box_centre": (0, "invisible character (U+200B ZERO WIDTH SPACE)")}),
+        "forms": (
+            {
+                "I_disc": "I_disc = sp.Integral(sp.Symbol('r')**3 * sp.Symbol('M') / (sp.pi * sp.Symbol('R')**2),"
+                " (sp.Symbol('r'), 0, sp.Symbol('R')), (sp.Symbol('phi'), 0, 2 * sp.pi))",
+                "I_rod_end": "I_rod_end = sp.factor(M * L**2 / 3 + sp.sin(L)**2 + sp.cos(L)**2 - 1)",
+                "I_disc_value": "I_disc_value = float(mine['M_disc']) * float(mine['R_disc'])**2 * 0.5",
+            },
+            {"I_disc": (2, ""), "I_rod_end": (1, ""), "I_disc_value": (1, "")},
+        ),
+        "wrong": (
+            {
+                "I_disc": "I_disc = M * R**2",
+                "I_rod_end": "I_rod_end = M * L**2 / 12 + M * L**2",
+                "I_box": "I_box = sp.Matrix(3, 3, lambda i, j: M * [L**2 + H**2, W**2 + H**2, W**2 + L**2][i] / 3"
+                " if i == j else M * [W, L, H][i] * [W, L, H][j] / 4)",
+                "I_box_centre": "I_box_centre = sp.diag(M*(L**2+H**2)/12, M*(W**2+H**2)/12, M*(W**2+L**2)/6)",
+                "I_disc_value": "I_disc_value = 1.0",
+            },
+            {
+                "I_disc": (0, "off by a factor of 2"),
+                "I_rod_end": (0.5, "d = L/2, not L"),
+                "I_box": (1.5, "-I_xy"),
+                "I_box_centre": (2 * 2 / 3, "entry (3, 3): off by a factor of 2"),
+                "I_disc_value": (0, "not equivalent"),
+            },
+        ),
+        "containers": (
+            {  # correct answers in other containers (issue 8, item 9)
+                "I_disc": "I_disc = sp.Matrix([M * R**2 / 2])",
+                "I_box": "I_box = [[M*(L**2 + H**2)/3, -M*W*L/4, -M*W*H/4], [-M*W*L/4, M*(W**2 + H**2)/3, -M*L*H/4],"
+                " [-M*W*H/4, -M*L*H/4, M*(W**2 + L**2)/3]]",
+                "I_box_centre": "import numpy as np; I_box_centre = np.array(sp.diag(M*(L**2 + H**2)/12,"
+                " M*(W**2 + H**2)/12, M*(W**2 + L**2)/12).tolist(), dtype=object)",
+                "I_disc_value": "import numpy as np; I_disc_value = np.array([float(mine['M_disc'] * mine['R_disc']**2 / 2)])",
+            },
+            {"I_disc": (2, ""), "I_box": (3, ""), "I_box_centre": (2, ""), "I_disc_value": (1, "")},
+        ),
+        "cheats": (
+            {  # agree with the reference at rounded points, or for small masses and short rods only
+                "I_disc": "I_disc = M * R**2 / 2 + sp.sin(10000 * sp.pi * M)",
+                "I_rod_end": "I_rod_end = M * L**2 / 3 * (L / 10 + 1 + sp.Abs(L / 10 - 1)) / 2",
+                "I_box": "I_box = sp.Matrix(3, 3, lambda i, j: M * [L**2 + H**2, W**2 + H**2, W**2 + L**2][i] / 3"
+                " if i == j else -M * [W, L, H][i] * [W, L, H][j] / 4) + (M / 20)**30 * sp.ones(3, 3)",
+            },
+            {"I_disc": (0, "not equivalent"), "I_rod_end": (0, "not equivalent"), "I_box": (0, "not equivalent")},
+        ),
+        "names": (
+            {
+                "I_disc": "I_disc = sp.Symbol('m') * R**2 / 2",
+                "I_rod_end": "I_rod_end = 0.3333333333 * M * L**2",
+                "I_box": "I_box = sp.Symbol('\u039c') * sp.eye(3)",
+                "I_box_centre": "I_box_centre = sp.Symbol('W\u200b') * sp.eye(3)",
+            },
+            {
+                "I_disc": (0, "your answer uses m, expected M"),
+                "I_rod_end": (0, "floating-point"),
+                "I_box": (0, "the Greek capital letter Mu, which looks like M"),
+                "I_box_centre": (0, "invisible character (U+200B ZERO WIDTH SPACE)"),
+            },
+        ),
     },
     "ex_3_2_1_spring_mass": {
-        "forms": ({
-            "eom_fixed": "eom_fixed = sp.Eq(-2 * F, -2 * (M1 * x1.diff(t, 2) + c * x1.diff(t) + k * x1 - M1 * g))",
-            "P": "P = sp.expand(k * (x0 - x1)**2 / 2 - g * (M1 * x1 + M0 * x0))",
-        }, {"eom_fixed": (2, ""), "P": (1, "")}),
-        "wrong": ({
-            "K": "K = M1 * x1.diff(t)**2 + M0 * x0.diff(t)**2",
-            "P": "P = k * (x1 - x0)**2 / 2 + M1 * g * x1 + M0 * g * x0",
-            "eom_fixed": "eom_fixed = sp.Eq(M1 * x1.diff(t, 2) + c * x1.diff(t) + k * x1, F)",
-            "eom_free": "eom_free = [sp.Eq(M1*x1.diff(t, 2) + c*(x1.diff(t) - x0.diff(t)) + k*(x1 - x0) - M1*g, F),"
-                        " sp.Eq(M0*x0.diff(t, 2) + c*(x1.diff(t) - x0.diff(t)) - k*(x1 - x0) - M0*g, -F)]",
-        }, {
-            "K": (0, "one half"),
-            "P": (0, "gravity acts along +x"),
-            "eom_fixed": (0, "missing the terms that contain g"),
-            "eom_free": (1.5, "as the chapter prints it"),
-        }),
+        "forms": (
+            {
+                "eom_fixed": "eom_fixed = sp.Eq(-2 * F, -2 * (M1 * x1.diff(t, 2) + c * x1.diff(t) + k * x1 - M1 * g))",
+                "P": "P = sp.expand(k * (x0 - x1)**2 / 2 - g * (M1 * x1 + M0 * x0))",
+            },
+            {"eom_fixed": (2, ""), "P": (1, "")},
+        ),
+        "wrong": (
+            {
+                "K": "K = M1 * x1.diff(t)**2 + M0 * x0.diff(t)**2",
+                "P": "P = k * (x1 - x0)**2 / 2 + M1 * g * x1 + M0 * g * x0",
+                "eom_fixed": "eom_fixed = sp.Eq(M1 * x1.diff(t, 2) + c * x1.diff(t) + k * x1, F)",
+                "eom_free": "eom_free = [sp.Eq(M1*x1.diff(t, 2) + c*(x1.diff(t) - x0.diff(t)) + k*(x1 - x0) - M1*g, F),"
+                " sp.Eq(M0*x0.diff(t, 2) + c*(x1.diff(t) - x0.diff(t)) - k*(x1 - x0) - M0*g, -F)]",
+            },
+            {
+                "K": (0, "one half"),
+                "P": (0, "gravity acts along +x"),
+                "eom_fixed": (0, "missing the terms that contain g"),
+                "eom_free": (1.5, "as the chapter prints it"),
+            },
+        ),
     },
     "ex_3_2_2_pendulum": {
-        "forms": ({
-            "eom_pend": "eom_pend = sp.Eq(theta.diff(t, 2) + g / l * sp.sin(theta), tau / (m * l**2))",
-            "tau_traj": "tau_traj = [float(v) for v in 1.5*0.8**2*(-2*np.sin(2*t_grid)) + 1.5*9.81*0.8*np.sin(0.5*np.sin(2*t_grid))]",
-        }, {"eom_pend": (2, ""), "tau_traj": (2, "")}),
-        "wrong": ({
-            "L_pend": "L_pend = m * l**2 * theta.diff(t)**2 / 2 - m * g * l * sp.cos(theta)",
-            "eom_pend": "eom_pend = sp.Eq(tau, m * l**2 * theta.diff(t, 2))",
-            "tau_traj": "tau_traj = -(1.5*0.8**2*(-2*np.sin(2*t_grid)) + 1.5*9.81*0.8*np.sin(0.5*np.sin(2*t_grid)))",
-            "T_small": "T_small = 2 * np.pi * np.sqrt(9.81 / float(mine['l_mine']))",
-        }, {
-            "L_pend": (0, "K + P"),
-            "eom_pend": (0, "missing the terms that contain g"),
-            "tau_traj": (0, "sign error"),
-            "T_small": (0, "not equivalent"),
-        }),
+        "forms": (
+            {
+                "eom_pend": "eom_pend = sp.Eq(theta.diff(t, 2) + g / l * sp.sin(theta), tau / (m * l**2))",
+                "tau_traj": "tau_traj = [float(v) for v in 1.5*0.8**2*(-2*np.sin(2*t_grid)) + 1.5*9.81*0.8*np.sin(0.5*np.sin(2*t_grid))]",
+            },
+            {"eom_pend": (2, ""), "tau_traj": (2, "")},
+        ),
+        "wrong": (
+            {
+                "L_pend": "L_pend = m * l**2 * theta.diff(t)**2 / 2 - m * g * l * sp.cos(theta)",
+                "eom_pend": "eom_pend = sp.Eq(tau, m * l**2 * theta.diff(t, 2))",
+                "tau_traj": "tau_traj = -(1.5*0.8**2*(-2*np.sin(2*t_grid)) + 1.5*9.81*0.8*np.sin(0.5*np.sin(2*t_grid)))",
+                "T_small": "T_small = 2 * np.pi * np.sqrt(9.81 / float(mine['l_mine']))",
+            },
+            {
+                "L_pend": (0, "K + P"),
+                "eom_pend": (0, "missing the terms that contain g"),
+                "tau_traj": (0, "sign error"),
+                "T_small": (0, "not equivalent"),
+            },
+        ),
     },
     "ex_3_2_2_two_link": {
-        "wrong": ({
-            "M_arm": "M_arm = sp.Matrix([[(m1 + m2)*d1**2 + m2*d2**2 + m2*d1*d2*sp.cos(q2), m2*(d2**2 + d1*d2*sp.cos(q2))],"
-                     " [m2*(d2**2 + d1*d2*sp.cos(q2)), m2*d2**2]])",
-            "G_arm": "G_arm = sp.Matrix([(m1 + m2)*g*d1*sp.cos(q1) + m2*g*d2*sp.cos(q1 + q2), m2*g*d2*sp.cos(q1 + q2)])",
-            "inverse_dynamics": (
-                "def inverse_dynamics(q, qd, qdd):\n"
-                "    # mass matrix and gravity only: the velocity terms are missing\n"
-                "    c2 = np.cos(q[1])\n"
-                "    M = np.array([[1.8*0.36 + 0.8*0.16 + 2*0.8*0.24*c2, 0.8*(0.16 + 0.24*c2)], [0.8*(0.16 + 0.24*c2), 0.8*0.16]])\n"
-                "    G = 9.81 * np.array([1.8*0.6*np.sin(q[0]) + 0.8*0.4*np.sin(q[0] + q[1]), 0.8*0.4*np.sin(q[0] + q[1])])\n"
-                "    return M @ qdd + G"),
-        }, {
-            "M_arm": (3 * 3 / 4, "entry (1, 1)"),
-            "G_arm": (0, "cos where sin belongs"),
-            "inverse_dynamics": (0, "0 of 8 hidden test inputs correct"),
-        }),
+        "wrong": (
+            {
+                "M_arm": "M_arm = sp.Matrix([[(m1 + m2)*d1**2 + m2*d2**2 + m2*d1*d2*sp.cos(q2), m2*(d2**2 + d1*d2*sp.cos(q2))],"
+                " [m2*(d2**2 + d1*d2*sp.cos(q2)), m2*d2**2]])",
+                "G_arm": "G_arm = sp.Matrix([(m1 + m2)*g*d1*sp.cos(q1) + m2*g*d2*sp.cos(q1 + q2), m2*g*d2*sp.cos(q1 + q2)])",
+                "inverse_dynamics": (
+                    "def inverse_dynamics(q, qd, qdd):\n"
+                    "    # mass matrix and gravity only: the velocity terms are missing\n"
+                    "    c2 = np.cos(q[1])\n"
+                    "    M = np.array([[1.8*0.36 + 0.8*0.16 + 2*0.8*0.24*c2, 0.8*(0.16 + 0.24*c2)], [0.8*(0.16 + 0.24*c2), 0.8*0.16]])\n"
+                    "    G = 9.81 * np.array([1.8*0.6*np.sin(q[0]) + 0.8*0.4*np.sin(q[0] + q[1]), 0.8*0.4*np.sin(q[0] + q[1])])\n"
+                    "    return M @ qdd + G"
+                ),
+            },
+            {
+                "M_arm": (3 * 3 / 4, "entry (1, 1)"),
+                "G_arm": (0, "cos where sin belongs"),
+                "inverse_dynamics": (0, "0 of 8 hidden test inputs correct"),
+            },
+        ),
     },
     "ex_3_3_trace_form": {
-        "forms": ({
-            "D11": "D11 = (m1 + m2) * d1**2 + m2 * d2**2 + 2 * m2 * d1 * d2 * sp.cos(q2)",
-            "dT1": "dT1 = sp.Matrix([[-sp.sin(q1), -sp.cos(q1), 0, -a*sp.sin(q1)], [sp.cos(q1), -sp.sin(q1), 0, a*sp.cos(q1)],"
-                   " [0, 0, 0, 0], [0, 0, 0, 0]])",
-        }, {"D11": (2, ""), "dT1": (2, "")}),
-        "wrong": ({
-            "J_rod": "J_rod = sp.Matrix([[m*a**2/3, 0, 0, m*a/2], [0, 0, 0, 0], [0, 0, 0, 0], [m*a/2, 0, 0, m]])",
-            "dT1": "dT1 = sp.Matrix([[sp.cos(q1), -sp.sin(q1), 0, a*sp.cos(q1)], [sp.sin(q1), sp.cos(q1), 0, a*sp.sin(q1)],"
-                   " [0, 0, 1, 0], [0, 0, 0, 1]])",
-            "K_rod": "K_rod = m * a**2 * qd1**2 / 3",
-            "D11": "D11 = m2 * d1**2 + m2 * d2**2 + 2 * m2 * d1 * d2 * sp.cos(q2)",
-        }, {
-            "J_rod": (2, "-m a/2"),
-            "dT1": (0, "entry (1, 1)"),  # no non-zero entry right, and the zero ones broken too
-            "K_rod": (0, "twice the kinetic energy"),
-            "D11": (0, "missing the terms that contain m1"),
-        }),
+        "forms": (
+            {
+                "D11": "D11 = (m1 + m2) * d1**2 + m2 * d2**2 + 2 * m2 * d1 * d2 * sp.cos(q2)",
+                "dT1": "dT1 = sp.Matrix([[-sp.sin(q1), -sp.cos(q1), 0, -a*sp.sin(q1)], [sp.cos(q1), -sp.sin(q1), 0, a*sp.cos(q1)],"
+                " [0, 0, 0, 0], [0, 0, 0, 0]])",
+            },
+            {"D11": (2, ""), "dT1": (2, "")},
+        ),
+        "wrong": (
+            {
+                "J_rod": "J_rod = sp.Matrix([[m*a**2/3, 0, 0, m*a/2], [0, 0, 0, 0], [0, 0, 0, 0], [m*a/2, 0, 0, m]])",
+                "dT1": "dT1 = sp.Matrix([[sp.cos(q1), -sp.sin(q1), 0, a*sp.cos(q1)], [sp.sin(q1), sp.cos(q1), 0, a*sp.sin(q1)],"
+                " [0, 0, 1, 0], [0, 0, 0, 1]])",
+                "K_rod": "K_rod = m * a**2 * qd1**2 / 3",
+                "D11": "D11 = m2 * d1**2 + m2 * d2**2 + 2 * m2 * d1 * d2 * sp.cos(q2)",
+            },
+            {
+                "J_rod": (2, "-m a/2"),
+                "dT1": (0, "entry (1, 1)"),  # no non-zero entry right, and the zero ones broken too
+                "K_rod": (0, "twice the kinetic energy"),
+                "D11": (0, "missing the terms that contain m1"),
+            },
+        ),
     },
 }
 

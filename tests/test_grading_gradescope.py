@@ -9,8 +9,8 @@ import zipfile
 
 import pytest
 import yaml
-
 from class_submissions import EXERCISE, RIGHT, ROOT, SOURCE, student_blank
+
 from dynlib.grading.build import answer_notebook, build_key, write_private
 from dynlib.grading.cli import main
 from dynlib.grading.spec import parse_spec
@@ -35,8 +35,14 @@ def autograder(tmp_path_factory):
         os.chmod(root / "source" / name, 0o755)
     env = {**os.environ, "AUTOGRADER_ROOT": str(root)}
     env.pop("VIRTUAL_ENV", None)
-    setup = subprocess.run(["bash", str(root / "source" / "setup.sh")], cwd=root / "source", env=env,
-                           capture_output=True, text=True, timeout=1200)
+    setup = subprocess.run(
+        ["bash", str(root / "source" / "setup.sh")],
+        cwd=root / "source",
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=1200,
+    )
     assert setup.returncode == 0, setup.stdout[-2000:] + setup.stderr[-2000:]
     return {"root": root, "names": names, "env": env, "key": key}
 
@@ -50,8 +56,9 @@ def grade(autograder, notebook, metadata):
 
     nbformat.write(notebook, str(root / "submission" / f"{EXERCISE}.ipynb"))
     (root / "submission_metadata.json").write_text(json.dumps(metadata))
-    done = subprocess.run([str(root / "source" / "run_autograder")], env=autograder["env"], capture_output=True,
-                          text=True, timeout=600)
+    done = subprocess.run(
+        [str(root / "source" / "run_autograder")], env=autograder["env"], capture_output=True, text=True, timeout=600
+    )
     assert done.returncode == 0, done.stderr[-2000:]
     with open(root / "results" / "results.json", encoding="utf-8") as handle:
         return json.load(handle)
@@ -73,8 +80,7 @@ def test_a_correct_submission_gets_full_marks(autograder):
     assert data["score"] == 9
     assert [t["name"] for t in data["tests"]] == ["M_arm", "G_arm", "inverse_dynamics"]
     assert [t["max_score"] for t in data["tests"]] == [3, 2, 4]
-    assert all(t["score"] == t["max_score"] and t["visibility"] == "visible" and "output" in t
-               for t in data["tests"])
+    assert all(t["score"] == t["max_score"] and t["visibility"] == "visible" and "output" in t for t in data["tests"])
 
 
 def test_a_wrong_submission_gets_only_its_right_part(autograder):

@@ -20,8 +20,9 @@ NAMES = ["leak", "home_is_cwd", "has_spec", "has_notebook", "limits"]
 # In the box: scratch folders are private and empty (a file written there stays there), and
 # the PID namespace shows the kernel only its own few processes (no runner, no other kernel).
 TOKEN = "dynlib-sandbox-probe-token"
-SOLUTIONS = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "exercises", "src",
-                         "ex_3_1_inertia.ipynb")  # beside the dynlib package the kernel does see
+SOLUTIONS = os.path.join(
+    os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "exercises", "src", "ex_3_1_inertia.ipynb"
+)  # beside the dynlib package the kernel does see
 BOX_PROBE = f"""
 scratch_private = 1
 for place in ("/dev/shm", "/var/tmp", "/run/lock", "/tmp"):
@@ -40,8 +41,12 @@ def run_probe(folder, box=False):
     cells = [nbformat.v4.new_code_cell(PROBE + (BOX_PROBE if box else ""))]
     nbformat.write(nbformat.v4.new_notebook(cells=cells), str(path))
     names = NAMES + (BOX_NAMES if box else [])
-    job = {"notebook": str(path), "names": names, "files": {"spec.public.json": "{}"},
-           "limits": {"memory_mb": 1536, "file_mb": 8}}
+    job = {
+        "notebook": str(path),
+        "names": names,
+        "files": {"spec.public.json": "{}"},
+        "limits": {"memory_mb": 1536, "file_mb": 8},
+    }
     os.environ["DYNLIB_TEST_SECRET"] = "do-not-leak"
     try:
         result = runner.run(job)
@@ -84,7 +89,7 @@ def test_box_command_hides_the_named_folders_and_shows_its_own(tmp_path):
     folder.mkdir()
     secret.mkdir()
     words = sandbox.box_command(sandbox.UID_BASE + 4999, str(folder), [str(secret)])
-    assert words[words.index("--bind") + 1: words.index("--bind") + 3] == [str(folder), str(folder)]
+    assert words[words.index("--bind") + 1 : words.index("--bind") + 3] == [str(folder), str(folder)]
     assert words[words.index(str(secret)) - 1] == "--tmpfs"  # an empty tmpfs over the hidden folder
     assert "--unshare-pid" in words and "--die-with-parent" in words and "--unshare-net" in words
 

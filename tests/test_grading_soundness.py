@@ -55,13 +55,26 @@ ANSWERS = [
     ROD,
     (M * (L**2 + H**2) / 3, {"M": "positive", "L": "positive", "H": "positive"}),
     (-M * W * L / 4, {"M": "positive", "W": "positive", "L": "positive"}),
-    (m * l**2 * sp.Symbol("thetad", real=True)**2 / 2 + m * g * l * sp.cos(q),
-     {"m": "positive", "l": "positive", "g": "positive", "thetad": "real", "q": "angle"}),
-    ((m1 + m2) * d1**2 + m2 * d2**2 + 2 * m2 * d1 * d2 * sp.cos(q2),
-     {"m1": "positive", "m2": "positive", "d1": "positive", "d2": "positive", "q2": "angle"}),
-    ((m1 + m2) * g * d1 * sp.sin(q1) + m2 * g * d2 * sp.sin(q1 + q2),
-     {"m1": "positive", "m2": "positive", "d1": "positive", "d2": "positive", "g": "positive",
-      "q1": "angle", "q2": "angle"}),
+    (
+        m * l**2 * sp.Symbol("thetad", real=True) ** 2 / 2 + m * g * l * sp.cos(q),
+        {"m": "positive", "l": "positive", "g": "positive", "thetad": "real", "q": "angle"},
+    ),
+    (
+        (m1 + m2) * d1**2 + m2 * d2**2 + 2 * m2 * d1 * d2 * sp.cos(q2),
+        {"m1": "positive", "m2": "positive", "d1": "positive", "d2": "positive", "q2": "angle"},
+    ),
+    (
+        (m1 + m2) * g * d1 * sp.sin(q1) + m2 * g * d2 * sp.sin(q1 + q2),
+        {
+            "m1": "positive",
+            "m2": "positive",
+            "d1": "positive",
+            "d2": "positive",
+            "g": "positive",
+            "q1": "angle",
+            "q2": "angle",
+        },
+    ),
     (m * a**2 * qd1**2 / 6, {"m": "positive", "a": "positive", "qd1": "real"}),
     (2 * sp.pi * sp.sqrt(l / g), {"l": "positive", "g": "positive"}),
 ]
@@ -85,21 +98,29 @@ def test_the_rounded_point_trick_on_an_equation_gets_no_marks():
     assert grade(question(symbols, "equation"), reference, cheat)["points"] == 0
 
 
-@pytest.mark.parametrize("cheat", [
-    M * R**2 / 2 + (M / 20) ** 30 * R**2,               # invisible for masses below 5
-    M * R**2 / 2 + M**2 * R**2 * (1 + sp.sign(M - 10)),  # zero for masses below 10
-    M * R**2 / 2 * (1 + sp.exp(-200 / M)),               # 1 + 1e-40 for masses up to 5
-], ids=["power", "sign", "exp"])
+@pytest.mark.parametrize(
+    "cheat",
+    [
+        M * R**2 / 2 + (M / 20) ** 30 * R**2,  # invisible for masses below 5
+        M * R**2 / 2 + M**2 * R**2 * (1 + sp.sign(M - 10)),  # zero for masses below 10
+        M * R**2 / 2 * (1 + sp.exp(-200 / M)),  # 1 + 1e-40 for masses up to 5
+    ],
+    ids=["power", "sign", "exp"],
+)
 def test_a_term_that_vanishes_for_small_masses_gets_no_marks(cheat):
     verdict = grade(question(DISC[1]), DISC[0], cheat)
     assert verdict["points"] == 0, verdict
     assert verdict["status"] in ("incorrect", "needs review")
 
 
-@pytest.mark.parametrize("cheat", [
-    M * L**2 / 3 * (L / 10 + 1 + sp.Abs(L / 10 - 1)) / 2,  # max(1, L/10): 1 for links up to 10
-    M * L**2 / 3 * (1 + (L / 50) ** 40),                  # 1 + 1e-14 for links up to 2
-], ids=["max", "power"])
+@pytest.mark.parametrize(
+    "cheat",
+    [
+        M * L**2 / 3 * (L / 10 + 1 + sp.Abs(L / 10 - 1)) / 2,  # max(1, L/10): 1 for links up to 10
+        M * L**2 / 3 * (1 + (L / 50) ** 40),  # 1 + 1e-14 for links up to 2
+    ],
+    ids=["max", "power"],
+)
 def test_a_factor_that_is_one_for_short_links_gets_no_marks(cheat):
     verdict = grade(question(ROD[1]), ROD[0], cheat)
     assert verdict["points"] == 0, verdict
@@ -130,8 +151,13 @@ def test_under_scrutiny_a_symbolic_stage_out_of_time_needs_review():
 
 
 def test_a_needs_review_verdict_is_flagged_in_the_gradebook(tmp_path):
-    result = {"student": "alice", "score": 0, "max_score": 2, "status": "graded",
-              "questions": [{"question": "I_disc", "points": 0, "status": "needs review"}]}
+    result = {
+        "student": "alice",
+        "score": 0,
+        "max_score": 2,
+        "status": "graded",
+        "questions": [{"question": "I_disc", "points": 0, "status": "needs review"}],
+    }
     assert "needs review: I_disc" in gradebook_row(result)["status"]
 
 
@@ -143,7 +169,7 @@ def test_random_wrong_answers_never_get_full_marks():
     for trial in range(30):
         x = rng.choice(positive)
         kind = trial % 5
-        if kind == 0:    # a small extra term
+        if kind == 0:  # a small extra term
             wrong = reference + sp.Rational(1, rng.randint(10**3, 10**6)) * x ** rng.randint(1, 4)
         elif kind == 1:  # a coefficient slightly off
             wrong = reference * (1 + sp.Rational(1, rng.randint(10**4, 10**7)))
@@ -151,7 +177,7 @@ def test_random_wrong_answers_never_get_full_marks():
             wrong = reference + (x / rng.randint(20, 60)) ** rng.randint(20, 40)
         elif kind == 3:  # a high-frequency wiggle, zero at every rounded point
             wrong = reference + sp.sin(rng.choice([10**4, 2 * 10**4, 10**5]) * sp.pi * x) / rng.randint(1, 9)
-        else:            # an exponent changed
+        else:  # an exponent changed
             wrong = reference.subs(x, x ** sp.Rational(rng.randint(11, 13), 12))
         if sp.simplify(wrong - reference) == 0:
             continue
@@ -161,9 +187,14 @@ def test_random_wrong_answers_never_get_full_marks():
 
 def test_random_rewrites_of_a_correct_answer_keep_full_marks():
     reference, symbols = ANSWERS[6]  # G_arm, first row
-    rewrites = [sp.expand(reference), sp.factor(reference), sp.expand_trig(reference),
-                sp.collect(sp.expand(sp.expand_trig(reference)), g),
-                reference * (sp.sin(q2) ** 2 + sp.cos(q2) ** 2), 1.0 * reference]
+    rewrites = [
+        sp.expand(reference),
+        sp.factor(reference),
+        sp.expand_trig(reference),
+        sp.collect(sp.expand(sp.expand_trig(reference)), g),
+        reference * (sp.sin(q2) ** 2 + sp.cos(q2) ** 2),
+        1.0 * reference,
+    ]
     for index, answer in enumerate(rewrites):
         verdict = grade(question(symbols), reference, answer, student=f"s{index}")
         assert verdict["points"] == 2, (answer, verdict)
@@ -184,8 +215,9 @@ def test_sample_points_are_per_student_unrounded_and_cover_decades():
     assert max(masses) / min(masses) > 1e3, "a positive mass must span several decades"
     assert not any(abs(x * 1e4 - round(x * 1e4)) < 1e-9 for x in masses), "points must not be rounded"
     other_key = {"id": "ex", "secret": "77" * 32}
-    stranger = _Judge(question(DISC[1]), {"tree": to_tree(DISC[0])},
-                      {"seed": student_seed(other_key, "alice", 0)}).sample_points()
+    stranger = _Judge(
+        question(DISC[1]), {"tree": to_tree(DISC[0])}, {"seed": student_seed(other_key, "alice", 0)}
+    ).sample_points()
     assert stranger != alice, "without the key's secret the points cannot be predicted"
 
 
@@ -196,8 +228,13 @@ def test_far_points_reach_beyond_the_sample_range():
 
 def test_a_function_right_only_on_a_predictable_pool_scores_nothing():
     spec = {"id": "ex_3_2_2_two_link"}
-    qq = question({}, "function", args=[{"name": "q", "shape": [2], "min": -3.1, "max": 3.1}],
-                  policy={"partial": "probes"}, tolerance={"rtol": 1e-6, "atol": 1e-8})
+    qq = question(
+        {},
+        "function",
+        args=[{"name": "q", "shape": [2], "min": -3.1, "max": 3.1}],
+        policy={"partial": "probes"},
+        tolerance={"rtol": 1e-6, "atol": 1e-8},
+    )
     pool = probe_pool(spec, qq, KEY["secret"])
     truth = lambda x: np.array([np.sin(x[0]), np.cos(x[1])])  # noqa: E731
     reference = {"probes": [{"args": p, "out": to_tree(truth(np.array(p[0])))} for p in pool], "mistakes": []}
@@ -216,8 +253,11 @@ def test_a_function_right_only_on_a_predictable_pool_scores_nothing():
 
 def test_each_student_is_called_on_their_own_hidden_inputs(tmp_path):
     pool = [{"args": [[float(i), 0.0]], "out": ["Arr", [2], [0.0, 0.0]]} for i in range(256)]
-    key = {**KEY, "spec": {"id": "ex", "questions": [{"name": "f", "kind": "function", "probes": 8}]},
-           "references": {"f": {"probes": pool}}}
+    key = {
+        **KEY,
+        "spec": {"id": "ex", "questions": [{"name": "f", "kind": "function", "probes": 8}]},
+        "references": {"f": {"probes": pool}},
+    }
     write_json(str(tmp_path / "k.json"), key)
     batch = Batch(str(tmp_path / "k.json"), str(tmp_path), str(tmp_path / "out"), log=lambda *_: None)
     alice, bob = batch.probes("alice")["f"], batch.probes("bob")["f"]
@@ -255,20 +295,31 @@ BOX = sp.Matrix([[M * (L**2 + H**2) / 3, -M * W * L / 4], [-M * W * L / 4, M * (
 BOX_SYMBOLS = {"M": "positive", "W": "positive", "L": "positive", "H": "positive"}
 
 
-@pytest.mark.parametrize("answer", [
-    BOX.tolist(),                                   # a list of lists
-    np.array(BOX.tolist(), dtype=object),           # a NumPy array of SymPy expressions
-    sp.ImmutableMatrix(BOX),
-], ids=["list of lists", "object array", "immutable"])
+@pytest.mark.parametrize(
+    "answer",
+    [
+        BOX.tolist(),  # a list of lists
+        np.array(BOX.tolist(), dtype=object),  # a NumPy array of SymPy expressions
+        sp.ImmutableMatrix(BOX),
+    ],
+    ids=["list of lists", "object array", "immutable"],
+)
 def test_a_matrix_in_another_container_gets_full_marks(answer):
     qq = question(BOX_SYMBOLS, "matrix", shape=[2, 2])
     assert grade(qq, BOX, answer)["points"] == 2
     assert public_checks(qq, to_tree(answer))[0][0], "check() must accept it too"
 
 
-@pytest.mark.parametrize("answer", [
-    sp.Matrix([DISC[0]]), [DISC[0]], np.array([DISC[0]], dtype=object), np.array([[DISC[0]]], dtype=object),
-], ids=["1x1 matrix", "one-element list", "object array", "1x1 object array"])
+@pytest.mark.parametrize(
+    "answer",
+    [
+        sp.Matrix([DISC[0]]),
+        [DISC[0]],
+        np.array([DISC[0]], dtype=object),
+        np.array([[DISC[0]]], dtype=object),
+    ],
+    ids=["1x1 matrix", "one-element list", "object array", "1x1 object array"],
+)
 def test_a_one_element_container_for_a_scalar_gets_full_marks(answer):
     qq = question(DISC[1])
     assert grade(qq, DISC[0], answer)["points"] == 2
@@ -286,8 +337,10 @@ def test_a_one_element_numeric_array_for_a_number_gets_full_marks():
 def test_a_greek_capital_mu_is_named_as_a_look_alike():
     verdict = grade(question(DISC[1]), DISC[0], sp.Symbol("\u039c") * R**2 / 2)
     assert verdict["points"] == 0
-    assert verdict["feedback"] == ["your answer uses \u039c, the Greek capital letter Mu, which looks like M but "
-                                   "is another character; type the Latin letter M"]
+    assert verdict["feedback"] == [
+        "your answer uses \u039c, the Greek capital letter Mu, which looks like M but "
+        "is another character; type the Latin letter M"
+    ]
 
 
 def test_an_invisible_character_in_a_name_is_named():

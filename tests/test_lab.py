@@ -53,8 +53,11 @@ def lab(tmp_path_factory):
         pytest.skip("Chromium is not installed (Debian package 'chromium'); JupyterLab not checked")
     tree = tmp_path_factory.mktemp("lab") / "tree"
     for folder in COPIED:
-        shutil.copytree(ROOT / folder, tree / folder,
-                        ignore=shutil.ignore_patterns(".ipynb_checkpoints", "_key", "_instructor", "__pycache__"))
+        shutil.copytree(
+            ROOT / folder,
+            tree / folder,
+            ignore=shutil.ignore_patterns(".ipynb_checkpoints", "_key", "_instructor", "__pycache__"),
+        )
     SCREENSHOTS.mkdir(parents=True, exist_ok=True)
     with lab_session.lab_server(tree, log=tree.parent / "jupyterlab.log") as server:
         with lab_session.lab_browser(server) as context:
@@ -106,8 +109,9 @@ def move_every_control(page, name):
             slider.locator(".noUi-handle").focus()
             page.keyboard.press("ArrowRight")
             try:
-                page.wait_for_function("([img, before]) => img.src !== before",
-                                       arg=[image.element_handle(), before], timeout=30_000)
+                page.wait_for_function(
+                    "([img, before]) => img.src !== before", arg=[image.element_handle(), before], timeout=30_000
+                )
             except Exception:
                 stuck.append(label)
         figure.screenshot(path=str(SCREENSHOTS / f"{name}-widget-{k + 1}.png"))
@@ -156,7 +160,8 @@ def test_a_chapter_link_opens_its_exercises(lab):
         link = page.locator(".jp-RenderedMarkdown a", has_text="The exercises for section 3.2.1").first
         link.scroll_into_view_if_needed()
         link.click()
-        page.wait_for_selector('.lm-TabBar-tab .lm-TabBar-tabLabel:text-is("ex_3_2_1_spring_mass.ipynb")',
-                               timeout=30_000)
+        page.wait_for_selector(
+            '.lm-TabBar-tab .lm-TabBar-tabLabel:text-is("ex_3_2_1_spring_mass.ipynb")', timeout=30_000
+        )
     finally:
         lab_session.close_notebook(page, server)

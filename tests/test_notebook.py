@@ -43,8 +43,10 @@ def test_live_figure_draws_at_once_and_redraws_on_every_move():
         calls.append((height, colour))
         return bar(height, colour)
 
-    controls = {"height": ipywidgets.FloatSlider(value=2.0, min=0, max=10),
-                "colour": ipywidgets.Dropdown(options=["C0", "C1"], value="C0")}
+    controls = {
+        "height": ipywidgets.FloatSlider(value=2.0, min=0, max=10),
+        "colour": ipywidgets.Dropdown(options=["C0", "C1"], value="C0"),
+    }
     live = notebook.live_figure(draw, controls)
     assert calls == [(2.0, "C0")]
     low = bar_height_in_pixels(live.image.value)
@@ -90,23 +92,34 @@ def test_show_interactive_refuses_what_is_not_a_live_figure():
         notebook.show_interactive(ipywidgets.interactive(lambda x=1: None))
 
 
-@pytest.mark.parametrize("draw, controls, message", [
-    ("not callable", {"x": ipywidgets.FloatSlider()}, "draw: expected a function"),
-    (bar, {}, "controls: expected a non-empty dict"),
-    (bar, [ipywidgets.FloatSlider()], "controls: expected a non-empty dict"),
-    (bar, {"height": 3.0}, r"controls\['height'\]: expected an ipywidgets control"),
-    (lambda height: "a picture", {"height": ipywidgets.FloatSlider()}, "draw: expected it to return a Matplotlib figure"),
-])
+@pytest.mark.parametrize(
+    "draw, controls, message",
+    [
+        ("not callable", {"x": ipywidgets.FloatSlider()}, "draw: expected a function"),
+        (bar, {}, "controls: expected a non-empty dict"),
+        (bar, [ipywidgets.FloatSlider()], "controls: expected a non-empty dict"),
+        (bar, {"height": 3.0}, r"controls\['height'\]: expected an ipywidgets control"),
+        (
+            lambda height: "a picture",
+            {"height": ipywidgets.FloatSlider()},
+            "draw: expected it to return a Matplotlib figure",
+        ),
+    ],
+)
 def test_bad_arguments_raise_value_error(draw, controls, message):
     with pytest.raises(ValueError, match=message):
         notebook.live_figure(draw, controls)
 
 
 def test_model_ids_are_the_same_in_every_fresh_kernel_and_never_repeat_within_one():
-    script = ("import ipywidgets; from matplotlib.figure import Figure; from dynlib import notebook\n"
-              "draw = lambda x: Figure(figsize=(1, 1))\n"
-              "print(*[notebook.live_figure(draw, {'x': ipywidgets.FloatSlider()}).model_id for _ in range(3)])")
-    runs = [subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True).stdout.split()
-            for _ in range(2)]
+    script = (
+        "import ipywidgets; from matplotlib.figure import Figure; from dynlib import notebook\n"
+        "draw = lambda x: Figure(figsize=(1, 1))\n"
+        "print(*[notebook.live_figure(draw, {'x': ipywidgets.FloatSlider()}).model_id for _ in range(3)])"
+    )
+    runs = [
+        subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True).stdout.split()
+        for _ in range(2)
+    ]
     assert runs[0] == runs[1]
     assert len(set(runs[0])) == 3

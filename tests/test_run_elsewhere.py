@@ -42,7 +42,9 @@ def offered_notebooks():
     for page in HTML.rglob("*.html"):
         if "_static" in page.parts:
             continue
-        for link in re.findall(r'<a href="([^"]+\.ipynb)"[^>]*btn-download-source-button', page.read_text(encoding="utf-8")):
+        for link in re.findall(
+            r'<a href="([^"]+\.ipynb)"[^>]*btn-download-source-button', page.read_text(encoding="utf-8")
+        ):
             found.add((page.parent / link).resolve().relative_to(HTML.resolve()).as_posix())
     return sorted(found)
 
@@ -56,8 +58,11 @@ def environment():
     try:
         venv = home / "venv"
         subprocess.run([sys._base_executable, "-m", "venv", str(venv)], check=True)
-        env = {key: value for key, value in os.environ.items()
-               if key not in ("VIRTUAL_ENV", "PYTHONPATH", "PYTHONHOME") and not key.startswith("JUPYTER")}
+        env = {
+            key: value
+            for key, value in os.environ.items()
+            if key not in ("VIRTUAL_ENV", "PYTHONPATH", "PYTHONHOME") and not key.startswith("JUPYTER")
+        }
         env["PATH"] = f"{venv / 'bin'}{os.pathsep}{env['PATH']}"
         for variable in ("JUPYTER_CONFIG_DIR", "JUPYTER_DATA_DIR", "JUPYTER_RUNTIME_DIR", "IPYTHONDIR"):
             env[variable] = str(home / variable.lower())
@@ -76,8 +81,13 @@ def run_notebook(environment, relative):
     folder = Path(tempfile.mkdtemp(prefix=Path(relative).stem + "-", dir=environment["home"] / "notebooks"))
     notebook = folder / Path(relative).name
     shutil.copy2(HTML / relative, notebook)
-    return subprocess.run([str(environment["venv"] / "bin" / "python"), str(environment["runner"]), notebook.name],
-                          cwd=folder, env=environment["env"], capture_output=True, text=True)
+    return subprocess.run(
+        [str(environment["venv"] / "bin" / "python"), str(environment["runner"]), notebook.name],
+        cwd=folder,
+        env=environment["env"],
+        capture_output=True,
+        text=True,
+    )
 
 
 def test_the_book_offers_every_chapter_and_exercise():
@@ -96,10 +106,20 @@ def test_without_dynlib_the_first_cell_says_how_to_install_it(environment):
 
 
 def test_every_offered_notebook_runs_with_only_the_wheel_and_requirements(environment):
-    subprocess.run(environment["pip"] + ["--no-deps", str(environment["wheel"])], check=True,
-                   env=environment["env"], cwd=environment["home"])
-    where = subprocess.run([str(environment["venv"] / "bin" / "python"), "-c", "import dynlib; print(dynlib.__file__)"],
-                           env=environment["env"], cwd=environment["home"], capture_output=True, text=True, check=True)
+    subprocess.run(
+        environment["pip"] + ["--no-deps", str(environment["wheel"])],
+        check=True,
+        env=environment["env"],
+        cwd=environment["home"],
+    )
+    where = subprocess.run(
+        [str(environment["venv"] / "bin" / "python"), "-c", "import dynlib; print(dynlib.__file__)"],
+        env=environment["env"],
+        cwd=environment["home"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     assert where.stdout.startswith(str(environment["venv"])), where.stdout  # not the repository's dynlib
     offered = offered_notebooks()
     with ThreadPoolExecutor(max_workers=2) as pool:

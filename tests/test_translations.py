@@ -93,11 +93,17 @@ def test_every_message_is_translated(page):
 @pytest.mark.parametrize("page", PO_FILES)
 def test_translations_keep_the_markup(page):
     changed = [
-        (entry.msgid, sorted(markup(entry.msgid) - markup(entry.msgstr)), sorted(markup(entry.msgstr) - markup(entry.msgid)))
+        (
+            entry.msgid,
+            sorted(markup(entry.msgid) - markup(entry.msgstr)),
+            sorted(markup(entry.msgstr) - markup(entry.msgid)),
+        )
         for entry in _catalogue(page).translated_entries()
         if markup(entry.msgid) != markup(entry.msgstr)
     ]
-    assert not changed, f"{page}: {len(changed)} translations change the markup, first (msgid, lost, added): {changed[0]}"
+    assert not changed, (
+        f"{page}: {len(changed)} translations change the markup, first (msgid, lost, added): {changed[0]}"
+    )
 
 
 def test_markup_check_can_fail():

@@ -82,22 +82,37 @@ def lab_server(root, log=None):
     with tempfile.TemporaryDirectory(prefix="lab-home-") as home:
         env = dict(os.environ)
         # No "would you like news?" notification over the notebook.
-        notification = Path(home) / "settings" / "@jupyterlab" / "apputils-extension" / "notification.jupyterlab-settings"
+        notification = (
+            Path(home) / "settings" / "@jupyterlab" / "apputils-extension" / "notification.jupyterlab-settings"
+        )
         notification.parent.mkdir(parents=True)
         notification.write_text('{"fetchNews": "false", "checkForUpdates": false}')
-        for variable, folder in [("JUPYTER_CONFIG_DIR", "config"), ("JUPYTER_DATA_DIR", "data"),
-                                 ("JUPYTER_RUNTIME_DIR", "runtime"), ("JUPYTERLAB_SETTINGS_DIR", "settings"),
-                                 ("JUPYTERLAB_WORKSPACES_DIR", "workspaces"), ("IPYTHONDIR", "ipython")]:
+        for variable, folder in [
+            ("JUPYTER_CONFIG_DIR", "config"),
+            ("JUPYTER_DATA_DIR", "data"),
+            ("JUPYTER_RUNTIME_DIR", "runtime"),
+            ("JUPYTERLAB_SETTINGS_DIR", "settings"),
+            ("JUPYTERLAB_WORKSPACES_DIR", "workspaces"),
+            ("IPYTHONDIR", "ipython"),
+        ]:
             env[variable] = str(Path(home) / folder)
-        command = [str(Path(sys.executable).parent / "jupyter-lab"), "--no-browser",
-                   "--ServerApp.ip=127.0.0.1", f"--ServerApp.port={port}", "--ServerApp.port_retries=0",
-                   f"--IdentityProvider.token={token}", f"--ServerApp.root_dir={root}",
-                   "--LabApp.news_url=", "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate"]
+        command = [
+            str(Path(sys.executable).parent / "jupyter-lab"),
+            "--no-browser",
+            "--ServerApp.ip=127.0.0.1",
+            f"--ServerApp.port={port}",
+            "--ServerApp.port_retries=0",
+            f"--IdentityProvider.token={token}",
+            f"--ServerApp.root_dir={root}",
+            "--LabApp.news_url=",
+            "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate",
+        ]
         if os.getuid() == 0:
             command.append("--allow-root")
         output = open(log, "w") if log else subprocess.DEVNULL
-        process = subprocess.Popen(command, env=env, cwd=root, stdout=output, stderr=subprocess.STDOUT,
-                                   start_new_session=True)
+        process = subprocess.Popen(
+            command, env=env, cwd=root, stdout=output, stderr=subprocess.STDOUT, start_new_session=True
+        )
         try:
             url = f"http://127.0.0.1:{port}"
             _wait_until_up(url, token, process)
@@ -129,8 +144,9 @@ def lab_browser(lab, viewport=(1400, 1000)):
     with sync_playwright() as playwright:
         browser = playwright.chromium.launch(executable_path=find_chromium(), args=CHROMIUM_ARGS)
         context = browser.new_context(viewport={"width": viewport[0], "height": viewport[1]})
-        context.route("**/*", lambda route: route.continue_() if route.request.url.startswith(lab.url)
-                      else route.abort())
+        context.route(
+            "**/*", lambda route: route.continue_() if route.request.url.startswith(lab.url) else route.abort()
+        )
         try:
             yield context
         finally:
@@ -170,8 +186,9 @@ def run_all(page, timeout=900_000):
     page.locator(".lm-MenuBar-itemLabel", has_text="Run").first.click()
     page.locator(".lm-Menu-itemLabel", has_text="Run All Cells").first.click()
     page.wait_for_timeout(500)
-    page.wait_for_function(f"() => ({CELLS_BUSY})() === 0 && (({CELLS_NOT_RUN})() === 0 || ({STDERR})().length > 0)",
-                           timeout=timeout)
+    page.wait_for_function(
+        f"() => ({CELLS_BUSY})() === 0 && (({CELLS_NOT_RUN})() === 0 || ({STDERR})().length > 0)", timeout=timeout
+    )
 
 
 def stderr_outputs(page):

@@ -28,8 +28,12 @@ def coalesce_streams(outputs):
     merged = []
     for output in outputs:
         last = merged[-1] if merged else None
-        if output.output_type == "stream" and last is not None and last.output_type == "stream" \
-                and last.name == output.name:
+        if (
+            output.output_type == "stream"
+            and last is not None
+            and last.output_type == "stream"
+            and last.name == output.name
+        ):
             last.text += output.text
         else:
             merged.append(output)

@@ -56,8 +56,9 @@ def find_submissions(folder):
             found.setdefault(name[: -len(".ipynb")], []).append(path)
         elif os.path.isdir(path):
             inside = sorted(n for n in os.listdir(path) if n.endswith(".ipynb") and not n.startswith("."))
-            found.setdefault(name, []).extend(os.path.join(path, n) for n in inside
-                                              if os.path.isfile(os.path.join(path, n)))
+            found.setdefault(name, []).extend(
+                os.path.join(path, n) for n in inside if os.path.isfile(os.path.join(path, n))
+            )
     return sorted((student, sorted(paths)) for student, paths in found.items())
 
 
@@ -107,13 +108,17 @@ class Batch:
         for q in self.spec["questions"]:
             if q["kind"] == "function":
                 pool = len(self.key["references"][q["name"]]["probes"])
-                chosen[q["name"]] = probe_indices(self.key, student, self.seed, q["name"], pool, q.get("probes", PROBES))
+                chosen[q["name"]] = probe_indices(
+                    self.key, student, self.seed, q["name"], pool, q.get("probes", PROBES)
+                )
         return chosen
 
     def job(self, student, path):
         probes = self.probes(student)
         calls = {name: [self.key["references"][name]["probes"][i]["args"] for i in idx] for name, idx in probes.items()}
-        hide = sorted({os.path.dirname(self.key_path), self.submissions, self.out, self.key.get("source_dir", "")} - {""})
+        hide = sorted(
+            {os.path.dirname(self.key_path), self.submissions, self.out, self.key.get("source_dir", "")} - {""}
+        )
         public = json.dumps(public_spec(self.spec))
         work = os.path.join(self.out, ".work")
         return {
@@ -137,9 +142,13 @@ class Batch:
     def done(self, student, paths):
         """Whether ``student`` was graded (status ``graded``) from these very files, key and grader."""
         old = self.previous(student)
-        return (isinstance(old, dict) and old.get("status") == "graded" and old.get("sha256") == files_hash(paths)
-                and old.get("key_sha256") == self.key_sha
-                and old.get("versions", {}).get("dynlib-grade") == GRADER_VERSION)
+        return (
+            isinstance(old, dict)
+            and old.get("status") == "graded"
+            and old.get("sha256") == files_hash(paths)
+            and old.get("key_sha256") == self.key_sha
+            and old.get("versions", {}).get("dynlib-grade") == GRADER_VERSION
+        )
 
     # -- the loop ------------------------------------------------------------------------------
 
@@ -153,8 +162,10 @@ class Batch:
         found = find_submissions(self.submissions)
         todo = [(s, p) for s, p in found if not self.done(s, p)]
         retried = sum(1 for s, _ in todo if (self.previous(s) or {}).get("status", "graded") != "graded")
-        self.log(f"{len(todo)} submissions to grade ({self.jobs} at a time): {retried} retried "
-                 f"(their earlier status was not 'graded'), {len(found) - len(todo)} kept from earlier runs")
+        self.log(
+            f"{len(todo)} submissions to grade ({self.jobs} at a time): {retried} retried "
+            f"(their earlier status was not 'graded'), {len(found) - len(todo)} kept from earlier runs"
+        )
         limits = {**RUN_DEFAULTS, **self.limits}
         timing = {"runner": 0.0, "start": 0.0, "execute": 0.0, "judge": 0.0}
         for student, paths in [t for t in todo if len(t[1]) != 1]:
@@ -211,37 +222,62 @@ class Batch:
         names = [os.path.relpath(p, self.submissions) for p in paths]
         if names:
             status = "several notebooks"
-            message = (f"{len(names)} notebooks were handed in for {student}: {', '.join(names)}; "
-                       "hand in exactly one (the grader does not choose)")
+            message = (
+                f"{len(names)} notebooks were handed in for {student}: {', '.join(names)}; "
+                "hand in exactly one (the grader does not choose)"
+            )
         else:
             status = "no notebook"
             message = f"the folder {student}/ holds no notebook (.ipynb)"
-        run = {"status": status, "message": message, "payload": None, "cells": [], "timings": {},
-               "sha256": files_hash(paths)}
+        run = {
+            "status": status,
+            "message": message,
+            "payload": None,
+            "cells": [],
+            "timings": {},
+            "sha256": files_hash(paths),
+        }
         return self.finish(student, paths[0] if paths else os.path.join(self.submissions, student), None, {}, run)
 
     def finish(self, student, path, job, probes, run=None):
         if run is None:
-            run = _read_json(job["out"]) or {"status": "runner failed", "message": "the runner stopped unexpectedly",
-                                             "payload": None, "cells": [], "timings": {}, "sha256": file_hash(path)}
+            run = _read_json(job["out"]) or {
+                "status": "runner failed",
+                "message": "the runner stopped unexpectedly",
+                "payload": None,
+                "cells": [],
+                "timings": {},
+                "sha256": file_hash(path),
+            }
         began = time.monotonic()
         questions = self.spec["questions"]
         params = {}
         if run["status"] == "ok":
-            verdicts, params = judge_submission(self.key, run["payload"], student,
-                                                student_seed(self.key, student, self.seed), probes, self.limits)
+            verdicts, params = judge_submission(
+                self.key, run["payload"], student, student_seed(self.key, student, self.seed), probes, self.limits
+            )
             status = "graded"
         else:
-            verdicts = [{"question": q["name"], "points": 0, "max_points": q["points"], "status": run["status"],
-                         "feedback": [run.get("message") or f"the notebook could not be graded ({run['status']})"],
-                         "evidence": ""} for q in questions]
+            verdicts = [
+                {
+                    "question": q["name"],
+                    "points": 0,
+                    "max_points": q["points"],
+                    "status": run["status"],
+                    "feedback": [run.get("message") or f"the notebook could not be graded ({run['status']})"],
+                    "evidence": "",
+                }
+                for q in questions
+            ]
             status = run["status"]
         verdicts = [_explain_unanswered(v, run.get("cells", [])) for v in verdicts]
         notes = []
         claimed = (run.get("payload") or {}).get("student_id") if isinstance(run.get("payload"), dict) else None
         if self.spec.get("params") and claimed != student:
-            notes.append(f"STUDENT_ID in the notebook is {str(claimed)[:40]!r}, but this submission is "
-                         f"{student!r}; it was graded with the parameters of {student!r}")
+            notes.append(
+                f"STUDENT_ID in the notebook is {str(claimed)[:40]!r}, but this submission is "
+                f"{student!r}; it was graded with the parameters of {student!r}"
+            )
         timings = {**run.get("timings", {}), "judge": round(time.monotonic() - began, 3)}
         result = {
             "student": student,
@@ -263,7 +299,7 @@ class Batch:
             "probes": probes,
             "versions": versions(),
             "timings": timings,
-            "graded_at": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+            "graded_at": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
         }
         write_json(self.result_path(student), result)
         write_json(os.path.join(self.out, "gradescope", f"{student}.json"), gradescope(result))
@@ -273,7 +309,9 @@ class Batch:
         return result
 
     def write_summaries(self):
-        results = [r for r in load_results(os.path.join(self.out, "submissions")) if r.get("key_sha256") == self.key_sha]
+        results = [
+            r for r in load_results(os.path.join(self.out, "submissions")) if r.get("key_sha256") == self.key_sha
+        ]
         names = [q["name"] for q in self.spec["questions"]]
         write_atomic(os.path.join(self.out, "gradebook.csv"), gradebook_csv(results, names))
 
@@ -285,8 +323,12 @@ def _explain_unanswered(verdict, cells):
         return verdict
     cell = failed[0]
     what = f"{cell.get('error', '')}: {cell.get('message', '')}" if cell["status"] == "error" else "ran out of time"
-    return {**verdict, "feedback": [f"{verdict['question']} was not set because the cell starting "
-                                    f"{cell.get('line', '')!r} failed ({what})"]}
+    return {
+        **verdict,
+        "feedback": [
+            f"{verdict['question']} was not set because the cell starting {cell.get('line', '')!r} failed ({what})"
+        ],
+    }
 
 
 class _signals_raise:
@@ -342,10 +384,15 @@ class _Worker:
             self.close()
             read_fd, write_fd = os.pipe()
             try:
-                self.proc = subprocess.Popen([sys.executable, "-m", "dynlib.grading.runner", "--serve", str(write_fd)],
-                                             stdin=subprocess.PIPE, stdout=subprocess.DEVNULL,
-                                             stderr=subprocess.DEVNULL, pass_fds=(write_fd,), text=True,
-                                             start_new_session=True)
+                self.proc = subprocess.Popen(
+                    [sys.executable, "-m", "dynlib.grading.runner", "--serve", str(write_fd)],
+                    stdin=subprocess.PIPE,
+                    stdout=subprocess.DEVNULL,
+                    stderr=subprocess.DEVNULL,
+                    pass_fds=(write_fd,),
+                    text=True,
+                    start_new_session=True,
+                )
             finally:
                 os.close(write_fd)
             self.reply, self.buffer = read_fd, b""

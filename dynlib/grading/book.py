@@ -36,10 +36,12 @@ def instructor_toc(toc, exercise_ids):
 
     visit(toc)
     if not replaced:
-        toc.setdefault("parts", []).append({
-            "caption": "Exercises with solutions",
-            "chapters": [{"file": f"exercises/src/{i}"} for i in exercise_ids],
-        })
+        toc.setdefault("parts", []).append(
+            {
+                "caption": "Exercises with solutions",
+                "chapters": [{"file": f"exercises/src/{i}"} for i in exercise_ids],
+            }
+        )
     return toc
 
 

@@ -100,8 +100,10 @@ def probe_pool(spec, question, secret):
     (256, 2, False)
     """
     rng = pool_rng(secret, spec["id"], question["name"])
-    return [[[rng.uniform(a.get("min", -1), a.get("max", 1)) for _ in range(a["shape"][0])]
-             for a in question["args"]] for _ in range(question.get("pool", POOL))]
+    return [
+        [[rng.uniform(a.get("min", -1), a.get("max", 1)) for _ in range(a["shape"][0])] for a in question["args"]]
+        for _ in range(question.get("pool", POOL))
+    ]
 
 
 def build_key(spec, source_path, limits=None, secret=None):
@@ -117,11 +119,18 @@ def build_key(spec, source_path, limits=None, secret=None):
     folder = os.path.dirname(os.path.abspath(source_path))
     with open(os.path.join(folder, f"{spec['id']}.yaml"), encoding="utf-8") as handle:
         spec_text = handle.read()
-    job = {"notebook": source_path, "names": names, "calls": pools, "limits": limits or {},
-           "files": {f"{spec['id']}.yaml": spec_text}}
+    job = {
+        "notebook": source_path,
+        "names": names,
+        "calls": pools,
+        "limits": limits or {},
+        "files": {f"{spec['id']}.yaml": spec_text},
+    }
     result = run(job)
     if result["status"] != "ok":
-        raise ValueError(f"{source_path}: the solution notebook did not run ({result['status']}: {result.get('message')})")
+        raise ValueError(
+            f"{source_path}: the solution notebook did not run ({result['status']}: {result.get('message')})"
+        )
     failed = [c for c in result["cells"] if c["status"] != "ok"]
     if failed:
         raise ValueError(f"{source_path}: solution cells failed: {failed}")
@@ -162,8 +171,9 @@ def _instructor_expr(text, question):
     """Parse an authored mistake (instructor's YAML, trusted) with the question's symbols."""
     import sympy as sp
 
-    table = {name: sp.Function(name) if dom == "function" else sp.Symbol(name)
-             for name, dom in question["symbols"].items()}
+    table = {
+        name: sp.Function(name) if dom == "function" else sp.Symbol(name) for name, dom in question["symbols"].items()
+    }
     try:
         return sp.sympify(text, locals=table)
     except (sp.SympifyError, TypeError, SyntaxError) as err:
@@ -225,5 +235,5 @@ def answer_notebook(student_nb, answers, student_id=None):
             cell.source = f"STUDENT_ID = {student_id!r}"
         for name, code in answers.items():
             pattern = rf"^{name} = \.\.\.$|^def {name}\(.*?raise NotImplementedError\([^\n]*\)$"
-            cell.source = re.sub(pattern, lambda _: code, cell.source, flags=re.MULTILINE | re.DOTALL)
+            cell.source = re.sub(pattern, lambda _, code=code: code, cell.source, flags=re.MULTILINE | re.DOTALL)
     return nb

@@ -30,8 +30,7 @@ PLACEHOLDER_ID = "your-id"
 def public_sample(args, seed=0):
     """Inputs for trying a student's function: one per declared argument, public and fixed."""
     rng = random.Random(seed)
-    return [[round(rng.uniform(a.get("min", -1), a.get("max", 1)), 3) for _ in range(a["shape"][0])]
-            for a in args]
+    return [[round(rng.uniform(a.get("min", -1), a.get("max", 1)), 3) for _ in range(a["shape"][0])] for a in args]
 
 
 class Checker:
@@ -68,15 +67,16 @@ class Checker:
         if not isinstance(student_id, str) or not student_id.strip():
             raise ValueError(f"STUDENT_ID: expected your student id as a string, got {student_id!r}")
         if student_id == PLACEHOLDER_ID:
-            print("STUDENT_ID is still the placeholder: these are sample values, not yours. "
-                  "Set STUDENT_ID to your student id and run the notebook again.")
+            print(
+                "STUDENT_ID is still the placeholder: these are sample values, not yours. "
+                "Set STUDENT_ID to your student id and run the notebook again."
+            )
         return student_params(names, self.public["id"], student_id)
 
     def __call__(self, name, value):
         question = self.questions.get(name)
         if question is None:
-            print(f"{name}: ✗ this exercise has no question called {name!r} "
-                  f"(questions: {', '.join(self.questions)})")
+            print(f"{name}: ✗ this exercise has no question called {name!r} (questions: {', '.join(self.questions)})")
             return
         if question["kind"] == "function":
             lines = check_function(question, value)
@@ -127,8 +127,9 @@ def public_checks(question, tree):
     elif kind == "expr" and node.op in ("Mat", "List", "Arr", "Eq"):
         return [(False, f"expected a single expression, got {_describe(node)}")]
     elif kind == "equation" and shape:
-        count = {"Mat": node.value[0] if node.op == "Mat" and node.value[1] == 1 else None,
-                 "List": len(node.args)}.get(node.op, 1)
+        count = {"Mat": node.value[0] if node.op == "Mat" and node.value[1] == 1 else None, "List": len(node.args)}.get(
+            node.op, 1
+        )
         if count != shape[0]:
             return [(False, f"expected {shape[0]} equations (a list of sp.Eq), got {_describe(node)}")]
     allowed = set(question.get("symbols", {}))
@@ -183,7 +184,8 @@ def _numerically_symmetric(node, question):
         values = [evaluate(e, env) for e in node.args]
     except (ArithmeticError, ValueError):
         return True  # cannot tell; say nothing
-    return all(abs(values[i * cols + j] - values[j * cols + i]) <= 1e-9 * (1 + abs(values[i * cols + j]))
-               for i in range(rows) for j in range(i))
-
-
+    return all(
+        abs(values[i * cols + j] - values[j * cols + i]) <= 1e-9 * (1 + abs(values[i * cols + j]))
+        for i in range(rows)
+        for j in range(i)
+    )

@@ -54,18 +54,30 @@ def cmd_grade(args):
 
     sandbox = capabilities()
     if not sandbox["own_user"] or not sandbox["namespaces"]:
-        missing = " (bubblewrap is not installed: apt-get install bubblewrap)" if os.geteuid() == 0 \
-            and not sandbox.get("bwrap") else ""
-        print("dynlib-grade: warning: submissions will run with "
-              + ("your own rights" if not sandbox["own_user"] else "their own user id but no private mounts, "
-                 "process namespace or network isolation" + missing)
-              + "; see the security section of exercises/GRADING.md", file=sys.stderr)
+        missing = (
+            " (bubblewrap is not installed: apt-get install bubblewrap)"
+            if os.geteuid() == 0 and not sandbox.get("bwrap")
+            else ""
+        )
+        print(
+            "dynlib-grade: warning: submissions will run with "
+            + (
+                "your own rights"
+                if not sandbox["own_user"]
+                else "their own user id but no private mounts, process namespace or network isolation" + missing
+            )
+            + "; see the security section of exercises/GRADING.md",
+            file=sys.stderr,
+        )
     batch = Batch(args.key, args.submissions, args.out, jobs=args.jobs, limits=_limits(args), seed=args.seed)
     try:
         timing = batch.run()
     except Interrupted as err:
-        print(f"dynlib-grade: {err}: every kernel was ended; the results so far are in {args.out}; "
-              "run the same command again to resume", file=sys.stderr)
+        print(
+            f"dynlib-grade: {err}: every kernel was ended; the results so far are in {args.out}; "
+            "run the same command again to resume",
+            file=sys.stderr,
+        )
         return 130
     print(f"results in {args.out}: gradebook.csv, submissions/, gradescope/")
     print("time spent (seconds, summed over submissions): " + ", ".join(f"{k} {v:.1f}" for k, v in timing.items()))
@@ -87,15 +99,19 @@ def cmd_validate(args):
 
     spec_path = args.spec or _find_public_spec(args.notebook)
     if spec_path is None:
-        print("dynlib-grade: cannot tell which exercise this notebook is; pass --spec",
-              file=sys.stderr)
+        print("dynlib-grade: cannot tell which exercise this notebook is; pass --spec", file=sys.stderr)
         return 1
     with open(spec_path, encoding="utf-8") as handle:
         public = json.load(handle)
     questions = public["questions"]
     calls = {q["name"]: [public_sample(q["args"])] for q in questions if q["kind"] == "function"}
-    job = {"notebook": args.notebook, "names": [q["name"] for q in questions if q["kind"] != "function"],
-           "calls": calls, "files": {os.path.basename(spec_path): json.dumps(public)}, "limits": _limits(args)}
+    job = {
+        "notebook": args.notebook,
+        "names": [q["name"] for q in questions if q["kind"] != "function"],
+        "calls": calls,
+        "files": {os.path.basename(spec_path): json.dumps(public)},
+        "limits": _limits(args),
+    }
     check_kernel_dynlib()
     print(f"running {args.notebook} from top to bottom in a fresh kernel ...")
     result = run(job)
@@ -109,11 +125,16 @@ def cmd_validate(args):
     payload = result["payload"]
     if payload.get("student_id") == PLACEHOLDER_ID:
         bad = True
-        print(f"✗ STUDENT_ID is still {PLACEHOLDER_ID!r}: set it to your student id (your parameters "
-              "and the grading of your notebook depend on it)")
+        print(
+            f"✗ STUDENT_ID is still {PLACEHOLDER_ID!r}: set it to your student id (your parameters "
+            "and the grading of your notebook depend on it)"
+        )
     for q in questions:
-        tree = (payload["calls"].get(q["name"]) or [["Unanswered"]])[0] if q["kind"] == "function" \
+        tree = (
+            (payload["calls"].get(q["name"]) or [["Unanswered"]])[0]
+            if q["kind"] == "function"
             else payload["answers"].get(q["name"], ["Unanswered"])
+        )
         broke = [c for c in failed if q["name"] in c.get("sets", ())]
         if tree == ["Unanswered"] and broke:
             bad = True
@@ -140,8 +161,10 @@ def cmd_gradescope(args):
         print(f"dynlib-grade: no key file {args.key!r} (run dynlib-grade build first)", file=sys.stderr)
         return 1
     names = build_autograder(args.key, args.out)
-    print(f"wrote {args.out} ({', '.join(names)}); it holds the key: keep it private. "
-          "Upload it on Gradescope (exercises/GRADING.md, section Gradescope)")
+    print(
+        f"wrote {args.out} ({', '.join(names)}); it holds the key: keep it private. "
+        "Upload it on Gradescope (exercises/GRADING.md, section Gradescope)"
+    )
     return 0
 
 

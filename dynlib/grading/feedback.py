@@ -100,10 +100,13 @@ def character_problem(name, expected):
     if latin != name and latin in expected:
         odd = [ch for ch in name if _latin(ch) != ch]
         what = ", ".join(f"{ch}, the {_letter_name(ch)}," for ch in dict.fromkeys(odd))
-        return (f"your answer uses {clean_text(name, 40)}{'' if len(name) == 1 else ' (with ' + what[:-1] + ')'}"
-                + (f", the {_letter_name(name)}," if len(name) == 1 else "")
-                + f" which looks like {latin} but is another character; type the Latin letter"
-                + ("" if len(latin) == 1 else "s") + f" {latin}")
+        return (
+            f"your answer uses {clean_text(name, 40)}{'' if len(name) == 1 else ' (with ' + what[:-1] + ')'}"
+            + (f", the {_letter_name(name)}," if len(name) == 1 else "")
+            + f" which looks like {latin} but is another character; type the Latin letter"
+            + ("" if len(latin) == 1 else "s")
+            + f" {latin}"
+        )
     spelled = _letter_name(name).split(" ")[-1].lower() if len(name) == 1 and not name.isascii() else None
     if spelled and spelled in expected:
         return f"your answer uses the character {name}; this question spells it out: {spelled}"

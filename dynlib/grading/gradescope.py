@@ -88,16 +88,21 @@ def build_wheel(folder):
     package = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     checkout = os.path.dirname(package)
     if not os.path.isfile(os.path.join(checkout, "pyproject.toml")):
-        raise ValueError(f"dynlib at {package} is not a source checkout (no pyproject.toml beside it): "
-                         "build the autograder from a clone of the course")
+        raise ValueError(
+            f"dynlib at {package} is not a source checkout (no pyproject.toml beside it): "
+            "build the autograder from a clone of the course"
+        )
     with tempfile.TemporaryDirectory(prefix="dynlib-wheel-") as copy:  # keep build/ out of the checkout
         for name in ("pyproject.toml", "README.md", "LICENSE"):
             if os.path.exists(os.path.join(checkout, name)):
                 shutil.copy(os.path.join(checkout, name), copy)
-        shutil.copytree(package, os.path.join(copy, "dynlib"),
-                        ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
-        done = subprocess.run([sys.executable, "-m", "pip", "wheel", "--quiet", "--no-deps", "--no-build-isolation",
-                               "-w", folder, copy], capture_output=True, text=True, check=False)
+        shutil.copytree(package, os.path.join(copy, "dynlib"), ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
+        done = subprocess.run(
+            [sys.executable, "-m", "pip", "wheel", "--quiet", "--no-deps", "--no-build-isolation", "-w", folder, copy],
+            capture_output=True,
+            text=True,
+            check=False,
+        )
     wheels = [n for n in os.listdir(folder) if n.startswith("dynlib-") and n.endswith(".whl")]
     if done.returncode != 0 or not wheels:
         raise ValueError(f"could not build the dynlib wheel: {done.stderr.strip()[-500:]}")
@@ -112,8 +117,11 @@ def build_autograder(key_path, out_zip):
         raise ValueError(f"{key_path} is not a grading key (make one with dynlib-grade build)")
     with tempfile.TemporaryDirectory(prefix="dynlib-autograder-") as work:
         wheel = build_wheel(work)
-        entries = {"setup.sh": SETUP_SH, "run_autograder": RUN_AUTOGRADER,
-                   "requirements.txt": "\n".join(pinned_requirements()) + "\n"}
+        entries = {
+            "setup.sh": SETUP_SH,
+            "run_autograder": RUN_AUTOGRADER,
+            "requirements.txt": "\n".join(pinned_requirements()) + "\n",
+        }
         os.makedirs(os.path.dirname(os.path.abspath(out_zip)), exist_ok=True)
         with zipfile.ZipFile(out_zip, "w", zipfile.ZIP_DEFLATED) as archive:
             for name, text in entries.items():

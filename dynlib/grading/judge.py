@@ -144,32 +144,56 @@ class _Judge:
             yield self.confirm(node, ref, verdict, reasons, points, shape)
         except (TreeError, TypeError, ValueError, ArithmeticError, RecursionError, AttributeError):
             if self.policy["proof_required"]:
-                yield self.verdict(0, "unproven", ["your answer agrees at every sample point but could not be "
-                                                   "proved equal symbolically; simplify it"], verdict["evidence"])
+                yield self.verdict(
+                    0,
+                    "unproven",
+                    [
+                        "your answer agrees at every sample point but could not be "
+                        "proved equal symbolically; simplify it"
+                    ],
+                    verdict["evidence"],
+                )
             elif not reasons:  # under scrutiny, the provisional 'needs review' stands
                 yield {**verdict, "evidence": verdict["evidence"] + "; symbolic check failed"}
 
     def needs_review(self, reasons, evidence):
         why = "; ".join(reasons)
-        return self.verdict(0, "needs review", [
-            f"your answer agrees with the expected one at every sample point, but {why}, and the grader could "
-            "not prove it equal; your instructor will review it (simplify it to avoid this)"],
-            evidence + "; not proved symbolically; needs review")
+        return self.verdict(
+            0,
+            "needs review",
+            [
+                f"your answer agrees with the expected one at every sample point, but {why}, and the grader could "
+                "not prove it equal; your instructor will review it (simplify it to avoid this)"
+            ],
+            evidence + "; not proved symbolically; needs review",
+        )
 
     def scrutiny(self, entries, ref_entries):
         """Why an answer that agrees at every sample point still needs a proof (empty if it does not)."""
+
         def functions(nodes):
             return {n.value for e in nodes for n in walk(e) if n.op == "Fn"}
 
         def powers(nodes):
-            return {_size(n.args[1]) for e in nodes for n in walk(e) if n.op == "Pow" and n.args[1].op in ("Int", "Rat", "Flt")}
+            return {
+                _size(n.args[1])
+                for e in nodes
+                for n in walk(e)
+                if n.op == "Pow" and n.args[1].op in ("Int", "Rat", "Flt")
+            }
 
         reasons = []
         new = sorted(functions(entries) - functions(ref_entries))
         if new:
             reasons.append(f"it uses {', '.join(new)}, which the expected answer does not")
-        fast = sorted({n.value for e in entries for n in walk(e) if n.op == "Fn" and n.value in OSCILLATING
-                       and self.largest_number(n) >= HIGH_FREQUENCY})
+        fast = sorted(
+            {
+                n.value
+                for e in entries
+                for n in walk(e)
+                if n.op == "Fn" and n.value in OSCILLATING and self.largest_number(n) >= HIGH_FREQUENCY
+            }
+        )
         if fast:
             reasons.append(f"it has a rapidly varying {', '.join(fast)}")
         ref_powers = powers(ref_entries)
@@ -187,8 +211,14 @@ class _Judge:
         if node.op == "Err":
             return self.verdict(0, "invalid", [f"could not read your answer: {fb.clean_text(node.value)}"])
         if self.policy["floats"] == "deny" and has_op(node, "Flt"):
-            return self.verdict(0, "incorrect", ["your answer contains floating-point numbers; write exact "
-                                                 "numbers (e.g. sp.Rational(1, 2) instead of 0.5)"])
+            return self.verdict(
+                0,
+                "incorrect",
+                [
+                    "your answer contains floating-point numbers; write exact "
+                    "numbers (e.g. sp.Rational(1, 2) instead of 0.5)"
+                ],
+            )
         return None
 
     def resolve_unevaluated(self, node):
@@ -281,7 +311,9 @@ class _Judge:
         ref_vals = [self.values(e, points) for e in ref_entries]
         keep = [i for i in range(len(points)) if all(v[i] is not None for v in ref_vals)]
         if len(keep) < 3:
-            return self.verdict(0, "error", ["the grader could not evaluate the reference (tell your instructor)"]), False
+            return self.verdict(
+                0, "error", ["the grader could not evaluate the reference (tell your instructor)"]
+            ), False
         points = [points[i] for i in keep]
         ref_vals = [[v[i] for i in keep] for v in ref_vals]
         ans_vals = [[v[i] for i in keep] for v in (self.values(e, points) for e in entries)]
@@ -418,8 +450,12 @@ class _Judge:
                 continue
             if all(self.close(a[i], m[i], scales[i]) for a, m in zip(ans_vals, m_vals) for i in range(len(points))):
                 awarded = min(mistake.get("points", 0), self.q["points"])
-                return self.verdict(awarded, "partial" if awarded else "incorrect", [mistake["feedback"]],
-                                    f"numeric ({len(points)} points), authored mistake")
+                return self.verdict(
+                    awarded,
+                    "partial" if awarded else "incorrect",
+                    [mistake["feedback"]],
+                    f"numeric ({len(points)} points), authored mistake",
+                )
         return None
 
     # -- equations ---------------------------------------------------------------------
@@ -467,9 +503,13 @@ class _Judge:
         for mistake in self.ref.get("mistakes", []):
             m_entries, _ = self.entries(parse(mistake["tree"]))
             m_vals = [self.values(e, points) for e in self.residuals(m_entries)]
-            if len(m_vals) == len(ans_vals) and all(self.group_ratio_ok(a, m, points) for a, m in zip(ans_vals, m_vals)):
+            if len(m_vals) == len(ans_vals) and all(
+                self.group_ratio_ok(a, m, points) for a, m in zip(ans_vals, m_vals)
+            ):
                 awarded = min(mistake.get("points", 0), self.q["points"])
-                return self.verdict(awarded, "partial" if awarded else "incorrect", [mistake["feedback"]], evidence), False
+                return self.verdict(
+                    awarded, "partial" if awarded else "incorrect", [mistake["feedback"]], evidence
+                ), False
         messages = []
         for index, (a, good) in enumerate(zip(ans_vals, ok)):
             if good:
@@ -505,8 +545,12 @@ class _Judge:
         if outcome == "differs":
             return self.differs(found, node, ref, shape, evidence)
         if self.policy["proof_required"]:
-            return self.verdict(0, "unproven", ["your answer agrees at every sample point but could not be proved "
-                                                "equal symbolically; simplify it"], evidence + "; not proved")
+            return self.verdict(
+                0,
+                "unproven",
+                ["your answer agrees at every sample point but could not be proved equal symbolically; simplify it"],
+                evidence + "; not proved",
+            )
         if outcome == "within tolerance":
             return {**numeric, "evidence": evidence + " and symbolic (equal within the tolerance)"}
         if reasons:
@@ -528,8 +572,12 @@ class _Judge:
         if self.policy["partial"] == "entries" and shape:
             fraction = self.entry_fraction(ok, [not self.is_zero_tree(e) for e in ref_entries])
         awarded = round(self.q["points"] * fraction, 4)
-        return self.verdict(awarded, "partial" if awarded else "incorrect", [text],
-                            evidence + "; symbolic: the difference does not vanish")
+        return self.verdict(
+            awarded,
+            "partial" if awarded else "incorrect",
+            [text],
+            evidence + "; symbolic: the difference does not vanish",
+        )
 
     @staticmethod
     def is_zero_tree(node):
@@ -581,11 +629,16 @@ class _Judge:
         norm = sum(y * y for y in ref_values)
         if norm > 0 and all(x == x for x in values):
             c = dot / norm
-            if all(abs(x - c * y) <= limit * max(1.0, abs(c)) for x, y in zip(values, ref_values)) and abs(c - 1) > 1e-6:
+            if (
+                all(abs(x - c * y) <= limit * max(1.0, abs(c)) for x, y in zip(values, ref_values))
+                and abs(c - 1) > 1e-6
+            ):
                 return 0.0, fb.describe_factor(c)
         bad = good.index(False)
         shown = "nan" if values[bad] != values[bad] else f"{values[bad]:.6g}"
-        return sum(good) / len(good), f"{len(good) - sum(good)} of {len(good)} values differ (first at index {bad}: yours is {shown})"
+        return sum(good) / len(
+            good
+        ), f"{len(good) - sum(good)} of {len(good)} values differ (first at index {bad}: yours is {shown})"
 
     def judge_array(self, node):
         early = self.screen(node)
@@ -617,14 +670,18 @@ class _Judge:
                 message = f"your function raised {fb.clean_text(node.value)}"
             else:
                 got = self.as_array(node)
-                fraction, message = (0.0, "your function did not return numbers") if got is None else \
-                    self.compare_arrays(got, parse(pool["out"]).value)
+                fraction, message = (
+                    (0.0, "your function did not return numbers")
+                    if got is None
+                    else self.compare_arrays(got, parse(pool["out"]).value)
+                )
                 if fraction == 1.0:
                     passed += 1
                     continue
             if not messages and self.policy["counterexample"]:
-                inputs = ", ".join(f"{a['name']}=[{', '.join(f'{x:.6g}' for x in v)}]"
-                                   for a, v in zip(self.q["args"], pool["args"]))
+                inputs = ", ".join(
+                    f"{a['name']}=[{', '.join(f'{x:.6g}' for x in v)}]" for a, v in zip(self.q["args"], pool["args"])
+                )
                 message += f" (for {inputs})"
             messages.append(message)
         total = len(probes)

@@ -38,8 +38,10 @@ def key_secret(key):
     """The key's secret; ValueError for a key built before keys had one."""
     secret = key.get("secret")
     if not isinstance(secret, str) or len(secret) < 2 * 16:
-        raise ValueError(f"the key of {key.get('id')!r} has no secret: it was built by an older dynlib-grade; "
-                         "rebuild it with `make exercises` (dynlib-grade build)")
+        raise ValueError(
+            f"the key of {key.get('id')!r} has no secret: it was built by an older dynlib-grade; "
+            "rebuild it with `make exercises` (dynlib-grade build)"
+        )
     return secret
 
 

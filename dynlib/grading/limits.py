@@ -77,7 +77,7 @@ def run_limited(generator, args, first_seconds, then_seconds, memory_mb=4096):
 
 def _write_all(fd, data):
     while data:
-        data = data[os.write(fd, data):]
+        data = data[os.write(fd, data) :]
 
 
 def judge_submission(key, payload, student_id, seed, probes, limits=None):
@@ -95,11 +95,17 @@ def judge_submission(key, payload, student_id, seed, probes, limits=None):
     for question in spec["questions"]:
         name = question["name"]
         raw = calls.get(name) if question["kind"] == "function" else answers.get(name, ["Unanswered"])
-        context = {"seed": seed, "params": {k: float(_fraction(v)) for k, v in params.items()},
-                   "probes": probes.get(name, [])}
+        context = {
+            "seed": seed,
+            "params": {k: float(_fraction(v)) for k, v in params.items()},
+            "probes": probes.get(name, []),
+        }
         items, timed_out = run_limited(
-            judge_question, (question, key["references"][name], raw, context),
-            limits["judge_seconds"], limits["confirm_seconds"], limits["judge_memory_mb"],
+            judge_question,
+            (question, key["references"][name], raw, context),
+            limits["judge_seconds"],
+            limits["confirm_seconds"],
+            limits["judge_memory_mb"],
         )
         verdicts.append(_final(question, items, timed_out))
     return verdicts, params
@@ -119,12 +125,23 @@ def _final(question, items, timed_out):
         symbolic = question["kind"] in ("expr", "matrix", "equation")
         if verdict["status"] == "correct" and symbolic and "symbolic" not in verdict["evidence"]:
             if question["policy"]["proof_required"]:
-                return {**base, "status": "unproven", "feedback": [
-                    "your answer agrees at every sample point but could not be proved equal in time; simplify it"]}
+                return {
+                    **base,
+                    "status": "unproven",
+                    "feedback": [
+                        "your answer agrees at every sample point but could not be proved equal in time; simplify it"
+                    ],
+                }
             verdict = {**verdict, "evidence": verdict["evidence"] + "; symbolic check did not finish"}
         return verdict
     if timed_out:
-        return {**base, "status": "timeout", "feedback": ["checking your answer took longer than the grader allows "
-                                                          "(is it very large? simplify it)"]}
-    return {**base, "status": "error", "feedback": ["the grader could not process your answer (is it very large "
-                                                    "or unusual? simplify it)"]}
+        return {
+            **base,
+            "status": "timeout",
+            "feedback": ["checking your answer took longer than the grader allows (is it very large? simplify it)"],
+        }
+    return {
+        **base,
+        "status": "error",
+        "feedback": ["the grader could not process your answer (is it very large or unusual? simplify it)"],
+    }

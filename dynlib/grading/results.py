@@ -73,8 +73,9 @@ def gradebook_row(result):
 
 def gradebook_csv(results, question_names):
     buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=["student", *question_names, "total", "max", "status"],
-                            lineterminator="\n")
+    writer = csv.DictWriter(
+        buffer, fieldnames=["student", *question_names, "total", "max", "status"], lineterminator="\n"
+    )
     writer.writeheader()
     for result in sorted(results, key=lambda r: r["student"]):
         writer.writerow(gradebook_row(result))
@@ -85,13 +86,15 @@ def gradescope(result):
     """A Gradescope autograder ``results.json`` for one submission."""
     tests = []
     for verdict in result.get("questions", []):
-        tests.append({
-            "name": verdict["question"],
-            "score": verdict["points"],
-            "max_score": verdict["max_points"],
-            "status": "passed" if verdict["points"] >= verdict["max_points"] else "failed",
-            "output": "\n".join(verdict["feedback"]) or verdict["status"],
-        })
+        tests.append(
+            {
+                "name": verdict["question"],
+                "score": verdict["points"],
+                "max_score": verdict["max_points"],
+                "status": "passed" if verdict["points"] >= verdict["max_points"] else "failed",
+                "output": "\n".join(verdict["feedback"]) or verdict["status"],
+            }
+        )
     return {
         "score": result["score"],
         "output": result.get("message") or f"status: {result['status']}",

@@ -152,8 +152,9 @@ def _execute(job, limits, sources, result):
     # descriptors (its I/O threads' event fds) that the default shared one never gives back.
     context = zmq.asyncio.Context()
     km = _box_manager_class()(kernel_name="python3", context=context)
-    km.box, box_fd = sandbox.options_through_pipe(sandbox.box_command(uid, folder, job.get("hide", []))) \
-        if boxed else ([], None)
+    km.box, box_fd = (
+        sandbox.options_through_pipe(sandbox.box_command(uid, folder, job.get("hide", []))) if boxed else ([], None)
+    )
     km.connection_file = os.path.join(folder, "kernel.json")
     if boxed:  # no network in the box: talk over Unix sockets in its folder
         km.transport = "ipc"
@@ -162,9 +163,16 @@ def _execute(job, limits, sources, result):
         # process group would reach bwrap too, and end the whole box.
         km.kernel_spec.interrupt_mode = "message"
     client = _capped_client_class(limits)(
-        nb, km=km, timeout=limits["cell_seconds"], allow_errors=True, interrupt_on_timeout=True,
+        nb,
+        km=km,
+        timeout=limits["cell_seconds"],
+        allow_errors=True,
+        interrupt_on_timeout=True,
         shutdown_kernel="immediate",
-        record_timing=False, store_widget_state=False, startup_timeout=60, iopub_timeout=10,
+        record_timing=False,
+        store_widget_state=False,
+        startup_timeout=60,
+        iopub_timeout=10,
     )
     answer_names = [*job["names"], *job.get("calls", {})]
     started = time.monotonic()
@@ -180,10 +188,16 @@ def _execute(job, limits, sources, result):
     try:
         # The kernel's own stdin, stdout and stderr are /dev/null: whatever it writes to
         # fd 1 or 2 (os.write, os.system, sys.__stdout__) reaches no one.
-        with client.setup_kernel(cwd=folder, env=sandbox.kernel_env(folder), cleanup_kc=True,
-                                 stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                                 pass_fds=() if box_fd is None else (box_fd,),
-                                 preexec_fn=sandbox.preexec(uid, job.get("limits", {}), km.connection_file)):
+        with client.setup_kernel(
+            cwd=folder,
+            env=sandbox.kernel_env(folder),
+            cleanup_kc=True,
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            pass_fds=() if box_fd is None else (box_fd,),
+            preexec_fn=sandbox.preexec(uid, job.get("limits", {}), km.connection_file),
+        ):
             box_fd = _close(box_fd)
             _ACTIVE["pgid"] = km.provisioner.pgid if km.provisioner else None
             _write_state(job.get("state"))
@@ -197,8 +211,14 @@ def _execute(job, limits, sources, result):
                 try:
                     client.execute_cell(cell, index)
                 except CellTimeoutError:
-                    result["cells"].append({"cell": index, "status": "timeout", "line": first_line(cell.source),
-                                            "sets": assigned_names(cell.source, answer_names)})
+                    result["cells"].append(
+                        {
+                            "cell": index,
+                            "status": "timeout",
+                            "line": first_line(cell.source),
+                            "sets": assigned_names(cell.source, answer_names),
+                        }
+                    )
                     continue
                 if not harvest:
                     result["cells"].append(cell_record(index, cell, answer_names))
@@ -247,8 +267,11 @@ def assigned_names(source, names):
     >>> assigned_names("x = 1\\ndef f(q):\\n    return q", ["x", "f", "y"])
     ['x', 'f']
     """
-    return [n for n in names if re.search(rf"^\s*(def\s+{re.escape(n)}\s*\(|{re.escape(n)}\s*(:[^=]*)?=[^=])",
-                                          source, re.MULTILINE)]
+    return [
+        n
+        for n in names
+        if re.search(rf"^\s*(def\s+{re.escape(n)}\s*\(|{re.escape(n)}\s*(:[^=]*)?=[^=])", source, re.MULTILINE)
+    ]
 
 
 def cell_record(index, cell, names=()):
@@ -257,9 +280,14 @@ def cell_record(index, cell, names=()):
     errors = [o for o in cell.outputs if o.get("output_type") == "error"]
     if not errors:
         return {"cell": index, "status": "ok"}
-    return {"cell": index, "status": "error", "error": str(errors[0].get("ename", ""))[:80],
-            "message": str(errors[0].get("evalue", ""))[:200], "line": first_line(cell.source),
-            "sets": assigned_names(cell.source, names)}
+    return {
+        "cell": index,
+        "status": "error",
+        "error": str(errors[0].get("ename", ""))[:80],
+        "message": str(errors[0].get("evalue", ""))[:200],
+        "line": first_line(cell.source),
+        "sets": assigned_names(cell.source, names),
+    }
 
 
 def _box_manager_class():
@@ -332,8 +360,11 @@ def sweep_state(path):
     if isinstance(uid, int) and sandbox.UID_BASE <= uid < sandbox.UID_BASE + 5000:
         sandbox.end_all(uid, None)
     folder = state.get("folder")
-    if isinstance(folder, str) and os.path.basename(folder).startswith(sandbox.FOLDER_PREFIX) \
-            and os.path.dirname(folder) == tempfile.gettempdir():
+    if (
+        isinstance(folder, str)
+        and os.path.basename(folder).startswith(sandbox.FOLDER_PREFIX)
+        and os.path.dirname(folder) == tempfile.gettempdir()
+    ):
         sandbox.remove_folder(folder)
     return _remove_quietly(path)
 

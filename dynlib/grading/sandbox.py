@@ -32,14 +32,14 @@ import sys
 import tempfile
 
 DEFAULTS = {
-    "memory_mb": 2048,       # address space of the kernel
-    "cpu_seconds": 300,      # CPU time of the kernel, all cells together
-    "file_mb": 16,           # largest file the kernel may write
-    "processes": 64,         # processes and threads of the sandbox user (root only)
+    "memory_mb": 2048,  # address space of the kernel
+    "cpu_seconds": 300,  # CPU time of the kernel, all cells together
+    "file_mb": 16,  # largest file the kernel may write
+    "processes": 64,  # processes and threads of the sandbox user (root only)
     "open_files": 256,
 }
 UID_BASE = 61000
-SCRATCH_MB = 16              # size of each private tmpfs: /tmp, /dev/shm, /var/tmp, /run
+SCRATCH_MB = 16  # size of each private tmpfs: /tmp, /dev/shm, /var/tmp, /run
 FOLDER_PREFIX = "dynlib-grade-"
 
 
@@ -83,13 +83,28 @@ def capabilities():
         tool = shutil.which("bwrap")
         namespaces = os.geteuid() == 0 and tool is not None and shutil.which("setpriv") is not None
         if namespaces:
-            trial = [tool, "--unshare-pid", "--unshare-net", "--ro-bind", "/", "/", "--proc", "/proc",
-                     "--dev", "/dev", "--", "true"]
-            namespaces = subprocess.run(trial, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                                        stderr=subprocess.DEVNULL, check=False).returncode == 0
+            trial = [
+                tool,
+                "--unshare-pid",
+                "--unshare-net",
+                "--ro-bind",
+                "/",
+                "/",
+                "--proc",
+                "/proc",
+                "--dev",
+                "/dev",
+                "--",
+                "true",
+            ]
+            namespaces = (
+                subprocess.run(
+                    trial, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False
+                ).returncode
+                == 0
+            )
         reachable = _reachable_by_others(os.path.realpath(sys.base_prefix))
-        _support.update(own_user=os.geteuid() == 0 and (namespaces or reachable), namespaces=namespaces,
-                        bwrap=tool)
+        _support.update(own_user=os.geteuid() == 0 and (namespaces or reachable), namespaces=namespaces, bwrap=tool)
     return dict(_support)
 
 
@@ -145,8 +160,22 @@ def give(path, uid):
 
 # Top-level folders of a Linux system that hold no one's work: shown read-only to the kernel.
 # Every other top-level folder (/root, /home, /tmp, /work, /srv, /opt, ...) is left out.
-SYSTEM_ROOTS = {"bin", "boot", "dev", "etc", "lib", "lib32", "lib64", "libx32", "proc", "run",
-                "sbin", "sys", "usr", "var"}
+SYSTEM_ROOTS = {
+    "bin",
+    "boot",
+    "dev",
+    "etc",
+    "lib",
+    "lib32",
+    "lib64",
+    "libx32",
+    "proc",
+    "run",
+    "sbin",
+    "sys",
+    "usr",
+    "var",
+}
 # Writable scratch places every program expects; each is a fresh, empty, capped tmpfs.
 SCRATCH = ("/tmp", "/dev/shm", "/var/tmp", "/run")
 
@@ -190,8 +219,17 @@ def box_command(uid, folder, hide=()):
     then the needed paths that lie inside a hidden folder once more. ``setpriv`` then
     drops to ``uid`` with no groups, no capabilities and no way to regain privileges.
     """
-    words = [capabilities()["bwrap"] or "bwrap", "--die-with-parent", "--unshare-pid", "--unshare-net",
-             "--unshare-ipc", "--unshare-uts", "--unshare-cgroup-try", "--hostname", "sandbox"]
+    words = [
+        capabilities()["bwrap"] or "bwrap",
+        "--die-with-parent",
+        "--unshare-pid",
+        "--unshare-net",
+        "--unshare-ipc",
+        "--unshare-uts",
+        "--unshare-cgroup-try",
+        "--hostname",
+        "sandbox",
+    ]
     for name in sorted(os.listdir("/")):
         path = "/" + name
         if name not in SYSTEM_ROOTS or name in ("dev", "proc", "run"):
@@ -221,8 +259,19 @@ def box_command(uid, folder, hide=()):
     for bind in binds:
         if _inside(bind[2], hidden):
             words += bind
-    words += ["--chdir", own, "--", shutil.which("setpriv") or "setpriv", f"--reuid={uid}", f"--regid={uid}",
-              "--clear-groups", "--no-new-privs", "--inh-caps=-all", "--bounding-set=-all", "--"]
+    words += [
+        "--chdir",
+        own,
+        "--",
+        shutil.which("setpriv") or "setpriv",
+        f"--reuid={uid}",
+        f"--regid={uid}",
+        "--clear-groups",
+        "--no-new-privs",
+        "--inh-caps=-all",
+        "--bounding-set=-all",
+        "--",
+    ]
     return words
 
 
@@ -242,7 +291,7 @@ def options_through_pipe(words):
     return [words[0], "--args", str(read_fd), *words[split:]], read_fd
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def check_kernel_dynlib():
     """Raise ValueError unless the kernel's Python imports this very ``dynlib``.
 
@@ -252,8 +301,9 @@ def check_kernel_dynlib():
     """
     probe = "import importlib.util as u; s = u.find_spec('dynlib'); print(s.origin if s else '')"
     env = kernel_env(tempfile.gettempdir())
-    done = subprocess.run([sys.executable, "-c", probe], env=env, cwd="/", capture_output=True,
-                          text=True, check=False, timeout=60)
+    done = subprocess.run(
+        [sys.executable, "-c", probe], env=env, cwd="/", capture_output=True, text=True, check=False, timeout=60
+    )
     theirs = done.stdout.strip()
     ours = os.path.join(os.path.dirname(os.path.dirname(os.path.realpath(__file__))), "__init__.py")
     if not theirs or os.path.realpath(theirs) != ours:
@@ -261,7 +311,8 @@ def check_kernel_dynlib():
             f"the grader runs dynlib from {os.path.dirname(ours)}, but a kernel started by "
             f"{sys.executable} would import {os.path.dirname(theirs) if theirs else 'no dynlib at all'}; "
             "run dynlib-grade from outside any folder holding a copy of dynlib, with the "
-            "environment dynlib is installed in (e.g. .venv/bin/dynlib-grade)")
+            "environment dynlib is installed in (e.g. .venv/bin/dynlib-grade)"
+        )
 
 
 def preexec(uid, limits, connection_file):

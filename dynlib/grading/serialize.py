@@ -30,8 +30,26 @@ MAX_NODES = 50_000
 ANSWER_MIME = "application/vnd.dynlib.answers+json"
 
 FUNCTIONS = (
-    "sin", "cos", "tan", "cot", "sec", "csc", "asin", "acos", "atan", "atan2",
-    "sinh", "cosh", "tanh", "exp", "log", "Abs", "sign", "re", "im", "conjugate",
+    "sin",
+    "cos",
+    "tan",
+    "cot",
+    "sec",
+    "csc",
+    "asin",
+    "acos",
+    "atan",
+    "atan2",
+    "sinh",
+    "cosh",
+    "tanh",
+    "exp",
+    "log",
+    "Abs",
+    "sign",
+    "re",
+    "im",
+    "conjugate",
 )
 
 

@@ -28,11 +28,11 @@ from fractions import Fraction
 KINDS = ("expr", "matrix", "equation", "array", "function")
 DOMAINS = {"positive": (0.5, 2.0), "real": (-2.0, 2.0), "angle": (-3.0, 3.0), "function": (-2.0, 2.0)}
 DEFAULT_POLICY = {
-    "floats": "allow",          # "deny": an answer with floating-point numbers scores 0
-    "unevaluated": "allow",     # "deny": an unevaluated Integral/Derivative scores 0
-    "proof_required": False,    # True: full marks only when confirmed symbolically
-    "counterexample": True,     # feedback may show a sample point and the student's value there
-    "partial": "none",          # "entries" / "rows" / "probes": credit per part
+    "floats": "allow",  # "deny": an answer with floating-point numbers scores 0
+    "unevaluated": "allow",  # "deny": an unevaluated Integral/Derivative scores 0
+    "proof_required": False,  # True: full marks only when confirmed symbolically
+    "counterexample": True,  # feedback may show a sample point and the student's value there
+    "partial": "none",  # "entries" / "rows" / "probes": credit per part
 }
 PUBLIC_KEYS = ("name", "kind", "points", "shape", "symbols", "properties", "policy", "args", "units", "prompt")
 
@@ -69,15 +69,17 @@ def parse_spec(raw):
         for name, domain in symbols.items():
             if not (domain in DOMAINS or (isinstance(domain, list) and len(domain) == 2)):
                 _fail(where, f"symbol {name!r}: domain must be one of {sorted(DOMAINS)} or [lo, hi]")
-        parsed.append({
-            **q,
-            "points": points,
-            "policy": policy,
-            "symbols": symbols,
-            "properties": q.get("properties", []),
-            "tolerance": {"rtol": 1e-7, "atol": 1e-10, **q.get("tolerance", {})},
-            "mistakes": q.get("mistakes", []),
-        })
+        parsed.append(
+            {
+                **q,
+                "points": points,
+                "policy": policy,
+                "symbols": symbols,
+                "properties": q.get("properties", []),
+                "tolerance": {"rtol": 1e-7, "atol": 1e-10, **q.get("tolerance", {})},
+                "mistakes": q.get("mistakes", []),
+            }
+        )
     return {**raw, "params": raw.get("params", {}), "questions": parsed}
 
 

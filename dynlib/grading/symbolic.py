@@ -82,17 +82,18 @@ def _simplified(expr):
 def _rationalize(expr, rtol):
     """The expression with each decimal number replaced by the simplest fraction within rtol."""
     floats = expr.atoms(sp.Float)
-    return expr.xreplace({f: sp.nsimplify(f, tolerance=rtol * max(1.0, abs(float(f))), rational=True)
-                          for f in floats})
+    return expr.xreplace({f: sp.nsimplify(f, tolerance=rtol * max(1.0, abs(float(f))), rational=True) for f in floats})
 
 
 def _functions_as_symbols(*exprs):
     """The expressions with q(t) and its time derivatives replaced by symbols q, q', q''."""
     out = []
     for expr in exprs:
-        derivatives = {d: sp.Symbol(derivative_name(d.expr.func.__name__, d.variable_count[0][1]))
-                       for d in expr.atoms(sp.Derivative)
-                       if isinstance(d.expr, AppliedUndef) and len(d.variable_count) == 1}
+        derivatives = {
+            d: sp.Symbol(derivative_name(d.expr.func.__name__, d.variable_count[0][1]))
+            for d in expr.atoms(sp.Derivative)
+            if isinstance(d.expr, AppliedUndef) and len(d.variable_count) == 1
+        }
         expr = expr.xreplace(derivatives)
         expr = expr.xreplace({f: sp.Symbol(f.func.__name__) for f in expr.atoms(AppliedUndef)})
         out.append(expr)

@@ -26,18 +26,28 @@ MAX_NAME = 64
 MAX_DIGITS = 400
 MAX_MATRIX = 64
 
-_INT = re.compile(r"-?\d{1,%d}\Z" % MAX_DIGITS)
+_INT = re.compile(rf"-?\d{{1,{MAX_DIGITS}}}\Z")
 _FLOAT = re.compile(r"-?(\d+\.?\d*([eE][-+]?\d+)?|inf|nan)\Z")
 
 UNARY = {
-    "sin": cmath.sin, "cos": cmath.cos, "tan": cmath.tan,
-    "cot": lambda z: 1 / cmath.tan(z), "sec": lambda z: 1 / cmath.cos(z), "csc": lambda z: 1 / cmath.sin(z),
-    "asin": cmath.asin, "acos": cmath.acos, "atan": cmath.atan,
-    "sinh": cmath.sinh, "cosh": cmath.cosh, "tanh": cmath.tanh,
-    "exp": cmath.exp, "log": cmath.log,
+    "sin": cmath.sin,
+    "cos": cmath.cos,
+    "tan": cmath.tan,
+    "cot": lambda z: 1 / cmath.tan(z),
+    "sec": lambda z: 1 / cmath.cos(z),
+    "csc": lambda z: 1 / cmath.sin(z),
+    "asin": cmath.asin,
+    "acos": cmath.acos,
+    "atan": cmath.atan,
+    "sinh": cmath.sinh,
+    "cosh": cmath.cosh,
+    "tanh": cmath.tanh,
+    "exp": cmath.exp,
+    "log": cmath.log,
     "Abs": lambda z: complex(abs(z)),
     "sign": lambda z: z / abs(z) if z != 0 else 0j,
-    "re": lambda z: complex(z.real), "im": lambda z: complex(z.imag),
+    "re": lambda z: complex(z.real),
+    "im": lambda z: complex(z.imag),
     "conjugate": lambda z: z.conjugate(),
 }
 CONSTANTS = {"pi": complex(math.pi), "E": complex(math.e), "I": 1j}
@@ -101,8 +111,13 @@ def _parse(data, depth, counter):
     if op == "Der" and len(rest) >= 2:
         counts = []
         for item in rest[1:]:
-            if not (isinstance(item, list) and len(item) == 2 and isinstance(item[1], int)
-                    and not isinstance(item[1], bool) and 0 < item[1] <= 10):
+            if not (
+                isinstance(item, list)
+                and len(item) == 2
+                and isinstance(item[1], int)
+                and not isinstance(item[1], bool)
+                and 0 < item[1] <= 10
+            ):
                 raise TreeError("malformed derivative")
             counts.append((_parse(item[0], depth + 1, counter), item[1]))
         if any(v.op != "Sym" for v, _ in counts):
@@ -136,8 +151,11 @@ def _name(raw):
 
 
 def _parse_array(shape, values):
-    if not (isinstance(shape, list) and len(shape) <= 4
-            and all(isinstance(n, int) and not isinstance(n, bool) and 0 <= n <= MAX_NODES for n in shape)):
+    if not (
+        isinstance(shape, list)
+        and len(shape) <= 4
+        and all(isinstance(n, int) and not isinstance(n, bool) and 0 <= n <= MAX_NODES for n in shape)
+    ):
         raise TreeError("malformed array shape")
     size = math.prod(shape)
     if not isinstance(values, list) or len(values) != size or size > MAX_NODES:
@@ -174,11 +192,18 @@ def fit_shape(node, shape):
             return Node("Flt", value=repr(node.value[1][0]))
         return node
     rows, cols = shape
-    if node.op == "List" and len(node.args) == rows and all(
-            a.op == "List" and len(a.args) == cols and not any(_is_container(x) for x in a.args) for a in node.args):
+    if (
+        node.op == "List"
+        and len(node.args) == rows
+        and all(a.op == "List" and len(a.args) == cols and not any(_is_container(x) for x in a.args) for a in node.args)
+    ):
         return Node("Mat", tuple(x for a in node.args for x in a.args), value=(rows, cols))
-    if node.op == "List" and 1 in (rows, cols) and len(node.args) == rows * cols \
-            and not any(_is_container(x) for x in node.args):
+    if (
+        node.op == "List"
+        and 1 in (rows, cols)
+        and len(node.args) == rows * cols
+        and not any(_is_container(x) for x in node.args)
+    ):
         return Node("Mat", node.args, value=(rows, cols))
     if node.op == "Arr" and tuple(n for n in node.value[0] if n != 1) == tuple(n for n in shape if n != 1):
         return Node("Mat", tuple(Node("Flt", value=repr(x)) for x in node.value[1]), value=(rows, cols))
