@@ -1,6 +1,6 @@
 # Robot Dynamics, executable. Two commands do everything on a fresh machine:
 #   make book   set up .venv and build the HTML book into _build/html
-#   make test   set up .venv and run every test (library, notebooks, book build, browser)
+#   make test   set up .venv and run every test (library, notebooks, both books' builds, browser)
 # Also: make lab, make notebooks, make bench, make exercises, make book-instructor, make grade.
 
 PYTHON ?= python3
@@ -19,11 +19,17 @@ $(STAMP): requirements.txt pyproject.toml
 	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps -e .
 	touch $(STAMP)
 
-book: $(STAMP)
+# MathJax 4 and its font for the offline book (pinned with their hashes in package-lock.json).
+NODE_STAMP := node_modules/.installed
+$(NODE_STAMP): package.json package-lock.json
+	npm ci --ignore-scripts --no-audit --no-fund --loglevel=error
+	touch $(NODE_STAMP)
+
+book: $(STAMP) $(NODE_STAMP)
 	$(JB) build --quiet .
 	@echo "The book is in _build/html/index.html"
 
-test: test-lib test-notebooks test-book test-browser
+test: test-lib test-notebooks test-book book-instructor test-browser
 
 test-lib: $(STAMP)
 	$(PY) -m pytest -n $(JOBS) -q tests dynlib --ignore=tests/test_book_pages.py
@@ -31,7 +37,7 @@ test-lib: $(STAMP)
 test-notebooks: $(STAMP)
 	$(PY) -m pytest -n $(JOBS) --dist loadfile -q -p no:cacheprovider --nbval chapters exercises/src
 
-test-book: $(STAMP)
+test-book: $(STAMP) $(NODE_STAMP)
 	rm -rf _build/html _build/.doctrees
 	$(JB) build --quiet --warningiserror --keep-going .
 

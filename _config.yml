@@ -4,7 +4,7 @@ title: "Robot Dynamics, executable"
 author: The Robot Dynamics, executable authors
 copyright: "2026"
 only_build_toc_files: true
-exclude_patterns: [_build, .venv, .pytest_cache, "**/.pytest_cache", "**.ipynb_checkpoints", README.md, CONTRIBUTING.md, "book/errata/*", "exercises/_key/*", "exercises/_instructor/*", dynlib, tests, benchmarks, tools]
+exclude_patterns: [_build, .venv, .pytest_cache, "**/.pytest_cache", "**.ipynb_checkpoints", README.md, CONTRIBUTING.md, "book/errata/*", "exercises/_key/*", "exercises/_instructor/*", node_modules, dynlib, tests, benchmarks, tools]
 
 execute:
   execute_notebooks: "off"
@@ -31,15 +31,42 @@ launch_buttons:
 sphinx:
   local_extensions:
     offline_book: book/_ext
+    chinese_search: book/_ext
+    instructor_links: book/_ext
   config:
-    # Served from the book itself (copied from the pinned django-static-mathjax wheel at build
-    # time), so pages typeset with no network; relative paths are relative to _static.
+    # MathJax 4, served from the book itself (copied from node_modules at build time, see
+    # book/_ext/offline_book.py), so pages typeset with no network; relative to _static.
     mathjax_path: mathjax/tex-mml-chtml.js
+    mathjax3_config:
+      loader:
+        # The font's files are copied beside MathJax; by default MathJax 4 fetches them from a CDN.
+        paths: {fonts: "[mathjax]/fonts"}
+      output:
+        # A display equation wider than the text column breaks at its top-level + and = signs;
+        # what cannot break (a wide matrix) scrolls in its own box (book/_static/math.css).
+        displayOverflow: linebreak
+        # A little short of the column: a continued line is indented.
+        linebreaks: {inline: true, width: "94%"}
+      options:
+        # As the book had with MathJax 3: hidden MathML for screen readers, and no speech
+        # engine (MathJax 4 would start a 5 MB worker that re-parses every formula).
+        enableEnrichment: false
+        enableSpeech: false
+        enableBraille: false
+        enableExplorer: false
+        enableComplexity: false
+        menuOptions: {settings: {assistiveMml: true}}
+    # The scroll box and edge cue of a display equation that cannot break, on every page.
+    html_static_path: [book/_static]
+    html_css_files: [math.css]
     # The HTML book is static: show a widget's still picture, not a dead widget view.
     nb_mime_priority_overrides:
       - ["html", "application/vnd.jupyter.widget-view+json", null]
       - ["html", "application/vnd.jupyter.widget-state+json", null]
     html_show_copyright: true
+    # Chinese search: jieba cuts Chinese text into words (book/_ext/chinese_search.py adds the
+    # book's terms, single characters and synonyms); English words are stemmed as before.
+    html_search_language: zh
     html_context:
       default_mode: light
     suppress_warnings: ["myst.domains"]

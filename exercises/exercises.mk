@@ -20,11 +20,12 @@ exercises-run: $(STAMP)
 	$(PY) tools/run_notebooks.py $(EXERCISE_SRC)
 	$(PY) -m dynlib.grading.cli build
 
-book-instructor: $(STAMP)
+# Built with warnings as errors, like the student book (make test runs it).
+book-instructor: $(STAMP) $(NODE_STAMP)
 	$(PY) -m dynlib.grading.cli instructor-book --toc _toc.yml --config _config.yml --out exercises/_instructor
 	rm -rf _build/instructor
-	$(JB) build --quiet --toc exercises/_instructor/_toc.yml --config exercises/_instructor/_config.yml \
-	  --path-output _build/instructor .
+	$(JB) build --quiet --warningiserror --keep-going --toc exercises/_instructor/_toc.yml \
+	  --config exercises/_instructor/_config.yml --path-output _build/instructor .
 	@echo "The instructor book is in _build/instructor/_build/html/index.html"
 
 grade: $(STAMP)

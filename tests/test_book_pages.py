@@ -1,10 +1,13 @@
 """The built book, as a reader sees it: every page in headless Chromium, offline.
 
-Run after the book is built (``make test`` builds it first). Each page must show typeset
-math, load every image, reach no other host than the local server, and log no console
-error. Screenshots are saved under ``_build/screenshots/`` for a person to look at.
+Run after the book is built (``make test`` builds it, and the instructor edition, first). Each
+page must show typeset math, load every image, reach no other host than the local server, log
+no console error, and fit its display equations into the text column at a laptop's and a
+phone's width. Screenshots are saved under ``_build/screenshots/<viewport>/`` for a person to
+look at. The instructor edition's solution pages are opened too.
 """
 
+import re
 import sys
 from pathlib import Path
 
@@ -12,15 +15,40 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 HTML = ROOT / "_build" / "html"
+INSTRUCTOR = ROOT / "_build" / "instructor" / "_build" / "html"
 sys.path.insert(0, str(ROOT / "tools"))
 
 import browser_check  # noqa: E402
 
-PAGES = sorted(
-    p.relative_to(HTML).as_posix()
-    for p in HTML.rglob("*.html")
-    if "_static" not in p.parts and p.name not in ("genindex.html", "search.html")
-)
+
+def _pages(root):
+    return sorted(
+        p.relative_to(root).as_posix()
+        for p in root.rglob("*.html")
+        if "_static" not in p.parts and p.name not in ("genindex.html", "search.html")
+    )
+
+
+PAGES = _pages(HTML)
+# The instructor edition shares every other page with the student book: open only its own.
+SOLUTION_PAGES = [p for p in _pages(INSTRUCTOR) if p.startswith("exercises/src/")]
+MATHJAX_CONFIG = "<script>window.MathJax = {loader: {paths: {fonts: '[mathjax]/fonts'}}};</script>"
+
+
+def _needs_chromium():
+    if browser_check.find_chromium() is None:
+        pytest.skip("Chromium is not installed")
+
+
+def _with_mathjax(folder, body, head=""):
+    """A page in ``folder`` that loads the built book's MathJax (default options unless ``head``)."""
+    (folder / "_static").mkdir(exist_ok=True)
+    if not (folder / "_static" / "mathjax").exists():
+        (folder / "_static" / "mathjax").symlink_to(HTML / "_static" / "mathjax")
+    return (
+        f"<html><head>{MATHJAX_CONFIG}{head}<script defer src='_static/mathjax/tex-mml-chtml.js'></script>"
+        f"</head><body><main>{body}</main></body></html>"
+    )
 
 
 @pytest.fixture(scope="module")
@@ -31,6 +59,18 @@ def reports():
         pytest.skip("Chromium is not installed and could not be (Debian package 'chromium'); pages not checked")
     found = browser_check.check_book(HTML, screenshots=ROOT / "_build" / "screenshots", pages=PAGES)
     return {report.page: report for report in found}
+
+
+@pytest.fixture(scope="module")
+def solution_reports():
+    if not SOLUTION_PAGES:
+        pytest.fail("the instructor edition is not built: run `make book-instructor` first")
+    _needs_chromium()
+    found = browser_check.check_book(INSTRUCTOR, screenshots=ROOT / "_build" / "screenshots" / "instructor", pages=SOLUTION_PAGES)
+    return {report.page: report for report in found}
+
+
+# --- The student book: every page ---------------------------------------------------------
 
 
 def test_the_book_has_its_pages():
@@ -49,10 +89,12 @@ def test_math_is_typeset_somewhere(reports):
     assert reports["book/notation.html"].math_elements > 20
 
 
+# --- The check itself must be able to fail ------------------------------------------------
+
+
 def test_check_detects_raw_tex(tmp_path):
     """The check itself must be able to fail: a page with untypeset TeX is reported."""
-    if browser_check.find_chromium() is None:
-        pytest.skip("Chromium is not installed")
+    _needs_chromium()
     (tmp_path / "raw.html").write_text(
         "<html><body><main><p>$$\\frac{1}{2} m v^2$$</p><img src='missing.png'></main></body></html>"
     )
@@ -63,14 +105,9 @@ def test_check_detects_raw_tex(tmp_path):
 
 def test_check_detects_math_that_mathjax_rejects(tmp_path):
     """A formula MathJax cannot typeset (here \\tag inside split) is reported, with its reason."""
-    if browser_check.find_chromium() is None:
-        pytest.skip("Chromium is not installed")
-    mathjax = HTML / "_static" / "mathjax"
-    (tmp_path / "_static").mkdir()
-    (tmp_path / "_static" / "mathjax").symlink_to(mathjax)
+    _needs_chromium()
     (tmp_path / "bad.html").write_text(
-        '<html><head><script defer src="_static/mathjax/tex-mml-chtml.js"></script></head><body><main>'
-        '<div class="math">\\[\\begin{split}a \\\\ b \\tag{3.1}\\end{split}\\]</div></main></body></html>'
+        _with_mathjax(tmp_path, '<div class="math">\\[\\begin{split}a \\\\ b \\tag{3.1}\\end{split}\\]</div>')
     )
     (report,) = browser_check.check_book(tmp_path, pages=["bad.html"])
     assert any("MathJax could not typeset" in problem for problem in report.problems), report.problems
@@ -82,8 +119,7 @@ def test_animations_play(reports):
 
 
 def test_check_detects_an_animation_that_does_not_play(tmp_path):
-    if browser_check.find_chromium() is None:
-        pytest.skip("Chromium is not installed")
+    _needs_chromium()
     (tmp_path / "frozen.html").write_text(
         '<html><body><main><img id="_anim_imgX" src="data:image/gif;base64,R0lGODlhAQABAAAAACw=">'
         '<button onclick="animX.play_animation()">play</button><button onclick="animX.pause_animation()">'
@@ -92,3 +128,121 @@ def test_check_detects_an_animation_that_does_not_play(tmp_path):
     (report,) = browser_check.check_book(tmp_path, pages=["frozen.html"])
     assert report.animations == 1
     assert any("does not play" in problem for problem in report.problems), report.problems
+
+
+def test_check_detects_a_stray_dollar_and_prose_typeset_as_math(tmp_path):
+    """The garbled errata entry: `$d_1` lost, so a `$` is left in the prose and the rest of the
+    sentence is typeset as one formula."""
+    _needs_chromium()
+    garbled = (
+        "The book writes the link lengths , d_2$ throughout; the printed coefficients {ij}$, {ijk}$ and "
+        '<span class="math">\\( agree with the CAS when {ijk}\\)</span> is read as the symmetric coefficient.'
+    )
+    (tmp_path / "garbled.html").write_text(_with_mathjax(tmp_path, f"<p>{garbled}</p>"))
+    (report,) = browser_check.check_book(tmp_path, pages=["garbled.html"])
+    problems = "\n".join(report.problems)
+    assert "stray '$'" in problems, problems
+    assert "prose typeset as math ('agree with the CAS when')" in problems, problems
+
+
+def test_check_passes_words_set_as_text_in_math(tmp_path):
+    _needs_chromium()
+    (tmp_path / "fine.html").write_text(_with_mathjax(
+        tmp_path, '<div class="math">\\[\\tau = m l^2 \\ddot\\theta \\quad \\text{for the rod of the pendulum} \\tag{3.10}\\]</div>'
+    ))
+    (report,) = browser_check.check_book(tmp_path, pages=["fine.html"])
+    assert report.problems == [] and report.displays["desktop"] == (1, 0), (report.problems, report.displays)
+
+
+def test_check_measures_displays_at_both_widths(tmp_path):
+    """A long sum with no line breaking is too wide at both widths; a wide matrix may exceed the
+    phone's column only inside a box that scrolls and shows a cue."""
+    _needs_chromium()
+    long_sum = " + ".join(f"m_{{{i}}} \\dot q_{{{i}}}^2" for i in range(80))
+    matrix = "\\begin{bmatrix}" + " & ".join(f"a_{{{i}}} + b_{{{i}}}" for i in range(8)) + "\\end{bmatrix}"
+    boxed = "<style>mjx-container { overflow-x: auto; background: linear-gradient(to left, #ccc, #fff) right / 1em 100% no-repeat; }</style>"
+    (tmp_path / "long.html").write_text(_with_mathjax(tmp_path, f'<div class="math">\\[K = {long_sum}\\]</div>'))
+    (tmp_path / "bare.html").write_text(_with_mathjax(tmp_path, f'<div class="math">\\[{matrix}\\]</div>'))
+    (tmp_path / "boxed.html").write_text(_with_mathjax(tmp_path, f'<div class="math">\\[{matrix}\\]</div>', head=boxed))
+    reports = {r.page: r for r in browser_check.check_book(tmp_path, pages=["long.html", "bare.html", "boxed.html"])}
+    too_wide = {page: [p for p in r.problems if "wider than the text column" in p] for page, r in reports.items()}
+    assert any("desktop width" in p for p in too_wide["long.html"]) and any("phone width" in p for p in too_wide["long.html"])
+    assert [p for p in too_wide["bare.html"] if "phone width" in p] and not [p for p in too_wide["bare.html"] if "desktop" in p]
+    assert too_wide["boxed.html"] == [] and reports["boxed.html"].displays["phone"] == (1, 1), reports["boxed.html"]
+
+
+# --- Display equations, titles and search of the built book ---------------------------------
+
+
+def test_every_display_equation_was_measured_at_both_widths(reports):
+    for viewport in ("desktop", "phone"):
+        measured = sum(r.displays.get(viewport, (0, 0))[0] for r in reports.values())
+        assert measured > 100, (viewport, measured)
+
+
+def _titles(root):
+    found = {}
+    for page in _pages(root):
+        title = re.search(r"<title>(.*?)</title>", (root / page).read_text(encoding="utf-8"), re.S)
+        found[page] = title.group(1).strip() if title else ""
+    return found
+
+
+def test_every_page_has_its_own_title():
+    titles = _titles(HTML)
+    repeated = {t for t in titles.values() if list(titles.values()).count(t) > 1}
+    assert not repeated, {p: t for p, t in titles.items() if t in repeated}
+
+
+# The chapter's own headings (read from the printed chapter), each of which heads a page or a
+# section of one. (3.3's steps 4 and 5, 拉格朗日函数的建立 and 动力学方程的推导, are carried by
+# the 3.3.1 page.)
+CHAPTER_HEADINGS = [
+    "刚体的转动惯量", "刚体定轴转动与惯性矩", "刚体的惯性张量", "刚体动力学", "刚体的动能与位能",
+    "刚体的动力学方程", "拉格朗日方程", "单摆拉格朗日方程", "二连杆机械手的拉格朗日方程",
+    "机械手动力学方程", "速度的计算", "动能的计算", "位能的计算",
+]
+
+
+def test_titles_carry_the_chapters_headings():
+    headings = []
+    for page in _pages(HTML):
+        html = (HTML / page).read_text(encoding="utf-8")
+        headings += [re.sub(r"<[^>]+>", "", h) for h in re.findall(r"<h[1-3][^>]*>(.*?)</h[1-3]>", html, re.S)]
+    headings += re.findall(r"caption-text\">(.*?)<", (HTML / "book" / "preface.html").read_text(encoding="utf-8"))
+    missing = [h for h in CHAPTER_HEADINGS if not any(h in line for line in headings)]
+    assert not missing, missing
+    assert any(t.startswith("3.2.2 ") and "拉格朗日方程 —" in t for t in _titles(HTML).values())
+
+
+def test_search_finds_chinese_and_english_words_offline():
+    _needs_chromium()
+    found = browser_check.search(HTML, ["摆", "科氏", "pendulum", "inertia"])
+    assert "chapters/3_2_2_pendulum.html" in found["摆"], found["摆"]
+    assert {"chapters/3_2_2_two_link_arm.html", "book/notation.html"} <= set(found["科氏"]), found["科氏"]
+    assert "chapters/3_2_2_pendulum.html" in found["pendulum"], found["pendulum"]
+    assert "chapters/3_1_2_inertia_tensor.html" in found["inertia"], found["inertia"]
+
+
+# --- The instructor edition ------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("page", SOLUTION_PAGES)
+def test_solution_page_renders_offline(solution_reports, page):
+    report = solution_reports[page]
+    assert report.problems == [], "\n".join(report.problems)
+
+
+def test_instructor_chapters_link_to_the_solution_pages():
+    if not SOLUTION_PAGES:
+        pytest.fail("the instructor edition is not built: run `make book-instructor` first")
+    links = {}
+    for page in _pages(INSTRUCTOR):
+        if page.startswith("chapters/"):
+            for href in re.findall(r'href="([^"#]*exercises/(?:src/)?ex_[^"#]*)', (INSTRUCTOR / page).read_text(encoding="utf-8")):
+                links[page] = links.get(page, []) + [href]
+    assert links, "no chapter of the instructor edition links to an exercise page"
+    for page, hrefs in links.items():
+        for href in hrefs:
+            target = (INSTRUCTOR / page).parent / href
+            assert "exercises/src/" in target.as_posix() and target.resolve().is_file(), (page, href)

@@ -3,16 +3,20 @@
     python tools/browser_check.py _build/html --screenshots _build/screenshots
 
 The pages are served from 127.0.0.1 and every request to any other host is refused, so a
-page that would need the network fails here. For each page it checks that the math is
-typeset by MathJax (no raw ``$$``, ``\\begin`` or ``\\frac`` left in the visible text, and
-no formula MathJax rejected),
-that every image has loaded, that every animation plays when its Play button is pressed,
-and that the console shows no error; it saves a full-page
-screenshot for a person to look at. The test suite calls :func:`check_book`.
+page that would need the network fails here. Each page is opened at a laptop's width and at a
+phone's (:data:`VIEWPORTS`). At the laptop's width it checks that the math is typeset by MathJax
+(no raw ``$$``, ``\\begin`` or ``\\frac`` and no stray ``$`` left in the visible text, no
+formula MathJax rejected, no running prose typeset as one formula, every ``\\tag`` shown),
+that every image has loaded, that every animation plays when its Play button is pressed, and
+that the console shows no error. At both widths it measures every display equation: none may
+be wider than the text column, except, on the phone, a matrix that scrolls inside its own box
+with a visible cue. It saves a full-page screenshot at each width for a person to look at.
+The test suite calls :func:`check_book`.
 """
 
 import argparse
 import functools
+import re
 import http.server
 import shutil
 import sys
@@ -31,6 +35,9 @@ CHROMIUM_ARGS = [
     "--disable-sync",
 ]
 RAW_TEX = ("$$", "\\begin", "\\frac")
+# (name, width, height): a laptop, and a phone held upright.
+VIEWPORTS = [("desktop", 1366, 768), ("phone", 390, 844)]
+TIMEOUT_MS = 120_000
 WAIT_FOR_MATHJAX = """async () => {
     if (!document.querySelector('.math, .MathJax_Preview, script[type^="math/tex"]')) return 'no math';
     for (let i = 0; i < 200 && !(window.MathJax && MathJax.startup && MathJax.startup.promise); i++)
@@ -51,6 +58,40 @@ VISIBLE_PROSE = """() => {
     while (walker.nextNode()) parts.push(walker.currentNode.nodeValue);
     return parts.join(' ');
 }"""
+# Every formula MathJax typeset: its TeX source, whether it is displayed, and (displays only) how
+# its typeset content sits against the text column, whether its box scrolls sideways with a cue
+# (a background on the box: book/_static/math.css) and whether it holds a matrix.
+FORMULAS = """() => {
+    const formulas = [];
+    for (const item of MathJax.startup.document.math) {
+        const box = item.typesetRoot, entry = {tex: item.math, display: item.display};
+        formulas.push(entry);
+        if (!item.display || !box || !box.isConnected) continue;
+        const column = box.closest('article, main') || document.body;
+        const style = getComputedStyle(column), edge = column.getBoundingClientRect();
+        const left = edge.left + parseFloat(style.paddingLeft), right = edge.right - parseFloat(style.paddingRight);
+        // The typeset formula only: the hidden MathML for screen readers keeps the unbroken width.
+        const range = document.createRange();
+        range.selectNodeContents(box.querySelector('mjx-math') || box);
+        const content = range.getBoundingClientRect(), frame = box.getBoundingClientRect();
+        const boxStyle = getComputedStyle(box);
+        Object.assign(entry, {
+            width: Math.round(content.width), column: Math.round(right - left),
+            wide: content.right > right + 1 || content.left < left - 1,
+            scrolls: ['auto', 'scroll'].includes(boxStyle.overflowX) && frame.right <= right + 1 && frame.left >= left - 1,
+            cue: boxStyle.backgroundImage !== 'none',
+            matrix: box.querySelector('mjx-mtable') !== null,
+            tags: Array.from(box.querySelectorAll('mjx-mtd[id^="mjx-eqn"]'))
+                .filter(label => label.getBoundingClientRect().width > 0).length,
+        });
+    }
+    return formulas;
+}"""
+# Three or more words of two or more letters in a row, in a formula's source once commands and
+# \\text{...} are taken out: prose that a lost `$` has turned into math ("agree with the CAS").
+PROSE_IN_MATH = re.compile(r"(?:\b[A-Za-z]{2,}\b[ ,;:]+){2,}\b[A-Za-z]{2,}\b")
+TEXT_IN_MATH = re.compile(r"\\(?:text|mathrm|operatorname|textrm|mbox)\s*\{[^{}]*\}|\\[A-Za-z]+")
+TAG = re.compile(r"\\tag\*?\s*\{")
 IMAGES_NOT_LOADED = """() => Array.from(document.images)
     .filter(img => !(img.complete && img.naturalWidth > 0))
     .map(img => img.getAttribute('src').slice(0, 80))"""
@@ -62,6 +103,51 @@ class PageReport:
     problems: list = field(default_factory=list)
     math_elements: int = 0
     animations: int = 0
+    # per viewport name: (display equations measured, how many are wider than the text column)
+    displays: dict = field(default_factory=dict)
+
+
+def _short(tex, limit=70):
+    tex = " ".join(tex.split())
+    return tex if len(tex) <= limit else tex[: limit - 3] + "..."
+
+
+def prose_in_math(tex):
+    """The run of plain words in a formula's TeX source, or None: prose a lost ``$`` typeset.
+
+    >>> prose_in_math(r"{ijk}$, {ijk}$ and $ agree with the CAS when {ijk}")
+    'agree with the CAS when'
+    >>> prose_in_math(r"\\frac{\\partial L}{\\partial \\dot\\theta} \\quad \\text{for the link} \\sin(q) m g l") is None
+    True
+    """
+    found = PROSE_IN_MATH.search(TEXT_IN_MATH.sub(" ", tex))
+    return found.group(0).strip(" ,;:") if found else None
+
+
+def _check_formulas(formulas, report):
+    """Formulas MathJax typeset at the laptop's width: prose inside them, and their tags."""
+    for formula in formulas:
+        words = prose_in_math(formula["tex"])
+        if words:
+            report.problems.append(f"prose typeset as math ({words!r}): {_short(formula['tex'])!r}")
+        if formula["display"] and "tags" in formula and formula["tags"] < len(TAG.findall(formula["tex"])):
+            report.problems.append(f"equation tag not shown: {_short(formula['tex'])!r}")
+
+
+def _check_display_widths(formulas, viewport, report):
+    """No display equation wider than the text column; on the phone, a matrix may scroll in its box."""
+    measured = [f for f in formulas if f["display"] and "wide" in f]
+    wide = [f for f in measured if f["wide"]]
+    report.displays[viewport] = (len(measured), len(wide))
+    for formula in wide:
+        if viewport == "phone" and formula["matrix"] and formula["scrolls"] and formula["cue"]:
+            continue
+        how = ", with no cue that it scrolls" if formula["scrolls"] and not formula["cue"] else ""
+        how = how if formula["scrolls"] else ", spilling past or cut off at the column's edge"
+        report.problems.append(
+            f"display equation wider than the text column at {viewport} width "
+            f"({formula['width']} px > {formula['column']} px{how}): {_short(formula['tex'])!r}"
+        )
 
 
 def _check_animations(page, report):
@@ -95,35 +181,60 @@ def _serve(root: Path):
     return server
 
 
-def _check_page(context, base_url, html_root, path, screenshots):
-    relative = path.relative_to(html_root).as_posix()
-    report = PageReport(relative)
+def _open(context, base_url, relative, report):
     page = context.new_page()
     page.on("console", lambda msg: msg.type == "error" and report.problems.append(f"console error: {msg.text}"))
     page.on("pageerror", lambda error: report.problems.append(f"page error: {error}"))
     page.on("requestfailed", lambda request: report.problems.append(f"request failed: {request.url}"))
-    page.goto(f"{base_url}/{relative}", wait_until="networkidle")
+    # Only start loading: the pages of every viewport then load side by side.
+    page.goto(f"{base_url}/{relative}", wait_until="commit")
+    return page
+
+
+def _typeset(page, report):
+    """Wait for the page and its math; return what MathJax typeset (empty when there is no math)."""
+    page.wait_for_load_state("load")  # images included; MathJax is awaited below
     status = page.evaluate(WAIT_FOR_MATHJAX)
-    if status == "MathJax did not load":
+    if status == "MathJax did not load" and status not in report.problems:
         report.problems.append(status)
+    return page.evaluate(FORMULAS) if status == "typeset" else []
+
+
+def _check_reading(page, report, formulas):
+    """Everything that does not depend on the width: typeset math, prose, images, animations."""
     report.math_elements = page.locator("mjx-container").count()
-    if status == "typeset" and report.math_elements == 0:
+    if formulas and report.math_elements == 0:
         report.problems.append("page has math but MathJax produced no output")
     for error in page.locator("mjx-merror").all():
         report.problems.append(f"MathJax could not typeset: {error.get_attribute('data-mjx-error') or error.inner_text()}")
+    _check_formulas(formulas, report)
     text = page.evaluate(VISIBLE_PROSE)
     for raw in RAW_TEX:
         if raw in text:
             at = text.index(raw)
             report.problems.append(f"raw TeX {raw!r} in visible text: ...{text[max(0, at - 40):at + 40]!r}...")
+    if "$" in text.replace("$$", ""):
+        at = text.replace("$$", "  ").index("$")
+        report.problems.append(f"stray '$' in visible text: ...{text[max(0, at - 40):at + 40]!r}...")
     for src in page.evaluate(IMAGES_NOT_LOADED):
         report.problems.append(f"image not loaded: {src}")
     _check_animations(page, report)
-    if screenshots is not None:
-        shot = screenshots / (relative.removesuffix(".html") + ".png")
-        shot.parent.mkdir(parents=True, exist_ok=True)
-        page.screenshot(path=str(shot), full_page=True)
-    page.close()
+
+
+def _check_page(contexts, base_url, html_root, path, screenshots):
+    relative = path.relative_to(html_root).as_posix()
+    report = PageReport(relative)
+    pages = {name: _open(context, base_url, relative, report) for name, context in contexts.items()}
+    for name, page in pages.items():
+        formulas = _typeset(page, report)
+        if name == VIEWPORTS[0][0]:
+            _check_reading(page, report, formulas)
+        _check_display_widths(formulas, name, report)
+        if screenshots is not None:
+            shot = screenshots / name / (relative.removesuffix(".html") + ".png")
+            shot.parent.mkdir(parents=True, exist_ok=True)
+            page.screenshot(path=str(shot), full_page=True)
+        page.close()
     return report
 
 
@@ -146,7 +257,10 @@ def check_book(html_root, screenshots=None, pages=None):
     try:
         with sync_playwright() as playwright:
             browser = playwright.chromium.launch(executable_path=find_chromium(), args=CHROMIUM_ARGS)
-            context = browser.new_context(viewport={"width": 1280, "height": 900})
+            contexts = {
+                name: browser.new_context(viewport={"width": width, "height": height})
+                for name, width, height in VIEWPORTS
+            }
             offsite = []
 
             def only_local(route):
@@ -156,9 +270,12 @@ def check_book(html_root, screenshots=None, pages=None):
                     offsite.append(route.request.url)
                     route.abort()
 
-            context.route("**/*", only_local)
+            for context in contexts.values():
+                context.route("**/*", only_local)
+                # Two pages load side by side on a runner with two cores: give each time.
+                context.set_default_timeout(TIMEOUT_MS)
             for path in paths:
-                report = _check_page(context, base_url, html_root, path, screenshots)
+                report = _check_page(contexts, base_url, html_root, path, screenshots)
                 report.problems.extend(f"tried to reach the network: {url}" for url in offsite)
                 offsite.clear()
                 reports.append(report)
@@ -166,6 +283,42 @@ def check_book(html_root, screenshots=None, pages=None):
     finally:
         server.shutdown()
     return reports
+
+
+SEARCH_FINISHED = """() => {
+    const summary = document.querySelector('#search-results .search-summary');
+    return summary !== null && summary.innerText.trim() !== '';
+}"""
+SEARCH_RESULTS = """() => Array.from(document.querySelectorAll('#search-results ul.search li a'))
+    .map(a => a.getAttribute('href').split('#')[0].split('?')[0])"""
+
+
+def search(html_root, queries):
+    """Type each query into the built book's search page, offline; return {query: [page, ...]}.
+
+    Pages are given relative to ``html_root`` (``chapters/3_2_2_pendulum.html``), best match first.
+    """
+    from urllib.parse import quote
+
+    from playwright.sync_api import sync_playwright
+
+    server = _serve(Path(html_root))
+    base_url = f"http://127.0.0.1:{server.server_address[1]}"
+    found = {}
+    try:
+        with sync_playwright() as playwright:
+            browser = playwright.chromium.launch(executable_path=find_chromium(), args=CHROMIUM_ARGS)
+            context = browser.new_context()
+            context.route("**/*", lambda route: route.continue_() if route.request.url.startswith(base_url) else route.abort())
+            page = context.new_page()
+            for query in queries:
+                page.goto(f"{base_url}/search.html?q={quote(query)}", wait_until="load")
+                page.wait_for_function(SEARCH_FINISHED)
+                found[query] = list(dict.fromkeys(page.evaluate(SEARCH_RESULTS)))
+            browser.close()
+    finally:
+        server.shutdown()
+    return found
 
 
 def main(argv=None):
@@ -179,7 +332,8 @@ def main(argv=None):
     failed = 0
     for report in check_book(args.html_root, args.screenshots):
         state = "ok  " if not report.problems else "FAIL"
-        print(f"{state} {report.page} ({report.math_elements} typeset formulas, {report.animations} animations played)")
+        widths = ", ".join(f"{name}: {wide} of {total} displays too wide" for name, (total, wide) in report.displays.items())
+        print(f"{state} {report.page} ({report.math_elements} typeset formulas, {report.animations} animations played; {widths})")
         for problem in report.problems:
             print(f"     {problem}")
         failed += bool(report.problems)

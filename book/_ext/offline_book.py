@@ -1,11 +1,15 @@
 """Make the built book work with no network: MathJax served locally, no thebe.
 
-MathJax 3 comes from the pinned ``django-static-mathjax`` wheel (a plain copy of the
-MathJax 3.2.2 release; nothing third-party is kept in this repository). Its ``es5``
-tree is copied into ``_build/html/_static/mathjax`` when the build finishes, rather
-than listed in ``html_static_path``: Jupyter Book adds every ``.js`` and ``.css`` file
-of a static path to every page, and MathJax has hundreds of them, of which a page
-needs exactly one entry script (set by ``mathjax_path`` in ``_config.yml``).
+MathJax 4 (for its line breaking of long display equations) and its default font come from
+the npm registry, pinned with their hashes in ``package-lock.json``; ``make book`` installs
+them into ``node_modules`` with ``npm ci`` (nothing third-party is kept in this repository;
+no PyPI package ships MathJax 4's browser files). When the build finishes, the ``mathjax``
+package is copied into ``_build/html/_static/mathjax`` and the font's CHTML files into
+``_static/mathjax/fonts/mathjax-newcm-font``, where ``_config.yml``'s ``loader.paths.fonts``
+points (MathJax 4 would otherwise fetch its font from a CDN). They are copied rather than
+listed in ``html_static_path``: Jupyter Book adds every ``.js`` and ``.css`` file of a static
+path to every page, and MathJax has hundreds of them, of which a page needs exactly one
+entry script (set by ``mathjax_path`` in ``_config.yml``).
 
 Jupyter Book always loads sphinx-thebe, whose only job is to fetch a live kernel from the
 network; under Sphinx 7 it also declares its script twice, a console error on every page.
@@ -18,27 +22,33 @@ from pathlib import Path
 from sphinx.errors import ExtensionError
 
 
-def _mathjax_source() -> Path:
-    try:
-        import mathjax
-    except ImportError as error:
-        raise ExtensionError(
-            "offline_mathjax: the package django-static-mathjax is not installed; "
-            "run `make book` (it installs requirements.txt)"
-        ) from error
-    source = Path(mathjax.__file__).parent / "static" / "mathjax" / "es5"
-    if not (source / "tex-mml-chtml.js").is_file():
-        raise ExtensionError(f"offline_mathjax: no MathJax entry script under {source}")
-    return source
+MATHJAX_FONT = "mathjax-newcm-font"
+
+
+def _mathjax_sources(srcdir) -> tuple[Path, Path]:
+    """(MathJax package, its font package) under the book's ``node_modules``."""
+    modules = Path(srcdir) / "node_modules"
+    mathjax, font = modules / "mathjax", modules / "@mathjax" / MATHJAX_FONT
+    for folder, entry in ((mathjax, "tex-mml-chtml.js"), (font, "chtml.js")):
+        if not (folder / entry).is_file():
+            raise ExtensionError(
+                f"offline_mathjax: {folder / entry} is missing; run `make book` "
+                "(it installs package-lock.json with `npm ci`)"
+            )
+    return mathjax, font
 
 
 def _copy_mathjax(app, exception):
     if exception is not None or app.builder.format != "html":
         return
+    mathjax, font = _mathjax_sources(app.srcdir)
     target = Path(app.outdir) / "_static" / "mathjax"
     if target.exists():
         shutil.rmtree(target)
-    shutil.copytree(_mathjax_source(), target)
+    shutil.copytree(mathjax, target)
+    fonts = target / "fonts" / MATHJAX_FONT
+    shutil.copytree(font / "chtml", fonts / "chtml")
+    shutil.copy2(font / "chtml.js", fonts / "chtml.js")
 
 
 def _drop_thebe(app, pagename, templatename, context, doctree):
@@ -50,7 +60,7 @@ def _drop_thebe(app, pagename, templatename, context, doctree):
 
 
 def setup(app):
-    _mathjax_source()
+    _mathjax_sources(app.srcdir)
     app.connect("build-finished", _copy_mathjax)
     app.connect("html-page-context", _drop_thebe)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

@@ -1,0 +1,45 @@
+"""In the instructor edition, a link to an exercise page leads to that exercise's solutions.
+
+The student book lists ``exercises/<id>`` (the student notebook); the instructor edition
+(``make book-instructor``, its table of contents made by ``dynlib.grading.book``) lists
+``exercises/src/<id>`` (the source, with solutions) in its place. A chapter's link to
+``../exercises/<id>.ipynb`` would there point at a page the edition does not have (Sphinx:
+"Unknown source document"); this transform points it at the solution page. In the student
+book every exercise page exists, and no link changes.
+"""
+
+from sphinx import addnodes
+from sphinx.transforms.post_transforms import SphinxPostTransform
+
+STUDENT, SOLUTIONS = "exercises/", "exercises/src/"
+
+
+def solution_page(target, pages):
+    """The page a link to ``target`` should open, given the edition's ``pages``.
+
+    >>> solution_page("exercises/ex_3_1_inertia", {"exercises/src/ex_3_1_inertia"})
+    'exercises/src/ex_3_1_inertia'
+    >>> solution_page("exercises/ex_3_1_inertia", {"exercises/ex_3_1_inertia"})
+    'exercises/ex_3_1_inertia'
+    >>> solution_page("chapters/3_2_2_pendulum", set())
+    'chapters/3_2_2_pendulum'
+    """
+    if target in pages or not target.startswith(STUDENT) or target.startswith(SOLUTIONS):
+        return target
+    moved = SOLUTIONS + target.removeprefix(STUDENT)
+    return moved if moved in pages else target
+
+
+class ExerciseLinksToSolutions(SphinxPostTransform):
+    default_priority = 8  # before MyST resolves links to documents (priority 9)
+
+    def run(self, **kwargs):
+        pages = self.env.found_docs
+        for node in self.document.findall(addnodes.pending_xref):
+            if node.get("refdomain") == "doc" and node.get("reftype") == "myst":
+                node["reftarget"] = solution_page(node["reftarget"], pages)
+
+
+def setup(app):
+    app.add_post_transform(ExerciseLinksToSolutions)
+    return {"parallel_read_safe": True, "parallel_write_safe": True}
