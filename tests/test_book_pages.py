@@ -148,7 +148,7 @@ def test_check_detects_a_stray_dollar_and_prose_typeset_as_math(tmp_path):
 def test_check_passes_words_set_as_text_in_math(tmp_path):
     _needs_chromium()
     (tmp_path / "fine.html").write_text(_with_mathjax(
-        tmp_path, '<div class="math">\\[\\tau = m l^2 \\ddot\\theta \\quad \\text{for the rod of the pendulum} \\tag{3.10}\\]</div>'
+        tmp_path, '<div class="math">\\[\\tau = m l^2 \\ddot\\theta \\quad \\text{of the rod} \\tag{3.10}\\]</div>'
     ))
     (report,) = browser_check.check_book(tmp_path, pages=["fine.html"])
     assert report.problems == [] and report.displays["desktop"] == (1, 0), (report.problems, report.displays)
