@@ -1,6 +1,7 @@
 # Robot Dynamics, executable. Two commands do everything on a fresh machine:
 #   make book   set up .venv and build the HTML book into _build/html (中文版: _build/html/zh)
-#   make test   set up .venv and run every test (library, notebooks, both book builds, browser, JupyterLab)
+#   make test   set up .venv and run every test (library, notebooks, both editions' and the instructor
+#               book's builds, browser, JupyterLab)
 # Also: make lab, make notebooks, make bench, make exercises, make book-instructor, make grade,
 #       make translations (after editing an English page: see CONTRIBUTING.md, "Translations").
 
@@ -20,13 +21,19 @@ $(STAMP): requirements.txt pyproject.toml
 	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps -e .
 	touch $(STAMP)
 
-book: $(STAMP)
+# MathJax 4 and its font for the offline book (pinned with their hashes in package-lock.json).
+NODE_STAMP := node_modules/.installed
+$(NODE_STAMP): package.json package-lock.json
+	npm ci --ignore-scripts --no-audit --no-fund --loglevel=error
+	touch $(NODE_STAMP)
+
+book: $(STAMP) $(NODE_STAMP)
 	$(JB) build --quiet .
 	$(PY) tools/zh_edition.py build
 	@echo "The book is in _build/html/index.html"
 
 # The Chinese edition alone, into _build/html/zh (after translating: see CONTRIBUTING.md).
-book-zh: $(STAMP)
+book-zh: $(STAMP) $(NODE_STAMP)
 	$(PY) tools/zh_edition.py build
 
 # After editing an English page: extract its messages and merge them into its Chinese catalogue
@@ -36,7 +43,7 @@ translations: $(STAMP)
 	$(PY) tools/zh_edition.py pot _build/gettext
 	$(VENV)/bin/sphinx-intl update --pot-dir _build/gettext --locale-dir locale --language zh_CN --no-obsolete
 
-test: lint test-lib test-notebooks test-book test-browser test-live
+test: lint test-lib test-notebooks test-book book-instructor test-browser test-live
 
 # ruff: lint and format check, configured in pyproject.toml.
 lint: $(STAMP)
@@ -52,7 +59,7 @@ test-lib: $(STAMP) bwrap
 test-notebooks: $(STAMP)
 	$(PY) -m pytest -n $(JOBS) --dist loadfile -q -p no:cacheprovider --nbval chapters exercises/src
 
-test-book: $(STAMP)
+test-book: $(STAMP) $(NODE_STAMP)
 	rm -rf _build/html _build/.doctrees _build/.doctrees-zh
 	$(JB) build --quiet --warningiserror --keep-going .
 	$(PY) tools/zh_edition.py build --strict
