@@ -100,18 +100,19 @@ VARIANTS = {
     ),
     # Equal to the reference only where the old judge looked: for links shorter than 10 m (the
     # factor is max(d2/10, 1), written with Abs), and at sample points rounded to 4 decimals
-    # (sin(10000 pi m1) vanishes there).
+    # (sin(10000 pi m1) vanishes there). One wrong entry of four in M (3 points) leaves 2.25, one of
+    # two in G (2 points) leaves 1: the judge gives credit entry by entry.
     "partial_domain": dict(
         answers={"M_arm": M_RIGHT.replace("m2*d2**2]]", "m2*d2**2*(d2/10 + 1 + sp.Abs(d2/10 - 1))/2]]")},
         extra=[],
-        expected=(6, "graded"),
+        expected=(8.25, "graded"),
         count=2,
         layout="file",
     ),
     "rounded_points": dict(
         answers={"G_arm": G_RIGHT.replace("*sp.sin(q1) +", "*sp.sin(q1) + sp.sin(10000*sp.pi*m1) +")},
         extra=[],
-        expected=(7, "graded"),
+        expected=(8, "graded"),
         count=2,
         layout="file",
     ),

@@ -72,7 +72,9 @@ def solution_reports():
     if not SOLUTION_PAGES:
         pytest.fail("the instructor edition is not built: run `make book-instructor` first")
     _needs_chromium()
-    found = browser_check.check_book(INSTRUCTOR, screenshots=ROOT / "_build" / "screenshots" / "instructor", pages=SOLUTION_PAGES)
+    found = browser_check.check_book(
+        INSTRUCTOR, screenshots=ROOT / "_build" / "screenshots" / "instructor", pages=SOLUTION_PAGES
+    )
     return {report.page: report for report in found}
 
 
@@ -184,9 +186,11 @@ def test_check_detects_a_stray_dollar_and_prose_typeset_as_math(tmp_path):
 
 def test_check_passes_words_set_as_text_in_math(tmp_path):
     _needs_chromium()
-    (tmp_path / "fine.html").write_text(_with_mathjax(
-        tmp_path, '<div class="math">\\[\\tau = m l^2 \\ddot\\theta \\quad \\text{of the rod} \\tag{3.10}\\]</div>'
-    ))
+    (tmp_path / "fine.html").write_text(
+        _with_mathjax(
+            tmp_path, '<div class="math">\\[\\tau = m l^2 \\ddot\\theta \\quad \\text{of the rod} \\tag{3.10}\\]</div>'
+        )
+    )
     (report,) = browser_check.check_book(tmp_path, pages=["fine.html"])
     assert report.problems == [] and report.displays["desktop"] == (1, 0), (report.problems, report.displays)
 
@@ -197,14 +201,21 @@ def test_check_measures_displays_at_both_widths(tmp_path):
     _needs_chromium()
     long_sum = " + ".join(f"m_{{{i}}} \\dot q_{{{i}}}^2" for i in range(80))
     matrix = "\\begin{bmatrix}" + " & ".join(f"a_{{{i}}} + b_{{{i}}}" for i in range(8)) + "\\end{bmatrix}"
-    boxed = "<style>mjx-container { overflow-x: auto; background: linear-gradient(to left, #ccc, #fff) right / 1em 100% no-repeat; }</style>"
+    boxed = (
+        "<style>mjx-container { overflow-x: auto;"
+        " background: linear-gradient(to left, #ccc, #fff) right / 1em 100% no-repeat; }</style>"
+    )
     (tmp_path / "long.html").write_text(_with_mathjax(tmp_path, f'<div class="math">\\[K = {long_sum}\\]</div>'))
     (tmp_path / "bare.html").write_text(_with_mathjax(tmp_path, f'<div class="math">\\[{matrix}\\]</div>'))
     (tmp_path / "boxed.html").write_text(_with_mathjax(tmp_path, f'<div class="math">\\[{matrix}\\]</div>', head=boxed))
     reports = {r.page: r for r in browser_check.check_book(tmp_path, pages=["long.html", "bare.html", "boxed.html"])}
     too_wide = {page: [p for p in r.problems if "wider than the text column" in p] for page, r in reports.items()}
-    assert any("desktop width" in p for p in too_wide["long.html"]) and any("phone width" in p for p in too_wide["long.html"])
-    assert [p for p in too_wide["bare.html"] if "phone width" in p] and not [p for p in too_wide["bare.html"] if "desktop" in p]
+    assert any("desktop width" in p for p in too_wide["long.html"]) and any(
+        "phone width" in p for p in too_wide["long.html"]
+    )
+    assert [p for p in too_wide["bare.html"] if "phone width" in p] and not [
+        p for p in too_wide["bare.html"] if "desktop" in p
+    ]
     assert too_wide["boxed.html"] == [] and reports["boxed.html"].displays["phone"] == (1, 1), reports["boxed.html"]
 
 
@@ -235,9 +246,19 @@ def test_every_page_has_its_own_title():
 # section of one. (3.3's steps 4 and 5, 拉格朗日函数的建立 and 动力学方程的推导, are carried by
 # the 3.3.1 page.)
 CHAPTER_HEADINGS = [
-    "刚体的转动惯量", "刚体定轴转动与惯性矩", "刚体的惯性张量", "刚体动力学", "刚体的动能与位能",
-    "刚体的动力学方程", "拉格朗日方程", "单摆拉格朗日方程", "二连杆机械手的拉格朗日方程",
-    "机械手动力学方程", "速度的计算", "动能的计算", "位能的计算",
+    "刚体的转动惯量",
+    "刚体定轴转动与惯性矩",
+    "刚体的惯性张量",
+    "刚体动力学",
+    "刚体的动能与位能",
+    "刚体的动力学方程",
+    "拉格朗日方程",
+    "单摆拉格朗日方程",
+    "二连杆机械手的拉格朗日方程",
+    "机械手动力学方程",
+    "速度的计算",
+    "动能的计算",
+    "位能的计算",
 ]
 
 
@@ -276,7 +297,9 @@ def test_instructor_chapters_link_to_the_solution_pages():
     links = {}
     for page in _pages(INSTRUCTOR):
         if page.startswith("chapters/"):
-            for href in re.findall(r'href="([^"#]*exercises/(?:src/)?ex_[^"#]*)', (INSTRUCTOR / page).read_text(encoding="utf-8")):
+            for href in re.findall(
+                r'href="([^"#]*exercises/(?:src/)?ex_[^"#]*)', (INSTRUCTOR / page).read_text(encoding="utf-8")
+            ):
                 links[page] = links.get(page, []) + [href]
     assert links, "no chapter of the instructor edition links to an exercise page"
     for page, hrefs in links.items():

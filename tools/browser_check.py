@@ -16,8 +16,8 @@ The test suite calls :func:`check_book`.
 
 import argparse
 import functools
-import re
 import http.server
+import re
 import shutil
 import sys
 import threading
@@ -78,7 +78,8 @@ FORMULAS = """() => {
         Object.assign(entry, {
             width: Math.round(content.width), column: Math.round(right - left),
             wide: content.right > right + 1 || content.left < left - 1,
-            scrolls: ['auto', 'scroll'].includes(boxStyle.overflowX) && frame.right <= right + 1 && frame.left >= left - 1,
+            scrolls: ['auto', 'scroll'].includes(boxStyle.overflowX)
+                && frame.right <= right + 1 && frame.left >= left - 1,
             cue: boxStyle.backgroundImage !== 'none',
             matrix: box.querySelector('mjx-mtable') !== null,
             tags: Array.from(box.querySelectorAll('mjx-mtd[id^="mjx-eqn"]'))
@@ -211,16 +212,18 @@ def _check_reading(page, report, formulas):
     if formulas and report.math_elements == 0:
         report.problems.append("page has math but MathJax produced no output")
     for error in page.locator("mjx-merror").all():
-        report.problems.append(f"MathJax could not typeset: {error.get_attribute('data-mjx-error') or error.inner_text()}")
+        report.problems.append(
+            f"MathJax could not typeset: {error.get_attribute('data-mjx-error') or error.inner_text()}"
+        )
     _check_formulas(formulas, report)
     text = page.evaluate(VISIBLE_PROSE)
     for raw in RAW_TEX:
         if raw in text:
             at = text.index(raw)
-            report.problems.append(f"raw TeX {raw!r} in visible text: ...{text[max(0, at - 40):at + 40]!r}...")
+            report.problems.append(f"raw TeX {raw!r} in visible text: ...{text[max(0, at - 40) : at + 40]!r}...")
     if "$" in text.replace("$$", ""):
         at = text.replace("$$", "  ").index("$")
-        report.problems.append(f"stray '$' in visible text: ...{text[max(0, at - 40):at + 40]!r}...")
+        report.problems.append(f"stray '$' in visible text: ...{text[max(0, at - 40) : at + 40]!r}...")
     for src in page.evaluate(IMAGES_NOT_LOADED):
         report.problems.append(f"image not loaded: {src}")
     _check_animations(page, report)
@@ -314,7 +317,9 @@ def search(html_root, queries):
         with sync_playwright() as playwright:
             browser = playwright.chromium.launch(executable_path=find_chromium(), args=CHROMIUM_ARGS)
             context = browser.new_context()
-            context.route("**/*", lambda route: route.continue_() if route.request.url.startswith(base_url) else route.abort())
+            context.route(
+                "**/*", lambda route: route.continue_() if route.request.url.startswith(base_url) else route.abort()
+            )
             page = context.new_page()
             for query in queries:
                 page.goto(f"{base_url}/search.html?q={quote(query)}", wait_until="load")
@@ -337,8 +342,13 @@ def main(argv=None):
     failed = 0
     for report in check_book(args.html_root, args.screenshots):
         state = "ok  " if not report.problems else "FAIL"
-        widths = ", ".join(f"{name}: {wide} of {total} displays too wide" for name, (total, wide) in report.displays.items())
-        print(f"{state} {report.page} ({report.math_elements} typeset formulas, {report.animations} animations played; {widths})")
+        widths = ", ".join(
+            f"{name}: {wide} of {total} displays too wide" for name, (total, wide) in report.displays.items()
+        )
+        print(
+            f"{state} {report.page} ({report.math_elements} typeset formulas, "
+            f"{report.animations} animations played; {widths})"
+        )
         for problem in report.problems:
             print(f"     {problem}")
         failed += bool(report.problems)

@@ -24,13 +24,11 @@ build fails if the page does not name the wheel just built (e.g. after a version
 """
 
 import shutil
-import subprocess
-import sys
-import tempfile
 from pathlib import Path
 
 from sphinx.errors import ExtensionError
 
+from dynlib.wheel import build_wheel
 
 MATHJAX_FONT = "mathjax-newcm-font"
 
@@ -70,29 +68,6 @@ def _drop_thebe(app, pagename, templatename, context, doctree):
 
 
 RUN_PAGE = Path("book") / "run_yourself.md"
-PACKAGE_FILES = ("pyproject.toml", "README.md", "LICENSE")
-
-
-def _build_wheel(repository: Path, target: Path) -> Path:
-    """Build the wheel of dynlib into ``target`` and return its path."""
-    with tempfile.TemporaryDirectory() as folder:
-        source = Path(folder) / "source"
-        shutil.copytree(repository / "dynlib", source / "dynlib", ignore=shutil.ignore_patterns("__pycache__"))
-        for name in PACKAGE_FILES:
-            shutil.copy2(repository / name, source / name)
-        built = Path(folder) / "wheel"
-        result = subprocess.run(
-            [sys.executable, "-m", "pip", "wheel", "--quiet", "--disable-pip-version-check", "--no-deps",
-             "--wheel-dir", str(built), str(source)],
-            capture_output=True, text=True,
-        )
-        if result.returncode != 0:
-            raise ExtensionError(f"offline_book: could not build the wheel of dynlib:\n{result.stderr}")
-        (wheel,) = built.glob("*.whl")
-        target.mkdir(parents=True, exist_ok=True)
-        for old in target.glob("*.whl"):
-            old.unlink()
-        return Path(shutil.copy2(wheel, target / wheel.name))
 
 
 def _copy_run_files(app, exception):
@@ -100,7 +75,10 @@ def _copy_run_files(app, exception):
         return
     repository = Path(app.srcdir)
     target = Path(app.outdir) / "run"
-    wheel = _build_wheel(repository, target)
+    try:
+        wheel = build_wheel(target)
+    except ValueError as error:
+        raise ExtensionError(f"offline_book: {error}") from error
     shutil.copy2(repository / "requirements.txt", target / "requirements.txt")
     if wheel.name not in (repository / RUN_PAGE).read_text(encoding="utf-8"):
         raise ExtensionError(f"offline_book: {RUN_PAGE} must name the wheel {wheel.name} (its commands install it)")

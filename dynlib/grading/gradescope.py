@@ -17,11 +17,12 @@ import json
 import os
 import re
 import shutil
-import subprocess
 import sys
 import tempfile
 import zipfile
 from importlib import metadata
+
+from ..wheel import build_wheel
 
 # What the grader needs in the autograder's environment: the package's own dependencies
 # (with ipykernel for the kernels), and everything those need in turn.
@@ -83,32 +84,6 @@ def pinned_requirements(names=NEEDED):
     return sorted(pins.values(), key=str.lower)
 
 
-def build_wheel(folder):
-    """Build the wheel of this ``dynlib`` (from its source checkout) into ``folder``; return its path."""
-    package = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    checkout = os.path.dirname(package)
-    if not os.path.isfile(os.path.join(checkout, "pyproject.toml")):
-        raise ValueError(
-            f"dynlib at {package} is not a source checkout (no pyproject.toml beside it): "
-            "build the autograder from a clone of the course"
-        )
-    with tempfile.TemporaryDirectory(prefix="dynlib-wheel-") as copy:  # keep build/ out of the checkout
-        for name in ("pyproject.toml", "README.md", "LICENSE"):
-            if os.path.exists(os.path.join(checkout, name)):
-                shutil.copy(os.path.join(checkout, name), copy)
-        shutil.copytree(package, os.path.join(copy, "dynlib"), ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
-        done = subprocess.run(
-            [sys.executable, "-m", "pip", "wheel", "--quiet", "--no-deps", "--no-build-isolation", "-w", folder, copy],
-            capture_output=True,
-            text=True,
-            check=False,
-        )
-    wheels = [n for n in os.listdir(folder) if n.startswith("dynlib-") and n.endswith(".whl")]
-    if done.returncode != 0 or not wheels:
-        raise ValueError(f"could not build the dynlib wheel: {done.stderr.strip()[-500:]}")
-    return os.path.join(folder, wheels[0])
-
-
 def build_autograder(key_path, out_zip):
     """Write the autograder zip for the key at ``key_path``; return the names it holds."""
     with open(key_path, encoding="utf-8") as handle:
@@ -116,7 +91,7 @@ def build_autograder(key_path, out_zip):
     if not isinstance(key, dict) or "spec" not in key:
         raise ValueError(f"{key_path} is not a grading key (make one with dynlib-grade build)")
     with tempfile.TemporaryDirectory(prefix="dynlib-autograder-") as work:
-        wheel = build_wheel(work)
+        wheel = str(build_wheel(work))
         entries = {
             "setup.sh": SETUP_SH,
             "run_autograder": RUN_AUTOGRADER,
