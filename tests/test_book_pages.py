@@ -243,8 +243,7 @@ def test_every_page_has_its_own_title():
 
 
 # The chapter's own headings (read from the printed chapter), each of which heads a page or a
-# section of one. (3.3's steps 4 and 5, 拉格朗日函数的建立 and 动力学方程的推导, are carried by
-# the 3.3.1 page.)
+# section of one.
 CHAPTER_HEADINGS = [
     "刚体的转动惯量",
     "刚体定轴转动与惯性矩",
@@ -259,6 +258,8 @@ CHAPTER_HEADINGS = [
     "速度的计算",
     "动能的计算",
     "位能的计算",
+    "拉格朗日函数的建立",
+    "动力学方程的推导",
 ]
 
 
