@@ -2,18 +2,27 @@
 
 One module per job; import the one you need, e.g. ``from dynlib import inertia``.
 
-- ``dynlib.inertia``   section 3.1: moments of inertia, inertia tensors, pseudo-inertia
-- ``dynlib.lagrange``  section 3.2: Lagrange's equations and the manipulator form
-- ``dynlib.models``    section 3.2: the spring-mass-damper, the pendulum, the two-link arm
-- ``dynlib.simulate``  forward and inverse dynamics, numerically, for any model
-- ``dynlib.chain``     section 3.3: serial chains from DH tables, the trace form step by step
-- ``dynlib.rnea``      recursive Newton-Euler, for NumPy batches of states and for SymPy
-- ``dynlib.robots``    published arms (PUMA 560, Stanford arm, ...) with cited parameters
-- ``dynlib.draw``      figures of bodies (disc, rod, box and its principal axes)
-- ``dynlib.animate``   drawing and animating planar arms and pendulums
-- ``dynlib.plots``     torque splits, phase portraits, energy plots
-- ``dynlib.notebook``  the set-up and display helpers every notebook uses
-- ``dynlib.grading``   the exercise grader (command ``dynlib-grade``)
+- ``dynlib.inertia``      section 3.1: moments of inertia, inertia tensors, pseudo-inertia
+- ``dynlib.lagrange``     section 3.2: Lagrange's equations and the manipulator form
+- ``dynlib.models``       section 3.2: the spring-mass-damper, the pendulum, the two-link arm
+- ``dynlib.generated``    the numeric-model protocol and the one class of compiled models
+- ``dynlib.simulate``     forward and inverse dynamics, numerically, for any model
+- ``dynlib.description``  section 3.3: links and the frozen description of a serial chain
+- ``dynlib.kinematics``   the 4x4 transforms of a chain, below every algorithm
+- ``dynlib.trace_form``   the chapter's five steps and trace terms (one-based indices)
+- ``dynlib.newton_euler`` the chain-level Newton-Euler algorithms (mass matrix, bias, gravity)
+- ``dynlib.rnea``         recursive Newton-Euler, for NumPy batches of states and for SymPy
+- ``dynlib.codegen``      closed forms, compiled chains, operation counts
+- ``dynlib.crosscheck``   the same chain in Pinocchio
+- ``dynlib.chain``        ``SerialChain``: one face over the above
+- ``dynlib.robots``       published arms (PUMA 560, Stanford arm, ...) with cited parameters
+- ``dynlib.checks``       argument checks, one message style
+- ``dynlib.draw``         figures: bodies, Fig 3-5, chains from DH tables; the box explorer
+- ``dynlib.animate``      drawing and animating planar arms and pendulums
+- ``dynlib.plots``        torque splits, phase portraits, energy plots
+- ``dynlib.notebook``     the set-up, display and live-widget helpers every notebook uses
+- ``dynlib.wheel``        the wheel of dynlib, for the book's download and the autograder
+- ``dynlib.grading``      the exercise grader (command ``dynlib-grade``)
 """
 
 __version__ = "0.1.0"
