@@ -67,7 +67,7 @@ def grade(autograder, notebook, metadata):
 def test_zip_holds_the_scripts_key_wheel_and_pins_at_its_top(autograder):
     names = autograder["names"]
     assert {"setup.sh", "run_autograder", "key.json", "requirements.txt"} <= set(names)
-    assert any(n.startswith("dynlib-") and n.endswith(".whl") for n in names)
+    assert any(n.startswith("robot_dynamics_executable-") and n.endswith(".whl") for n in names)
     assert all("/" not in n for n in names)
     pins = (autograder["root"] / "source" / "requirements.txt").read_text().split()
     assert all("==" in p for p in pins) and any(p.lower().startswith("sympy==") for p in pins)

@@ -26,7 +26,21 @@ from ..wheel import build_wheel
 
 # What the grader needs in the autograder's environment: the package's own dependencies
 # (with ipykernel for the kernels), and everything those need in turn.
-NEEDED = ("sympy", "numpy", "scipy", "matplotlib", "ipywidgets", "nbformat", "nbclient", "pyyaml", "ipykernel")
+DISTRIBUTION = "robot-dynamics-executable"  # dynlib's distribution name (pyproject.toml)
+
+
+def grader_requirements():
+    """The names of what the grader needs: dynlib's dependencies with its ``grading`` extra, and
+    the kernel that runs the notebooks."""
+    from packaging.requirements import Requirement
+
+    names = ["ipykernel"]
+    for text in metadata.requires(DISTRIBUTION) or []:
+        req = Requirement(text)
+        if req.marker is None or req.marker.evaluate({"extra": "grading"}):
+            names.append(req.name)
+    return tuple(names)
+
 
 SETUP_SH = r"""#!/usr/bin/env bash
 # Gradescope runs this once, in the folder the zip was unpacked in, to build the image.
@@ -48,7 +62,8 @@ command -v bwrap >/dev/null 2>&1 || as_root_apt bubblewrap
 "$PYTHON" -m venv --help >/dev/null 2>&1 || as_root_apt python3-venv
 "$PYTHON" -m venv "$ROOT/venv"
 "$ROOT/venv/bin/python" -m pip install --quiet --disable-pip-version-check -r "$SOURCE/requirements.txt"
-"$ROOT/venv/bin/python" -m pip install --quiet --disable-pip-version-check --no-deps "$SOURCE"/dynlib-*.whl
+"$ROOT/venv/bin/python" -m pip install --quiet --disable-pip-version-check --no-deps \
+    "$SOURCE"/robot_dynamics_executable-*.whl
 echo "setup.sh: the autograder is installed in $ROOT/venv"
 """
 
@@ -62,11 +77,11 @@ exec "$ROOT/venv/bin/python" -m dynlib.grading.gradescope "$ROOT" "$ROOT/source/
 """
 
 
-def pinned_requirements(names=NEEDED):
+def pinned_requirements(names=None):
     """``name==version`` lines for ``names`` and all they require, as installed here (sorted)."""
     from packaging.requirements import Requirement
 
-    pins, todo = {}, list(names)
+    pins, todo = {}, list(names if names is not None else grader_requirements())
     while todo:
         name = todo.pop()
         key = re.sub(r"[-_.]+", "-", name).lower()
