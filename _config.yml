@@ -60,6 +60,9 @@ sphinx:
     # The scroll box and edge cue of a display equation that cannot break, on every page.
     html_static_path: [book/_static]
     html_css_files: [math.css]
+    # A cell's Markdown output (a table of numbers from the same run) is read as MyST, so its
+    # $...$ math is typeset like the prose's.
+    nb_render_markdown_format: myst
     # The HTML book is static: show a widget's still picture, not a dead widget view.
     nb_mime_priority_overrides:
       - ["html", "application/vnd.jupyter.widget-view+json", null]

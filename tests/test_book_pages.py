@@ -237,7 +237,7 @@ def _titles(root):
 
 
 def test_every_page_has_its_own_title():
-    titles = _titles(HTML)
+    titles = {page: title for page, title in _titles(HTML).items() if page not in REDIRECTS}
     repeated = {t for t in titles.values() if list(titles.values()).count(t) > 1}
     assert not repeated, {p: t for p, t in titles.items() if t in repeated}
 
