@@ -38,7 +38,7 @@ book-zh: $(STAMP) $(NODE_STAMP)
 
 # After editing an English page: extract its messages and merge them into its Chinese catalogue
 # (new messages empty, changed ones marked fuzzy), then translate them; see CONTRIBUTING.md.
-translations: $(STAMP)
+translations: $(STAMP) $(NODE_STAMP)
 	rm -rf _build/gettext
 	$(PY) tools/zh_edition.py pot _build/gettext
 	$(VENV)/bin/sphinx-intl update --pot-dir _build/gettext --locale-dir locale --language zh_CN --no-obsolete
@@ -53,7 +53,7 @@ lint: $(STAMP)
 # Tests that need the built book (test-book builds it) are left to the later targets.
 AFTER_BOOK := tests/test_book_pages.py tests/test_search.py tests/test_lab.py tests/test_run_elsewhere.py
 
-test-lib: $(STAMP) bwrap
+test-lib: $(STAMP) $(NODE_STAMP) bwrap
 	$(PY) -m pytest -n $(JOBS) -q tests dynlib $(addprefix --ignore=,$(AFTER_BOOK))
 
 test-notebooks: $(STAMP)

@@ -24,10 +24,15 @@ SOLUTIONS = os.path.join(
     os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "exercises", "src", "ex_3_1_inertia.ipynb"
 )  # beside the dynlib package the kernel does see
 BOX_PROBE = f"""
+import sys as _sys
+import dynlib as _dynlib
 scratch_private = 1
+# /tmp holds the way down to what the box mounts back (the kernel's own folder, and dynlib and
+# Python when they live under /tmp, as in a clone there), and nothing else
+_mounted = {{path.split("/")[2] for path in (os.getcwd(), _dynlib.__file__, _sys.prefix, _sys.base_prefix)
+            if path.startswith("/tmp/")}}
 for place in ("/dev/shm", "/var/tmp", "/run/lock", "/tmp"):
-    # /tmp holds the way down to the kernel's own folder, and nothing else
-    scratch_private *= int(os.listdir(place) == ([os.getcwd().split("/")[2]] if place == "/tmp" else []))
+    scratch_private *= int(set(os.listdir(place)) == (_mounted if place == "/tmp" else set()))
     with open(os.path.join(place, {TOKEN!r}), "w") as handle:
         handle.write("x")
 processes = len([p for p in os.listdir("/proc") if p.isdigit()])
