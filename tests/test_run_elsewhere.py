@@ -36,11 +36,13 @@ except CellExecutionError:
 """
 
 
-def offered_notebooks():
-    """The .ipynb files the pages' download buttons link, as paths under the built site."""
+def offered_notebooks(edition=""):
+    """The .ipynb files the download buttons of one edition's pages link (``edition`` "" for the
+    English one, "zh/" for the Chinese one), as paths under the built site."""
     found = set()
-    for page in HTML.rglob("*.html"):
-        if "_static" in page.parts:
+    for page in (HTML / edition).rglob("*.html"):
+        relative = page.relative_to(HTML).as_posix()
+        if "_static" in page.parts or (edition == "" and relative.startswith("zh/")):
             continue
         for link in re.findall(
             r'<a href="([^"]+\.ipynb)"[^>]*btn-download-source-button', page.read_text(encoding="utf-8")
@@ -90,10 +92,21 @@ def run_notebook(environment, relative):
     )
 
 
-def test_the_book_offers_every_chapter_and_exercise():
-    offered = offered_notebooks()
+@pytest.mark.parametrize("edition", ["", "zh/"])
+def test_the_book_offers_every_chapter_and_exercise(edition):
+    offered = offered_notebooks(edition)
     assert len([p for p in offered if "/chapters/" in f"/{p}"]) == len(list(ROOT.glob("chapters/*.ipynb")))
     assert len([p for p in offered if "/exercises/" in f"/{p}"]) == len(list(ROOT.glob("exercises/*.ipynb")))
+
+
+def test_both_editions_offer_the_same_notebooks():
+    """The Chinese edition's buttons give the same notebooks (the English sources), so running
+    the English edition's set runs both."""
+    english = offered_notebooks()
+    chinese = offered_notebooks("zh/")
+    assert [p.removeprefix("zh/") for p in chinese] == english
+    for path in english:
+        assert (HTML / "zh" / path).read_bytes() == (HTML / path).read_bytes(), path
 
 
 def test_without_dynlib_the_first_cell_says_how_to_install_it(environment):
