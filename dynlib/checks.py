@@ -145,3 +145,82 @@ def real_scalar(name: str, value: object) -> sp.Expr:
     if not isinstance(expr, sp.Expr) or expr.is_real is False:
         raise ValueError(f"{name}: expected a real scalar, got {value!r}")
     return expr
+
+
+def positive_scalar(name: str, value: object) -> sp.Expr:
+    """``value`` as a real SymPy expression that is not known to be zero or negative.
+
+    A symbol with no assumptions is accepted (it may stand for a positive length); one whose
+    assumptions make it non-positive is refused.
+
+    >>> M = sp.Symbol("M", positive=True)
+    >>> positive_scalar("mass", M)
+    M
+    >>> positive_scalar("mass", -M)
+    Traceback (most recent call last):
+    ...
+    ValueError: mass: expected a positive value, got -M
+    """
+    expr = real_scalar(name, value)
+    if expr.is_positive is False:
+        raise ValueError(f"{name}: expected a positive value, got {expr}")
+    return expr
+
+
+def nonnegative_scalar(name: str, value: object) -> sp.Expr:
+    """``value`` as a real SymPy expression that is not known to be negative.
+
+    >>> nonnegative_scalar("moment_com", 0)
+    0
+    >>> nonnegative_scalar("moment_com", -1)
+    Traceback (most recent call last):
+    ...
+    ValueError: moment_com: expected a non-negative value, got -1
+    """
+    expr = real_scalar(name, value)
+    if expr.is_nonnegative is False:
+        raise ValueError(f"{name}: expected a non-negative value, got {expr}")
+    return expr
+
+
+def real_matrix(name: str, value: object, shape: tuple[int, int]) -> sp.Matrix:
+    """``value`` as a SymPy Matrix of the given shape with entries not known to be complex.
+
+    >>> real_matrix("inertia", [[1, 0], [0, 1]], (2, 2))
+    Matrix([
+    [1, 0],
+    [0, 1]])
+    >>> real_matrix("inertia", [[1, 0], [0, 1]], (3, 3))
+    Traceback (most recent call last):
+    ...
+    ValueError: inertia: expected a 3x3 matrix, got shape (2, 2)
+    """
+    try:
+        matrix = sp.Matrix(value)
+    except (sp.SympifyError, TypeError, ValueError):
+        raise ValueError(f"{name}: expected a {shape[0]}x{shape[1]} matrix, got {value!r}") from None
+    if matrix.shape != shape:
+        raise ValueError(f"{name}: expected a {shape[0]}x{shape[1]} matrix, got shape {matrix.shape}")
+    for entry in matrix:
+        if entry.is_real is False:
+            raise ValueError(f"{name}: expected real entries, got {entry}")
+    return matrix
+
+
+def vector3(name: str, value: object) -> sp.Matrix:
+    """``value`` as a 3x1 SymPy column of real scalars (a row or a column is accepted).
+
+    >>> vector3("offset", (1, 0, 0)).T
+    Matrix([[1, 0, 0]])
+    >>> vector3("offset", (1, 0))
+    Traceback (most recent call last):
+    ...
+    ValueError: offset: expected a 3-vector, got shape (2, 1)
+    """
+    try:
+        column = sp.Matrix(value)
+    except (sp.SympifyError, TypeError, ValueError):
+        raise ValueError(f"{name}: expected a 3-vector, got {value!r}") from None
+    if column.shape not in ((3, 1), (1, 3)):
+        raise ValueError(f"{name}: expected a 3-vector, got shape {column.shape}")
+    return column.reshape(3, 1).applyfunc(lambda entry: real_scalar(name, entry))

@@ -86,17 +86,10 @@ class Link:
         joint = _JOINTS.get(str(self.joint).lower())
         if joint is None:
             raise ValueError(f"{label}: joint must be 'revolute' or 'prismatic', got {self.joint!r}")
-        mass = checks.real_scalar(f"{label}: mass", self.mass)
-        if mass.is_positive is False:
-            raise ValueError(f"{label}: mass must be positive, got {mass}")
-        try:
-            com = sp.ImmutableMatrix(self.com).reshape(3, 1)
-        except (ValueError, TypeError, sp.SympifyError):
-            raise ValueError(f"{label}: com must be a 3-vector, got {self.com!r}") from None
+        mass = checks.positive_scalar(f"{label}: mass", self.mass)
+        com = sp.ImmutableMatrix(checks.vector3(f"{label}: com", self.com))
         inertia = check_inertia(self.inertia, name=f"{label}: inertia", triangle=self.physical)
-        actuator = checks.real_scalar(f"{label}: actuator_inertia", self.actuator_inertia)
-        if actuator.is_negative:
-            raise ValueError(f"{label}: actuator_inertia must be non-negative, got {actuator}")
+        actuator = checks.nonnegative_scalar(f"{label}: actuator_inertia", self.actuator_inertia)
         for name, value in (
             ("dh", row),
             ("joint", joint),

@@ -20,59 +20,14 @@ rejected, a symbol with no assumptions is accepted.
 import numpy as np
 import sympy as sp
 
+from dynlib import checks
+
 _COMPONENTS = ("xx", "yy", "zz", "xy", "xz", "yz")
 # Relative tolerance for numeric (floating-point) tensors and rotations.
 _TOL = 1e-9
 
 
-# --- argument checks -------------------------------------------------------------------
-
-
-def _scalar(value, name):
-    try:
-        expr = sp.sympify(value)
-    except (sp.SympifyError, TypeError):
-        raise ValueError(f"{name} must be a number or a SymPy expression, got {value!r}") from None
-    if not isinstance(expr, sp.Expr) or expr.is_real is False:
-        raise ValueError(f"{name} must be a real scalar, got {value!r}")
-    return expr
-
-
-def _positive(value, name):
-    expr = _scalar(value, name)
-    if expr.is_positive is False:
-        raise ValueError(f"{name} must be positive, got {expr}")
-    return expr
-
-
-def _nonnegative(value, name):
-    expr = _scalar(value, name)
-    if expr.is_nonnegative is False:
-        raise ValueError(f"{name} must be non-negative, got {expr}")
-    return expr
-
-
-def _matrix(value, shape, name):
-    try:
-        matrix = sp.Matrix(value)
-    except (sp.SympifyError, TypeError, ValueError):
-        raise ValueError(f"{name} must be a {shape[0]}x{shape[1]} matrix, got {value!r}") from None
-    if matrix.shape != shape:
-        raise ValueError(f"{name} must be a {shape[0]}x{shape[1]} matrix, got shape {matrix.shape}")
-    for entry in matrix:
-        if entry.is_real is False:
-            raise ValueError(f"{name} must have real entries, got {entry}")
-    return matrix
-
-
-def _vector3(value, name):
-    try:
-        vector = sp.Matrix(value)
-    except (sp.SympifyError, TypeError, ValueError):
-        raise ValueError(f"{name} must be a 3-vector, got {value!r}") from None
-    if vector.shape not in ((3, 1), (1, 3)):
-        raise ValueError(f"{name} must be a 3-vector, got shape {vector.shape}")
-    return vector.reshape(3, 1).applyfunc(lambda e: _scalar(e, name))
+# --- argument checks (the scalar and shape checks are dynlib.checks) -------------------
 
 
 def _symmetric(matrix, name):
@@ -156,7 +111,7 @@ def check_inertia(tensor: object, name: str = "inertia", triangle: bool = True) 
     >>> check_inertia([[1, 0, 0], [0, 1, 0], [0, 0, 3]], triangle=False)[2, 2]
     3
     """
-    matrix = _symmetric(_matrix(tensor, (3, 3), name), name)
+    matrix = _symmetric(checks.real_matrix(name, tensor, (3, 3)), name)
     if _is_numeric(matrix):
         _check_numeric_moments(np.linalg.eigvalsh(np.array(matrix.evalf(), dtype=float)), name, triangle)
     else:
@@ -205,7 +160,7 @@ def check_rotation(rotation: object, name: str = "rotation") -> sp.Matrix:
     ...
     ValueError: rotation must have determinant +1 (a reflection is not a rotation), got -1
     """
-    matrix = _matrix(rotation, (3, 3), name)
+    matrix = checks.real_matrix(name, rotation, (3, 3))
     defect = matrix.T * matrix - sp.eye(3)
     if not all(_vanishes(e, 1) for e in defect):
         raise ValueError(f"{name} must be orthonormal (R^T R = E), got {matrix.tolist()}")
@@ -235,9 +190,9 @@ def body_integral(integrand: object, density: object, region: object, jacobian: 
     L**2*M/3
     """
     limits = _check_region(region)
-    integrand = _scalar(integrand, "integrand")
-    density = _scalar(density, "density")
-    jacobian = _scalar(jacobian, "jacobian")
+    integrand = checks.real_scalar("integrand", integrand)
+    density = checks.real_scalar("density", density)
+    jacobian = checks.real_scalar("jacobian", jacobian)
     return sp.simplify(sp.integrate(integrand * density * jacobian, *limits))
 
 
@@ -269,7 +224,7 @@ def disc_moment(mass: object, radius: object) -> sp.Expr:
     >>> disc_moment(M, R)
     M*R**2/2
     """
-    mass, radius = _positive(mass, "mass"), _positive(radius, "radius")
+    mass, radius = checks.positive_scalar("mass", mass), checks.positive_scalar("radius", radius)
     r, theta = sp.Dummy("r", positive=True), sp.Dummy("theta", real=True)
     return moment_of_inertia(r**2, mass / (sp.pi * radius**2), [(r, 0, radius), (theta, 0, 2 * sp.pi)], r)
 
@@ -287,8 +242,8 @@ def rod_moment(mass: object, length: object, axis_at: object = 0) -> sp.Expr:
     >>> rod_moment(M, L, axis_at=L / 2)
     L**2*M/3
     """
-    mass, length = _positive(mass, "mass"), _positive(length, "length")
-    axis_at = _scalar(axis_at, "axis_at")
+    mass, length = checks.positive_scalar("mass", mass), checks.positive_scalar("length", length)
+    axis_at = checks.real_scalar("axis_at", axis_at)
     x = sp.Dummy("x", real=True)
     return moment_of_inertia((x - axis_at) ** 2, mass / length, [(x, -length / 2, length / 2)])
 
@@ -306,9 +261,9 @@ def parallel_axis_moment(moment_com: object, mass: object, distance: object) -> 
     >>> parallel_axis_moment(M * L**2 / 12, M, L / 2)
     L**2*M/3
     """
-    moment_com = _nonnegative(moment_com, "moment_com")
-    mass = _positive(mass, "mass")
-    distance = _scalar(distance, "distance")
+    moment_com = checks.nonnegative_scalar("moment_com", moment_com)
+    mass = checks.positive_scalar("mass", mass)
+    distance = checks.real_scalar("distance", distance)
     return sp.simplify(moment_com + mass * distance**2)
 
 
@@ -343,7 +298,7 @@ def inertia_components(density: object, region: object, position: object = None,
         if len(limits) != 3:
             raise ValueError(f"position is needed unless region has exactly three variables, got {len(limits)}")
         position = [item[0] for item in limits]
-    x, y, z = _vector3(position, "position")
+    x, y, z = checks.vector3("position", position)
     integrands = {"xx": y**2 + z**2, "yy": x**2 + z**2, "zz": x**2 + y**2, "xy": x * y, "xz": x * z, "yz": y * z}
     return {key: body_integral(integrands[key], density, limits, jacobian) for key in _COMPONENTS}
 
@@ -363,7 +318,7 @@ def tensor_from_components(components: object) -> sp.Matrix:
     missing = [key for key in _COMPONENTS if key not in components]
     if missing:
         raise ValueError(f"components must give {', '.join(_COMPONENTS)}; missing {', '.join(missing)}")
-    c = {key: _scalar(components[key], f"components[{key!r}]") for key in _COMPONENTS}
+    c = {key: checks.real_scalar(f"components[{key!r}]", components[key]) for key in _COMPONENTS}
     return sp.Matrix([[c["xx"], -c["xy"], -c["xz"]], [-c["xy"], c["yy"], -c["yz"]], [-c["xz"], -c["yz"], c["zz"]]])
 
 
@@ -402,8 +357,8 @@ def box_inertia(mass: object, width: object, length: object, height: object, abo
     >>> box_inertia(M, W, L, H, about="corner")[0, 1]
     -L*M*W/4
     """
-    mass = _positive(mass, "mass")
-    sides = [_positive(value, key) for value, key in ((width, "width"), (length, "length"), (height, "height"))]
+    mass = checks.positive_scalar("mass", mass)
+    sides = [checks.positive_scalar(*side) for side in (("width", width), ("length", length), ("height", height))]
     if about not in ("centre", "corner"):
         raise ValueError(f"about must be 'centre' or 'corner', got {about!r}")
     coords = [sp.Dummy(axis, real=True) for axis in "xyz"]
@@ -424,7 +379,7 @@ def rod_inertia(mass: object, length: object) -> sp.Matrix:
     [0, L**2*M/12,         0],
     [0,         0, L**2*M/12]])
     """
-    mass, length = _positive(mass, "mass"), _positive(length, "length")
+    mass, length = checks.positive_scalar("mass", mass), checks.positive_scalar("length", length)
     x = sp.Dummy("x", real=True)
     return inertia_tensor(mass / length, [(x, -length / 2, length / 2)], position=(x, 0, 0))
 
@@ -441,7 +396,7 @@ def disc_inertia(mass: object, radius: object) -> sp.Matrix:
     [       0, M*R**2/4,        0],
     [       0,        0, M*R**2/2]])
     """
-    mass, radius = _positive(mass, "mass"), _positive(radius, "radius")
+    mass, radius = checks.positive_scalar("mass", mass), checks.positive_scalar("radius", radius)
     r, theta = sp.Dummy("r", positive=True), sp.Dummy("theta", real=True)
     position = (r * sp.cos(theta), r * sp.sin(theta), 0)
     return inertia_tensor(mass / (sp.pi * radius**2), [(r, 0, radius), (theta, 0, 2 * sp.pi)], position, jacobian=r)
@@ -470,8 +425,8 @@ def parallel_axis(inertia_com: object, mass: object, offset: object) -> sp.Matri
     (M*(H**2 + L**2)/3, -L*M*W/4)
     """
     inertia_com = check_inertia(inertia_com, "inertia_com")
-    mass = _positive(mass, "mass")
-    p = _vector3(offset, "offset")
+    mass = checks.positive_scalar("mass", mass)
+    p = checks.vector3("offset", offset)
     shift = mass * ((p.T * p)[0, 0] * sp.eye(3) - p * p.T)
     return (inertia_com + shift).applyfunc(sp.simplify)
 
@@ -645,8 +600,8 @@ def pseudo_inertia(mass: object, com: object, inertia: object, triangle: bool = 
     [     0, 0, 0,   0],
     [   a*m, 0, 0,   m]])
     """
-    mass = _positive(mass, "mass")
-    c = _vector3(com, "com")
+    mass = checks.positive_scalar("mass", mass)
+    c = checks.vector3("com", com)
     inertia = check_inertia(inertia, triangle=triangle)
     spread = inertia.trace() / 2 * sp.eye(3) - inertia + mass * c * c.T
     top = spread.row_join(mass * c)
@@ -670,7 +625,7 @@ def inertia_from_pseudo(J: object) -> tuple:
     [0, 1, 0],
     [0, 0, 1]]))
     """
-    J = _symmetric(_matrix(J, (4, 4), "J"), "J")
+    J = _symmetric(checks.real_matrix("J", J, (4, 4)), "J")
     mass = J[3, 3]
     if mass.is_positive is False:
         raise ValueError(f"J[3, 3] is the mass and must be positive, got {mass}")

@@ -182,12 +182,12 @@ def test_stanford_arm_trace_and_rnea_agree(random_states):
     [
         (dict(dh=(0, 0, 1)), "dh must be 4 values"),
         (dict(dh=(0, 0, 1, 0), joint="spherical"), "joint must be 'revolute' or 'prismatic'"),
-        (dict(dh=(0, 0, 1, 0), mass=0), "mass must be positive"),
-        (dict(dh=(0, 0, 1, 0), mass=-2.0), "mass must be positive"),
+        (dict(dh=(0, 0, 1, 0), mass=0), "mass: expected a positive value"),
+        (dict(dh=(0, 0, 1, 0), mass=-2.0), "mass: expected a positive value"),
         (dict(dh=(0, 0, 1, 0), inertia=np.diag([1.0, 1.0, 3.0])), "triangle inequality"),
         (dict(dh=(0, 0, 1, 0), inertia=[[1, 0.5, 0], [0, 1, 0], [0, 0, 1]]), "symmetric"),
         (dict(dh=(0, 0, 1, 0), inertia=np.diag([1.0, -1.0, 1.0]), physical=False), "positive semi-definite"),
-        (dict(dh=(0, 0, 1, 0), com=(1, 2)), "com must be a 3-vector"),
+        (dict(dh=(0, 0, 1, 0), com=(1, 2)), "com: expected a 3-vector"),
     ],
 )
 def test_bad_link_raises_naming_link(kwargs, message):
