@@ -154,13 +154,10 @@ def forward_dynamics_trajectory(
 
     Example: a unit mass on a unit spring (``qdd = -q``) swings as ``cos t``.
 
-    >>> class Spring(MatrixModel):  # a unit mass on a spring of stiffness k: qdd = -k q
-    ...     n = 1
-    ...     def __init__(self, k): self.k = k
-    ...     def mass_matrix(self, q): return np.ones(np.shape(q) + (1,))
-    ...     def bias(self, q, qd): return self.k * np.asarray(q, dtype=float)
-    ...     def energy(self, q, qd): return (self.k * np.sum(np.square(q), -1) + np.sum(np.square(qd), -1)) / 2
-    >>> path = forward_dynamics_trajectory(Spring(k=1.0), [1.0], [0.0], np.linspace(0, np.pi, 3))
+    >>> from dynlib.lagrange import numeric_model
+    >>> from dynlib.models import spring_mass_damper
+    >>> spring = numeric_model(spring_mass_damper(), {"M1": 1.0, "k": 1.0, "c": 0.0, "g": 0.0})
+    >>> path = forward_dynamics_trajectory(spring, [1.0], [0.0], np.linspace(0, np.pi, 3))
     >>> np.round(path.q[:, 0], 8)
     array([ 1.,  0., -1.])
     """
@@ -191,13 +188,12 @@ def forward_dynamics_trajectory(
 def forward_dynamics(model: NumericModelProtocol, q: object, qd: object, tau: object) -> np.ndarray:
     """The accelerations ``qdd`` solving ``M(q) qdd + bias(q, qd) = tau``, for one state.
 
-    >>> class Spring(MatrixModel):  # a unit mass on a spring of stiffness k: qdd = -k q
-    ...     n = 1
-    ...     def __init__(self, k): self.k = k
-    ...     def mass_matrix(self, q): return np.ones(np.shape(q) + (1,))
-    ...     def bias(self, q, qd): return self.k * np.asarray(q, dtype=float)
-    ...     def energy(self, q, qd): return (self.k * np.sum(np.square(q), -1) + np.sum(np.square(qd), -1)) / 2
-    >>> forward_dynamics(Spring(k=4.0), [0.5], [0.0], [1.0])
+    Example: the spring of 3.2.1 with ``M1 = 1``, ``k = 4``: ``qdd = tau - k q = 1 - 2``.
+
+    >>> from dynlib.lagrange import numeric_model
+    >>> from dynlib.models import spring_mass_damper
+    >>> spring = numeric_model(spring_mass_damper(), {"M1": 1.0, "k": 4.0, "c": 0.0, "g": 0.0})
+    >>> forward_dynamics(spring, [0.5], [0.0], [1.0])
     array([-1.])
     """
     model = _model(model)
@@ -225,13 +221,12 @@ def inverse_dynamics(model: NumericModelProtocol, q: object, qd: object, qdd: ob
         If the model is not a numeric model, or the three arrays differ in shape or hold
         non-finite values.
 
-    >>> class Spring(MatrixModel):  # a unit mass on a spring of stiffness k: qdd = -k q
-    ...     n = 1
-    ...     def __init__(self, k): self.k = k
-    ...     def mass_matrix(self, q): return np.ones(np.shape(q) + (1,))
-    ...     def bias(self, q, qd): return self.k * np.asarray(q, dtype=float)
-    ...     def energy(self, q, qd): return (self.k * np.sum(np.square(q), -1) + np.sum(np.square(qd), -1)) / 2
-    >>> inverse_dynamics(Spring(k=3.0), [[1.0], [0.0]], [[0.0], [0.0]], [[0.0], [1.0]])
+    Example: the spring of 3.2.1 with ``M1 = 1``, ``k = 3``: ``tau = qdd + k q``.
+
+    >>> from dynlib.lagrange import numeric_model
+    >>> from dynlib.models import spring_mass_damper
+    >>> spring = numeric_model(spring_mass_damper(), {"M1": 1.0, "k": 3.0, "c": 0.0, "g": 0.0})
+    >>> inverse_dynamics(spring, [[1.0], [0.0]], [[0.0], [0.0]], [[0.0], [1.0]])
     array([[3.],
            [1.]])
     """
@@ -330,13 +325,10 @@ def simulated_period(
 
     Example: a unit mass on a spring of stiffness 4 (``qdd = -4 q``) has period ``pi``.
 
-    >>> class Spring(MatrixModel):  # a unit mass on a spring of stiffness k: qdd = -k q
-    ...     n = 1
-    ...     def __init__(self, k): self.k = k
-    ...     def mass_matrix(self, q): return np.ones(np.shape(q) + (1,))
-    ...     def bias(self, q, qd): return self.k * np.asarray(q, dtype=float)
-    ...     def energy(self, q, qd): return (self.k * np.sum(np.square(q), -1) + np.sum(np.square(qd), -1)) / 2
-    >>> round(simulated_period(Spring(k=4.0), 0.1, duration=2.0) / np.pi, 8)
+    >>> from dynlib.lagrange import numeric_model
+    >>> from dynlib.models import spring_mass_damper
+    >>> spring = numeric_model(spring_mass_damper(), {"M1": 1.0, "k": 4.0, "c": 0.0, "g": 0.0})
+    >>> round(simulated_period(spring, 0.1, duration=2.0) / np.pi, 8)
     1.0
     """
     if "damping" in options:
