@@ -1,6 +1,6 @@
 """Time from a slider move to the new figure, in JupyterLab, measured in the browser.
 
-    .venv/bin/python benchmarks/bench_lab_widget.py
+    .venv/bin/python benchmarks/bench_lab_widget.py [NOTEBOOK ...]   (default: all three)
 
 JupyterLab (headless Chromium, via tools/lab_session.py) serves a copy of chapters/; each
 notebook with a live figure is opened and Run All; then one slider of each figure is moved
@@ -8,9 +8,15 @@ one step at a time by the keyboard, alternately right and left. A move's time ru
 browser's keydown event to the moment the figure's new PNG is decoded and ready to paint, so
 it includes the widget message to the kernel, the simulation and drawing there, and the PNG's
 way back. Before it prints, it checks each move changed the slider's readout and the picture.
-Prints the median per notebook and over all moves. Goal: median under 300 ms.
+Prints the median per notebook, the slowest of them (goal: under 300 ms) and the median of
+all moves, with the load average (the machine may be shared).
+
+First it times a floor: a live figure whose ``draw`` only hands back one of two pictures of
+the box explorer rendered beforehand, so its time is the way to the kernel and back, the
+browser's decoding and JupyterLab's overhead, which no widget's drawing can remove.
 """
 
+import os
 import shutil
 import statistics
 import sys
@@ -21,8 +27,33 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tools"))
 
 import lab_session  # noqa: E402
+import nbformat  # noqa: E402
 
 NOTEBOOKS = ("3_1_2_inertia_tensor", "3_2_2_pendulum", "3_2_3_two_link_simulation")
+FLOOR = "round_trip_floor"
+FLOOR_CELLS = (
+    """import ipywidgets
+import dynlib.notebook
+from dynlib import draw
+
+dynlib.notebook.setup()
+plot = draw.BoxFramePlot()
+pictures = []
+for x0 in (0.0, 0.01):
+    plot.update(0.3, 0.5, 0.2, (x0, 0.0, 0.0))
+    pictures.append(plot._repr_png_())
+
+
+class Drawn:
+    def __init__(self, png):
+        self.png = png
+
+    def _repr_png_(self):
+        return self.png""",
+    """slider = ipywidgets.FloatSlider(value=0.0, min=0.0, max=1.0, step=0.01, description="x")
+live = dynlib.notebook.live_figure(lambda x: Drawn(pictures[round(100 * x) % 2]), {"x": slider})
+dynlib.notebook.show_interactive(live)""",
+)
 WARM_UP, MOVES = 2, 15
 # Resolves, for the next keydown, to the ms until the figure's new src is decoded.
 ARM_TIMER = """img => { window.dynlibMove = new Promise(resolve => {
@@ -55,31 +86,41 @@ def time_moves(page, figure):
     return times
 
 
-def main():
-    everything = []
+def main(names):
+    unknown = sorted(set(names) - set(NOTEBOOKS))
+    if unknown:
+        raise SystemExit(f"unknown notebook {unknown[0]!r}; choose from {', '.join(NOTEBOOKS)}")
+    medians, everything = {}, []
+    print(f"load average before: {' '.join(f'{v:.2f}' for v in os.getloadavg())} ({os.cpu_count()} CPUs)")
     with tempfile.TemporaryDirectory(prefix="bench-lab-") as folder:
         tree = Path(folder) / "tree"
         shutil.copytree(ROOT / "chapters", tree / "chapters", ignore=shutil.ignore_patterns(".ipynb_checkpoints"))
+        floor = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(cell) for cell in FLOOR_CELLS])
+        # the chapters' kernel, so that JupyterLab starts it without asking
+        floor.metadata = nbformat.read(tree / "chapters" / f"{NOTEBOOKS[0]}.ipynb", as_version=4).metadata
+        nbformat.write(floor, tree / "chapters" / f"{FLOOR}.ipynb")
         with lab_session.lab_server(tree) as server, lab_session.lab_browser(server) as context:
-            for name in NOTEBOOKS:
+            for name in (FLOOR, *(names or NOTEBOOKS)):
                 page = lab_session.open_notebook(context, server, f"chapters/{name}.ipynb")
                 lab_session.run_all(page)
                 if lab_session.stderr_outputs(page):
                     raise SystemExit(f"{name}: a cell shows an error; no time printed")
                 figure = page.locator(".jupyter-widgets.widget-hbox:has(> img.widget-image)").first
                 times = time_moves(page, figure)
-                everything += times
+                lab_session.close_notebook(page, server)
                 print(
                     f"{name:28s} median of {MOVES}: {statistics.median(times):6.0f} ms  "
                     f"(min {min(times):.0f}, max {max(times):.0f})",
                     flush=True,
                 )
-                lab_session.close_notebook(page, server)
-    print(
-        f"slider move to new figure, median of all {len(everything)} moves: "
-        f"{statistics.median(everything):6.0f} ms   (goal < 300 ms)"
-    )
+                if name != FLOOR:
+                    medians[name] = statistics.median(times)
+                    everything += times
+    print(f"load average after:  {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
+    slowest = max(medians, key=medians.get)
+    print(f"slowest widget, {slowest}: median {medians[slowest]:.0f} ms   (goal < 300 ms)")
+    print(f"slider move to new figure, median of all {len(everything)} moves: {statistics.median(everything):6.0f} ms")
 
 
 if __name__ == "__main__":
-    main()
+    main(sys.argv[1:])

@@ -6,11 +6,11 @@ want to find carry a ``gid``: ``"edge"`` for the box's edges, ``"frame-x"`` etc.
 frame's axes, ``"principal-1"`` etc. for principal axes, ``"axis"`` for an axis of rotation.
 
 :func:`box_explorer` is the one interactive figure: sliders for the box's edges and the
-frame's origin, for :func:`dynlib.notebook.show_interactive`.
+frame's origin, for :func:`dynlib.notebook.show_interactive`; its figure, :class:`BoxFramePlot`,
+is made once and updated in place.
 """
 
 import functools
-import io
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -440,21 +440,6 @@ def planar_chain_figure(chain, q, gravity=True, title=None):
     return fig
 
 
-def figure_png(fig):
-    """Render a figure to PNG bytes and close it, e.g. for an ``ipywidgets.Image``.
-
-    The PNG carries no software tag, so the same figure always gives the same bytes.
-
-    >>> png = figure_png(disc_figure())
-    >>> png[:4]
-    b'\\x89PNG'
-    """
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", bbox_inches="tight", metadata={"Software": None})
-    plt.close(fig)
-    return buffer.getvalue()
-
-
 @functools.lru_cache(maxsize=1)
 def _box_tensor_function():
     """The box's tensor about a point, derived once by SymPy and compiled for numbers."""
@@ -487,48 +472,135 @@ def box_tensor_about(width, length, height, origin=(0.0, 0.0, 0.0), mass=1.0):
     return np.array(_box_tensor_function()(_positive(mass, "mass"), *sides, *origin), dtype=float)
 
 
-def box_frame_figure(width, length, height, origin=(0.0, 0.0, 0.0), mass=1.0):
-    """The box, frame {A} at ``origin`` and the principal axes about it, with the numbers.
-
-    Under the axes: the tensor about ``origin`` (:func:`box_tensor_about`) and its principal
-    moments (:func:`dynlib.inertia.principal_axes`), in kg m^2. This is one state of
-    :func:`box_explorer`.
-
-    >>> fig = box_frame_figure(0.3, 0.5, 0.2, origin=(0.15, 0.25, 0.1))
-    >>> "principal moments" in fig.texts[0].get_text()
-    True
-    >>> plt.close(fig)
-    """
-    tensor = box_tensor_about(width, length, height, origin, mass)
-    moments, axes = inertia.principal_axes(tensor)
-    # Adding 0.0 turns -0.0 into 0.0, so the caption does not flicker between the two.
-    caption = (
-        f"tensor about the origin of {{A}} (kg m^2):\n{np.round(tensor, 4) + 0.0}\n"
-        f"principal moments: {np.round(moments, 4) + 0.0}"
-    )
-    return box_figure(
-        width, length, height, origin=origin, principal=axes, title="Box, frame {A} and principal axes", caption=caption
-    )
-
-
-# (name, default, low, high) of each slider of box_explorer, in the order of box_frame_figure.
+# (name, default, low, high) of each slider of box_explorer, in the order of BoxFramePlot.update.
 _BOX_SLIDERS = (
-    ("W", 0.3, 0.05, 1.0),
-    ("L", 0.5, 0.05, 1.0),
-    ("H", 0.2, 0.05, 1.0),
-    ("x0", 0.0, -0.5, 1.0),
-    ("y0", 0.0, -0.5, 1.0),
-    ("z0", 0.0, -0.5, 1.0),
+    ("W", 0.3, 0.05, 0.6),
+    ("L", 0.5, 0.05, 0.6),
+    ("H", 0.2, 0.05, 0.6),
+    ("x0", 0.0, -0.3, 0.6),
+    ("y0", 0.0, -0.3, 0.6),
+    ("z0", 0.0, -0.3, 0.6),
 )
 
 
+def _polyline(segments):
+    """x, y, z rows of segments joined into one line broken by NaN: one artist, drawn at once."""
+    gap = np.full(3, np.nan)
+    return np.array([point for start, end in segments for point in (start, end, gap)]).T
+
+
+class BoxFramePlot:
+    """The box, frame {A} at an origin and the principal axes about it, with the numbers.
+
+    The figure of :func:`box_explorer`, built once and updated in place by :meth:`update`;
+    rendered through :class:`dynlib.notebook.BlittedFigure`, so a move redraws only the box,
+    the two frames and the numbers. Its 3-D axes are fixed to the cube ``limits`` (m) on
+    every axis (with room above for the frame's axes), which holds every state the explorer's
+    sliders reach, so the panes, grid and ticks never change (and the box is seen to grow
+    when an edge does). Frame {A}'s axes
+    are drawn parallel to the edges, ``0.15`` of the cube long; the principal axes through
+    the same origin as dashed lines, both ways (their sign is arbitrary).
+
+    Under the axes: the tensor about the origin of {A} (:func:`box_tensor_about`), in the
+    text :attr:`tensor`, and its principal moments (:func:`dynlib.inertia.principal_axes`),
+    ascending, in :attr:`moments`; kg m^2, four decimals.
+
+    Lines carry gids: ``"edge"`` (the twelve edges, one line broken by NaN), ``"frame-x"``,
+    ``"frame-y"``, ``"frame-z"``, ``"principal-1"`` ... ``"principal-3"``.
+
+    About the centre the tensor is diagonal, ``M (L^2 + H^2) / 12`` first:
+
+    >>> plot = BoxFramePlot()
+    >>> plot.update(0.3, 0.5, 0.2, (0.15, 0.25, 0.1))
+    >>> print(plot.tensor.get_text())
+     0.0242  0.0000  0.0000
+     0.0000  0.0108  0.0000
+     0.0000  0.0000  0.0283
+    >>> plot.moments.get_text().split()
+    ['0.0108', '0.0242', '0.0283']
+    >>> plot._repr_png_()[:4]
+    b'\\x89PNG'
+    """
+
+    def __init__(self, limits=(-0.3, 0.6), mass=1.0):
+        from matplotlib.figure import Figure
+
+        from dynlib.notebook import BlittedFigure
+
+        low, high = (float(v) for v in limits)
+        if not high > low:
+            raise ValueError(f"limits must be (low, high) with high > low, got {limits!r}")
+        self.mass = _positive(mass, "mass")
+        self._scale = 0.15 * (high - low)
+        figure = Figure(figsize=(5.0, 5.6))
+        figure.text(0.5, 0.98, "Box, frame {A} and principal axes (m)", ha="center", va="top", fontsize=11)
+        ax = figure.add_axes((0.0, 0.2, 0.95, 0.76), projection="3d")
+        # Room above the highest origin for the frame's axes.
+        cube = (low, high + self._scale)
+        ax.set(xlim=cube, ylim=cube, zlim=cube, xlabel="x", ylabel="y", zlabel="z")
+        ax.set_box_aspect((1, 1, 1))
+        ax.locator_params(nbins=4)
+        ax.view_init(elev=22, azim=-58)
+        self.axes = ax
+        (self.edges,) = ax.plot([], [], [], color="gray", linewidth=1.2, gid="edge")
+        (self.centre,) = ax.plot([], [], [], "o", color="black", markersize=4)
+        self.centre_label = ax.text(0, 0, 0, "  C", fontsize=9)
+        self.frame, self.frame_labels, self.principal, self.principal_labels = [], [], [], []
+        for k, name in enumerate("xyz"):
+            self.frame += ax.plot([], [], [], color=_FRAME_COLOURS[k], linewidth=2, gid=f"frame-{name}")
+            self.frame_labels.append(ax.text(0, 0, 0, f" ${name}_A$", color=_FRAME_COLOURS[k]))
+        for k in range(3):
+            style = {"color": _PRINCIPAL_COLOURS[k], "linestyle": "--", "linewidth": 1.5}
+            self.principal += ax.plot([], [], [], gid=f"principal-{k + 1}", **style)
+            self.principal_labels.append(ax.text(0, 0, 0, f" $e_{k + 1}$", color=_PRINCIPAL_COLOURS[k], fontsize=9))
+        # Only the numbers are redrawn on a move, not their headings: each glyph costs.
+        numbers = {"family": "monospace", "fontsize": 9, "va": "top"}
+        figure.text(0.06, 0.13, "tensor about the origin of {A} (kg m²)", fontsize=9, va="bottom")
+        figure.text(0.94, 0.13, "principal moments (kg m²)", fontsize=9, va="bottom", ha="right")
+        self.tensor = figure.text(0.06, 0.12, "", gid="tensor", **numbers)
+        self.moments = figure.text(0.94, 0.12, "", gid="moments", ha="right", **numbers)
+        lines = [self.edges, self.centre, *self.frame, *self.principal]
+        labels = [self.centre_label, *self.frame_labels, *self.principal_labels, self.tensor, self.moments]
+        self.picture = BlittedFigure(figure, lines + labels)
+        self.figure = figure
+
+    def update(self, width, length, height, origin=(0.0, 0.0, 0.0)):
+        """Show the box ``0 <= x <= W, 0 <= y <= L, 0 <= z <= H`` and frame {A} at ``origin`` (m).
+
+        ``origin`` is in the box's corner coordinates, as for :func:`box_tensor_about`.
+        """
+        tensor = box_tensor_about(width, length, height, origin, self.mass)
+        moments, axes = inertia.principal_axes(tensor)
+        sides, origin = np.array([width, length, height], dtype=float), _point(origin, "origin")
+        self.edges.set_data_3d(*_polyline(_box_edges(*sides)))
+        self.centre.set_data_3d(*[[v] for v in sides / 2])
+        self.centre_label.set_position_3d(sides / 2)
+        for k in range(3):
+            tip = origin + self._scale * np.eye(3)[k]
+            self.frame[k].set_data_3d(*np.column_stack([origin, tip]))
+            self.frame_labels[k].set_position_3d(tip)
+            tip, tail = origin + 0.8 * self._scale * axes[:, k], origin - 0.4 * self._scale * axes[:, k]
+            self.principal[k].set_data_3d(*np.column_stack([tail, tip]))
+            self.principal_labels[k].set_position_3d(tip)
+        # Adding 0.0 turns -0.0 into 0.0, so a number does not flicker between the two.
+        self.tensor.set_text("\n".join(" ".join(f"{v:7.4f}" for v in row) for row in np.round(tensor, 4) + 0.0))
+        self.moments.set_text("\n".join(f"{v:7.4f}" for v in np.round(moments, 4) + 0.0))
+
+    def __repr__(self):
+        return "<BoxFramePlot>"
+
+    def _repr_png_(self):
+        return self.picture._repr_png_()
+
+
 def box_explorer(mass=1.0):
-    """An interactive :func:`box_frame_figure`: sliders for the edges and the frame's origin.
+    """An interactive :class:`BoxFramePlot`: sliders for the edges and the frame's origin.
 
     Returns a :func:`dynlib.notebook.live_figure` (show it with
     :func:`dynlib.notebook.show_interactive`): six sliders (``W``, ``L``, ``H`` in m; ``x0``,
     ``y0``, ``z0``, the origin of {A} in the box's corner coordinates) beside the picture,
     redrawn whenever a slider moves; by default a 0.3 x 0.5 x 0.2 m box, origin at its corner.
+    The one figure is updated in place, which keeps a move quick.
 
     >>> explorer = box_explorer()
     >>> list(explorer.controls)
@@ -538,13 +610,15 @@ def box_explorer(mass=1.0):
 
     from dynlib.notebook import live_figure
 
-    mass = _positive(mass, "mass")
+    lows, highs = zip(*((low, high) for _, _, low, high in _BOX_SLIDERS))
+    plot = BoxFramePlot(limits=(min(lows), max(highs)), mass=mass)
     sliders = {
         name: widgets.FloatSlider(value=value, min=low, max=high, step=0.01, description=name)
         for name, value, low, high in _BOX_SLIDERS
     }
 
     def state(W, L, H, x0, y0, z0):
-        return box_frame_figure(W, L, H, (x0, y0, z0), mass)
+        plot.update(W, L, H, (x0, y0, z0))
+        return plot
 
     return live_figure(state, sliders)

@@ -8,6 +8,8 @@ size and resolution with no timestamp.
 Interactive figures have one pattern, :func:`live_figure` shown by :func:`show_interactive`:
 the figure is an image the controls redraw through an observer, so it shows as soon as the
 cell runs in Jupyter and after every move, and the HTML book shows its still default state.
+A figure that must follow a slider quickly is built once and updated in place, and drawn
+through :class:`BlittedFigure`, which redraws only what moves.
 """
 
 import base64
@@ -86,8 +88,9 @@ def live_figure(draw, controls):
     ----------
     draw : callable
         Called as ``draw(**values)`` with one keyword per control; returns a Matplotlib
-        figure (rendered to PNG, then closed) or any object with a ``_repr_png_`` method
-        (e.g. :class:`dynlib.plots.ArmMotionPlot`, cheaper to redraw).
+        figure (rendered to PNG, then closed: simple, but a new figure per move is slow)
+        or any object with a ``_repr_png_`` method, such as a :class:`BlittedFigure` that
+        ``draw`` updates in place (quick: see :func:`dynlib.draw.box_explorer`).
     controls : dict of str to ipywidgets.ValueWidget
         The sliders (or other value widgets), by the keyword ``draw`` takes.
 
@@ -95,8 +98,9 @@ def live_figure(draw, controls):
     -------
     LiveFigure
         An ``ipywidgets.HBox`` of the controls and the picture, with ``controls`` (the
-        dict) and ``image`` (the ``ipywidgets.Image``) as attributes. Its model id is the
-        same on every fresh run of a notebook, so that stored outputs do not churn.
+        dict), ``image`` (the ``ipywidgets.Image``) and ``drawn`` (what ``draw`` last
+        returned, e.g. to read a figure's texts) as attributes. Its model id is the same on
+        every fresh run of a notebook, so that stored outputs do not churn.
 
     Examples
     --------
@@ -139,6 +143,83 @@ def _png(picture):
     raise ValueError(f"draw: expected it to return a Matplotlib figure or an object with _repr_png_, got {picture!r}")
 
 
+class BlittedFigure:
+    """A Matplotlib figure rendered to PNG by redrawing only its moving artists (blitting).
+
+    The first render draws the figure without the ``moving`` artists and keeps its pixels;
+    every render pastes those back and draws the moving artists over them, in the order
+    given. This is what keeps a :func:`live_figure` quick: build the figure once, on each move
+    only change the moving artists (``set_data``, ``set_data_3d``, ``set_text``,
+    ``set_position``), and return this object from ``draw``. Whatever is not redrawn must
+    stay as it was at the first render: axes limits, ticks, a 3-D axes' view. The moving
+    artists must draw themselves without their axes' full draw: lines and texts, 2-D or 3-D
+    (a 3-D collection such as a ``scatter`` is projected only by that full draw).
+
+    The PNG is the whole figure at its size and dpi (no tight bounding box: lay the figure
+    out to fill it), in RGB, without metadata, so the same state always gives the same bytes.
+
+    Parameters
+    ----------
+    figure : matplotlib.figure.Figure
+        Made without pyplot (``Figure(...)``), so that a notebook does not show it as well;
+        its background must be opaque (as Matplotlib's default white is).
+    moving : sequence of matplotlib.artist.Artist
+        The artists that change between renders, each in one of ``figure``'s axes or in
+        ``figure`` itself.
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> figure = Figure(figsize=(2, 2))
+    >>> axes = figure.add_subplot(xlim=(0, 1), ylim=(0, 1))
+    >>> (dot,) = axes.plot([0.2], [0.2], "o")
+    >>> picture = BlittedFigure(figure, [dot])
+    >>> first = picture._repr_png_()
+    >>> dot.set_data([0.8], [0.8])
+    >>> first[:4], picture._repr_png_() != first
+    (b'\\x89PNG', True)
+    """
+
+    def __init__(self, figure, moving):
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.colors import to_rgba
+        from matplotlib.figure import Figure
+
+        if not isinstance(figure, Figure):
+            raise ValueError(f"figure: expected a Matplotlib Figure, got {figure!r}")
+        if to_rgba(figure.get_facecolor())[3] < 1:
+            raise ValueError("figure: its background must be opaque, since the PNG carries no transparency")
+        self.moving = list(moving)
+        strangers = [artist for artist in self.moving if artist.get_figure(root=True) is not figure]
+        if strangers:
+            raise ValueError(f"moving: expected artists of this figure, got {strangers[0]!r}")
+        self.figure = figure
+        self._canvas = FigureCanvasAgg(figure)
+        self._background = None
+
+    def __repr__(self):
+        return f"<BlittedFigure with {len(self.moving)} moving artists>"
+
+    def _repr_png_(self):
+        from PIL import Image
+
+        if self._background is None:
+            for artist in self.moving:
+                artist.set_visible(False)
+            self._canvas.draw()
+            self._background = self._canvas.copy_from_bbox(self.figure.bbox)
+            for artist in self.moving:
+                artist.set_visible(True)
+        self._canvas.restore_region(self._background)
+        for artist in self.moving:
+            (artist.axes or self.figure).draw_artist(artist)
+        pixels = np.asarray(self._canvas.buffer_rgba())[:, :, :3]
+        buffer = io.BytesIO()
+        # zlib's fastest level: every move encodes a new picture, and it is only ~10 % larger
+        Image.fromarray(pixels).save(buffer, format="png", compress_level=1)
+        return buffer.getvalue()
+
+
 _model_ids = itertools.count(1)
 
 
@@ -165,7 +246,8 @@ class LiveFigure(ipywidgets.HBox):
 
     def redraw(self, change=None):
         """Draw the controls' current values into the picture."""
-        self.image.value = _png(self._draw(**{name: c.value for name, c in self.controls.items()}))
+        self.drawn = self._draw(**{name: c.value for name, c in self.controls.items()})
+        self.image.value = _png(self.drawn)
 
 
 def show_interactive(live):

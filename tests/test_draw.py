@@ -1,5 +1,7 @@
 """Tests of dynlib.draw: the figures show the geometry they claim to show."""
 
+import io
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -7,6 +9,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
+from PIL import Image  # noqa: E402
 
 from dynlib import draw, inertia  # noqa: E402
 
@@ -99,8 +102,6 @@ def gauss_box_tensor(w, l, h, origin, mass):
 def test_box_tensor_about_matches_quadrature_and_parallel_axis(origin):
     import sympy as sp
 
-    from dynlib import inertia
-
     w, l, h, mass = 0.3, 0.5, 0.2, 2.0
     ours = draw.box_tensor_about(w, l, h, origin, mass)
     assert ours == pytest.approx(gauss_box_tensor(w, l, h, np.array(origin), mass), abs=1e-12)
@@ -118,31 +119,97 @@ def test_box_tensor_about_the_corner_is_example_3_2():
     assert tensor[1, 2] == pytest.approx(-m * l * h / 4)
 
 
-def test_box_explorer_default_figure_shows_the_corner_tensor_and_principal_axes():
-    default = draw.box_frame_figure(0.3, 0.5, 0.2, (0.0, 0.0, 0.0), 1.0)
-    assert len([line for line in default.axes[0].lines if line.get_gid().startswith("principal")]) == 3
-    assert "[[ 0.0967 -0.0375" in default.texts[0].get_text()  # (0.5^2 + 0.2^2) / 3, -0.3 * 0.5 / 4 for M = 1
-    plt.close(default)
+SHOWN = 5.1e-5  # the figure rounds to four decimals
 
 
-def test_box_explorer_redraws_the_state_its_sliders_show():
+def shown_numbers(plot):
+    """The tensor (3x3) and principal moments (3) that a BoxFramePlot's texts state."""
+    tensor = np.array([[float(v) for v in row.split()] for row in plot.tensor.get_text().splitlines()])
+    return tensor, np.array([float(v) for v in plot.moments.get_text().split()])
+
+
+def polyline_segments(line):
+    """The segments of a 3-D line broken by NaN, as (start, end) pairs."""
+    points = np.column_stack(line.get_data_3d())
+    pieces = [piece[~np.isnan(piece[:, 0])] for piece in np.split(points, np.flatnonzero(np.isnan(points[:, 0])))]
+    return [(piece[0], piece[-1]) for piece in pieces if len(piece) > 1]
+
+
+def test_box_frame_plot_draws_the_box_frame_and_principal_axes_of_its_state():
+    plot = draw.BoxFramePlot()
+    origin = np.array([0.1, -0.2, 0.3])
+    plot.update(0.3, 0.5, 0.2, origin)
+    (edges,) = lines(plot.figure, "edge")
+    lengths = sorted(round(float(np.linalg.norm(b - a)), 9) for a, b in polyline_segments(edges))
+    assert lengths == [0.2] * 4 + [0.3] * 4 + [0.5] * 4
+    _, axes = np.linalg.eigh(gauss_box_tensor(0.3, 0.5, 0.2, origin, 1.0))
+    for k, name in enumerate("xyz"):
+        start, end = segment(lines(plot.figure, f"frame-{name}")[0])
+        assert start == pytest.approx(origin)
+        assert np.cross(end - start, np.eye(3)[k]) == pytest.approx(np.zeros(3))
+        tail, tip = segment(lines(plot.figure, f"principal-{k + 1}")[0])
+        # along the k-th eigenvector (either sign), through the origin of {A}
+        assert abs(np.dot(tip - tail, axes[:, k])) == pytest.approx(np.linalg.norm(tip - tail))
+        assert np.cross(tip - origin, tail - origin) == pytest.approx(np.zeros(3), abs=1e-12)
+
+
+def test_box_frame_plot_states_the_corner_tensor_of_example_3_2():
+    plot = draw.BoxFramePlot(mass=2.0)
+    plot.update(0.3, 0.5, 0.2)
+    tensor, moments = shown_numbers(plot)
+    w, l, h, m = 0.3, 0.5, 0.2, 2.0
+    assert tensor[0, 0] == pytest.approx(m * (l**2 + h**2) / 3, abs=SHOWN)
+    assert tensor[0, 1] == tensor[1, 0] == pytest.approx(-m * w * l / 4, abs=SHOWN)
+    assert tensor[1, 2] == pytest.approx(-m * l * h / 4, abs=SHOWN)
+    assert moments == pytest.approx(np.linalg.eigvalsh(gauss_box_tensor(w, l, h, np.zeros(3), m)), abs=SHOWN)
+
+
+def test_box_explorer_redraws_the_numbers_its_sliders_give_on_every_move():
     explorer = draw.box_explorer()
-    sliders = list(explorer.controls.values())
-    assert [s.value for s in sliders] == [0.3, 0.5, 0.2, 0.0, 0.0, 0.0]
-    assert explorer.children[0].children == tuple(sliders) and explorer.children[1] is explorer.image
-    assert explorer.image.value == draw.figure_png(draw.box_frame_figure(0.3, 0.5, 0.2, (0.0, 0.0, 0.0)))
-    sliders[3].value = 0.15
-    assert explorer.image.value == draw.figure_png(draw.box_frame_figure(0.3, 0.5, 0.2, (0.15, 0.0, 0.0)))
+    sliders = explorer.controls
+    assert [s.value for s in sliders.values()] == [0.3, 0.5, 0.2, 0.0, 0.0, 0.0]
+    assert explorer.children[0].children == tuple(sliders.values()) and explorer.children[1] is explorer.image
+    for name, value in [("W", 0.45), ("L", 0.12), ("H", 0.6), ("x0", 0.15), ("y0", -0.3), ("z0", 0.42)]:
+        before = bytes(explorer.image.value)
+        sliders[name].value = value
+        w, l, h, *origin = (s.value for s in sliders.values())
+        expected = gauss_box_tensor(w, l, h, np.array(origin), 1.0)
+        tensor, moments = shown_numbers(explorer.drawn)
+        assert tensor == pytest.approx(expected, abs=SHOWN), name
+        assert moments == pytest.approx(np.linalg.eigvalsh(expected), abs=SHOWN), name
+        assert bytes(explorer.image.value) != before, name
 
 
-def test_box_frame_caption_is_the_parallel_axis_tensor():
-    """The caption's tensor against dynlib.inertia: the centroidal box tensor moved to the origin of {A}."""
-    w, l, h, origin = 0.3, 0.5, 0.2, (0.15, 0.0, 0.0)
-    centroidal = np.array(inertia.box_inertia(1.0, w, l, h), dtype=float)
-    expected = np.array(inertia.parallel_axis(centroidal, 1.0, np.subtract((w / 2, l / 2, h / 2), origin)), dtype=float)
-    fig = draw.box_frame_figure(w, l, h, origin)
-    assert str(np.round(expected, 4) + 0.0) in fig.texts[0].get_text()
-    plt.close(fig)
+def test_box_explorer_picture_after_many_moves_is_a_full_drawing_of_its_state():
+    """Blitting leaves nothing of earlier states behind: the picture is what a full draw gives."""
+    explorer = draw.box_explorer()
+    for name, value in [("W", 0.6), ("x0", -0.3), ("z0", 0.6), ("W", 0.25), ("x0", 0.1)]:
+        explorer.controls[name].value = value
+    canvas = explorer.drawn.figure.canvas
+    canvas.draw()
+    full = np.asarray(canvas.buffer_rgba())[:, :, :3]
+    shown = np.asarray(Image.open(io.BytesIO(explorer.image.value)).convert("RGB"))
+    assert shown.shape == full.shape
+    assert np.array_equal(shown, full)
+
+
+def test_box_explorer_axes_hold_every_state_its_sliders_reach():
+    explorer = draw.box_explorer()
+    axes = explorer.drawn.axes
+    low, high = axes.get_xlim()
+    assert axes.get_ylim() == axes.get_zlim() == (low, high)
+    for slider in explorer.controls.values():
+        for end in (slider.min, slider.max):
+            slider.value = end
+            for line in axes.lines:
+                if line.get_gid() in ("edge", "frame-x", "frame-y", "frame-z"):
+                    points = np.column_stack(line.get_data_3d())
+                    assert low - 1e-9 <= np.nanmin(points) and np.nanmax(points) <= high + 1e-9, line.get_gid()
+
+
+def test_box_frame_plot_bad_limits_raise_value_error():
+    with pytest.raises(ValueError, match=r"limits must be \(low, high\) with high > low, got \(1, 0\)"):
+        draw.BoxFramePlot(limits=(1, 0))
 
 
 @pytest.mark.parametrize(
@@ -152,6 +219,7 @@ def test_box_frame_caption_is_the_parallel_axis_tensor():
         (lambda: draw.box_tensor_about(1, 1, 1, origin=(1, 2)), "origin must be three numbers"),
         (lambda: draw.box_tensor_about(1, 1, 1, mass=-2), "mass must be a positive number, got -2"),
         (lambda: draw.box_explorer(mass="heavy"), "mass must be a positive number, got 'heavy'"),
+        (lambda: draw.BoxFramePlot().update(0.3, 0.5, 0), "height must be a positive number, got 0"),
     ],
 )
 def test_box_explorer_bad_arguments_raise_value_error(call, message):

@@ -11,6 +11,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 
+import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 from PIL import Image  # noqa: E402
@@ -123,3 +124,54 @@ def test_model_ids_are_the_same_in_every_fresh_kernel_and_never_repeat_within_on
     ]
     assert runs[0] == runs[1]
     assert len(set(runs[0])) == 3
+
+
+def test_live_figure_keeps_what_draw_returned_last():
+    slider = ipywidgets.FloatSlider(value=2.0, max=10)
+    live = notebook.live_figure(bar, {"height": slider})
+    slider.value = 7.0
+    assert live.drawn.axes[0].patches[0].get_height() == 7.0
+
+
+def dot_picture():
+    figure = Figure(figsize=(2, 2), dpi=50)
+    axes = figure.add_subplot(xlim=(0, 1), ylim=(0, 1))
+    (dot,) = axes.plot([0.2], [0.2], "o", markersize=12)
+    label = figure.text(0.05, 0.9, "")
+    return figure, dot, label
+
+
+def test_blitted_figure_after_moves_is_a_full_drawing_of_the_last_state():
+    figure, dot, label = dot_picture()
+    picture = notebook.BlittedFigure(figure, [dot, label])
+    for x, text in [(0.2, "first"), (0.7, "second"), (0.4, "third")]:
+        dot.set_data([x], [x])
+        label.set_text(text)
+        shown = picture._repr_png_()
+    figure.canvas.draw()
+    full = np.asarray(figure.canvas.buffer_rgba())[:, :, :3]
+    assert np.array_equal(np.asarray(Image.open(io.BytesIO(shown)).convert("RGB")), full)
+    assert picture._repr_png_() == shown  # same state, same bytes
+
+
+def test_blitted_figure_does_not_redraw_what_is_not_moving():
+    figure, dot, label = dot_picture()
+    picture = notebook.BlittedFigure(figure, [dot])
+    label.set_text("a title set before the first render")
+    first = picture._repr_png_()
+    label.set_text("changed later: not redrawn, by design")
+    assert picture._repr_png_() == first
+
+
+@pytest.mark.parametrize(
+    "make, message",
+    [
+        (lambda figure, dot: notebook.BlittedFigure("figure", [dot]), "figure: expected a Matplotlib Figure"),
+        (lambda figure, dot: notebook.BlittedFigure(Figure(facecolor="none"), []), "its background must be opaque"),
+        (lambda figure, dot: notebook.BlittedFigure(Figure(), [dot]), "moving: expected artists of this figure"),
+    ],
+)
+def test_blitted_figure_bad_arguments_raise_value_error(make, message):
+    figure, dot, _ = dot_picture()
+    with pytest.raises(ValueError, match=message):
+        make(figure, dot)
