@@ -494,12 +494,12 @@ class BoxFramePlot:
 
     The figure of :func:`box_explorer`, built once and updated in place by :meth:`update`;
     rendered through :class:`dynlib.notebook.BlittedFigure`, so a move redraws only the box,
-    the two frames and the numbers. Its 3-D axes are fixed to the cube ``limits`` (m) on
-    every axis (with room above for the frame's axes), which holds every state the explorer's
-    sliders reach, so the panes, grid and ticks never change (and the box is seen to grow
-    when an edge does). Frame {A}'s axes
-    are drawn parallel to the edges, ``0.15`` of the cube long; the principal axes through
-    the same origin as dashed lines, both ways (their sign is arbitrary).
+    the two frames and the numbers. Its 3-D axes are fixed to the cube ``limits`` on every
+    axis (with room above for the frame's axes): the cube holds every state the explorer's
+    sliders reach, so the panes, grid and ticks never change, and the box is seen to grow
+    when an edge does. Frame {A}'s axes are drawn parallel to the edges, 0.15 of the cube's
+    side long; the principal axes through the same origin as dashed lines, both ways (their
+    sign is arbitrary).
 
     Under the axes: the tensor about the origin of {A} (:func:`box_tensor_about`), in the
     text :attr:`tensor`, and its principal moments (:func:`dynlib.inertia.principal_axes`),
@@ -508,6 +508,15 @@ class BoxFramePlot:
     Lines carry gids: ``"edge"`` (the twelve edges, one line broken by NaN), ``"frame-x"``,
     ``"frame-y"``, ``"frame-z"``, ``"principal-1"`` ... ``"principal-3"``.
 
+    Parameters
+    ----------
+    limits : (low, high)
+        The range (m) of the box's corners and of the origin of {A}, on each axis.
+    mass : float
+        The box's mass (kg).
+
+    Examples
+    --------
     About the centre the tensor is diagonal, ``M (L^2 + H^2) / 12`` first:
 
     >>> plot = BoxFramePlot()
