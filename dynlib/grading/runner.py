@@ -134,6 +134,7 @@ def _execute(job, limits, sources, result):
     from . import sandbox
     from .serialize import ANSWER_MIME
 
+    sandbox.precompile_dynlib()
     uid = sandbox.pick_uid()
     boxed = uid is not None and sandbox.capabilities()["namespaces"]
     result["sandbox"] = {**sandbox.capabilities(), "own_user": uid is not None, "namespaces": boxed}
@@ -294,7 +295,8 @@ def _box_manager_class():
     from jupyter_client.manager import AsyncKernelManager
 
     class BoxManager(AsyncKernelManager):
-        """A kernel manager that puts ``box`` (the ``bwrap`` words) before the kernel's command.
+        """A kernel manager that starts :mod:`dynlib.grading.kernel` (ipykernel without its
+        debugger and history) with ``box`` (the ``bwrap`` words) before its command.
 
         In the box's PID namespace the kernel's parent is the box's init, never the runner,
         so ipykernel's watch on its parent (which would end it at once) is turned off:
@@ -304,7 +306,7 @@ def _box_manager_class():
         box = []
 
         def format_kernel_cmd(self, extra_arguments=None):
-            command = super().format_kernel_cmd(extra_arguments)
+            command = [sys.executable, "-m", "dynlib.grading.kernel", "-f", self.connection_file]
             return [*self.box, *command, "--IPKernelApp.parent_handle=0"] if self.box else command
 
     return BoxManager

@@ -292,6 +292,21 @@ def options_through_pipe(words):
 
 
 @functools.cache
+def precompile_dynlib():
+    """Write the ``.pyc`` files of the ``dynlib`` package where its folder is writable.
+
+    Every kernel imports ``dynlib``; in the box its folder is read-only, so without them
+    each kernel would compile every module again (pip's install already wrote the
+    ``.pyc`` of the other packages). Returns whether all were written; a read-only
+    installation is left as it is.
+    """
+    import compileall
+
+    package = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
+    return bool(compileall.compile_dir(package, quiet=2))
+
+
+@functools.cache
 def check_kernel_dynlib():
     """Raise ValueError unless the kernel's Python imports this very ``dynlib``.
 
