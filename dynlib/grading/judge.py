@@ -172,7 +172,7 @@ class _Judge:
         """Why an answer that agrees at every sample point still needs a proof (empty if it does not)."""
 
         def functions(nodes):
-            return {n.value for e in nodes for n in walk(e) if n.op == "Fn"}
+            return {n.value if n.op == "Fn" else n.op for e in nodes for n in walk(e) if n.op in ("Fn", "Piecewise")}
 
         def powers(nodes):
             return {
@@ -538,7 +538,9 @@ class _Judge:
             found = {"outcome": "proved" if self._proportional(a, r) else "undecided"}
         else:
             flat = lambda x: list(x) if isinstance(x, (sp.MatrixBase, list)) else [x]  # noqa: E731
-            found = symbolic.compare(flat(a), flat(r), self.tol, far + points[: sampling.STATES * 2])
+            near = points[: sampling.STATES * 2]
+            switches = symbolic.switch_points(flat(a) + flat(r), self.q["symbols"], near) if reasons else []
+            found = symbolic.compare(flat(a), flat(r), self.tol, far + near + switches)
         outcome = found["outcome"]
         if outcome == "proved":
             return {**numeric, "evidence": evidence + " and symbolic"}

@@ -12,6 +12,8 @@ Tree format (nested lists, first item the node tag)::
     ["Flt", "0.25"]          ["Const", "pi" | "E" | "I"]
     ["Add", a, b, ...]       ["Mul", a, b, ...]     ["Pow", base, exp]
     ["Fn", "sin", a, ...]    ["Undef", "theta", a, ...]   (an undefined function, theta(t))
+    ["Piecewise", [expr, cond], ...]    cond: ["Rel", "<" | "<=" | ">" | ">=" | "==" | "!=", a, b],
+                             ["And" | "Or", cond, ...], ["Not", cond], ["Bool", "true" | "false"]
     ["Der", expr, [var, n], ...]        ["Integral", expr, [var] | [var, lo, hi], ...]
     ["Eq", lhs, rhs]         ["Mat", rows, cols, e11, e12, ...]
     ["Arr", [shape...], [x, ...]]        (floats; None stands for NaN or infinity)
@@ -50,7 +52,19 @@ FUNCTIONS = (
     "re",
     "im",
     "conjugate",
+    "floor",
+    "ceiling",
+    "Heaviside",
+    "Mod",
 )
+RELATIONS = {
+    "StrictLessThan": "<",
+    "LessThan": "<=",
+    "StrictGreaterThan": ">",
+    "GreaterThan": ">=",
+    "Equality": "==",
+    "Unequality": "!=",
+}
 
 
 class _Budget:
@@ -148,7 +162,27 @@ def _sympy_tree(obj, budget):
         return ["Integral", to_tree(obj.function, budget), *limits]
     if isinstance(obj, sp.Function) and type(obj).__name__ in FUNCTIONS:
         return ["Fn", type(obj).__name__, *[to_tree(a, budget) for a in obj.args]]
+    if isinstance(obj, (sp.Max, sp.Min)):
+        return ["Fn", type(obj).__name__, *[to_tree(a, budget) for a in obj.args]]
+    if isinstance(obj, sp.Piecewise):
+        return ["Piecewise", *[[to_tree(e, budget), _condition_tree(c, budget)] for e, c in obj.args]]
     raise ValueError(f"cannot read the SymPy object {type(obj).__name__} in an answer")
+
+
+def _condition_tree(cond, budget):
+    """The tree of a Piecewise condition: ["Rel", op, a, b], ["And" | "Or", ...], ["Not", c], ["Bool", ...]."""
+    import sympy as sp
+
+    budget.spend()
+    if cond in (sp.true, sp.false):
+        return ["Bool", str(bool(cond)).lower()]
+    if type(cond).__name__ in RELATIONS:
+        return ["Rel", RELATIONS[type(cond).__name__], to_tree(cond.lhs, budget), to_tree(cond.rhs, budget)]
+    if isinstance(cond, (sp.And, sp.Or)):
+        return [type(cond).__name__, *[_condition_tree(c, budget) for c in cond.args]]
+    if isinstance(cond, sp.Not):
+        return ["Not", _condition_tree(cond.args[0], budget)]
+    raise ValueError(f"cannot read the condition {type(cond).__name__} in a Piecewise")
 
 
 def pack(value):

@@ -76,7 +76,86 @@ def _compare_one(a, r, tol, points):
 
 def _simplified(expr):
     expr = sp.expand(expr.doit())
+    if expr != 0 and expr.has(*_SWITCHING):  # Max(M, 0) is M once M is known positive
+        expr = sp.piecewise_fold(sp.refine(expr))
     return expr if expr == 0 else sp.simplify(expr)
+
+
+_SWITCHING = (sp.Piecewise, sp.Max, sp.Min, sp.floor, sp.ceiling, sp.Mod, sp.Heaviside, sp.sign, sp.Abs)
+_ROUNDING = (sp.floor, sp.ceiling)
+SIDES = (1e-9, 1e-6, 1e-3, 1e-1)  # relative distances from a switching point, on both sides
+MAX_SWITCH_POINTS = 240
+
+
+def switch_points(exprs, domains, base_points):
+    """Points on both sides of where the expressions switch branch or jump.
+
+    For every place an expression may switch (a Piecewise condition's comparison, two
+    arguments of Max or Min becoming equal, the argument of Heaviside, sign or Abs passing
+    0, the argument of floor, ceiling or Mod passing -1, 0 or 1), each symbol of that
+    boundary with a declared domain (``domains``: name -> domain, as in a spec) is solved
+    for, the other symbols taken from each of ``base_points``; the points just below and
+    above every root inside the domain are returned. A part of the domain where an answer
+    is wrong, however narrow, starts at such a point.
+
+    >>> M, R = sp.symbols("M R", positive=True)
+    >>> found = switch_points([sp.Piecewise((0, M > 700), (M, True))], {"M": "positive"}, [{"M": 1.0}])
+    >>> min(p["M"] for p in found if p["M"] > 700) - 700 < 1e-3
+    True
+    """
+    points = []
+    for boundary in _boundaries(exprs):
+        for symbol in sorted(boundary.free_symbols, key=lambda s: s.name):
+            dom = domains.get(symbol.name)
+            if dom is None or dom == "function":
+                continue
+            try:
+                roots = sp.solve(boundary, symbol)[:4]
+            except (NotImplementedError, ValueError, TypeError):
+                continue
+            for root in roots:
+                for env in base_points[:2]:
+                    at = _at(root, env)
+                    if at is None or abs(at.imag) > 1e-12 * max(1.0, abs(at.real)):
+                        continue
+                    for side in SIDES:
+                        for value in _beside(at.real, side):
+                            if _inside(value, dom):
+                                points.append({**env, symbol.name: value})
+                    if len(points) >= MAX_SWITCH_POINTS:
+                        return points[:MAX_SWITCH_POINTS]
+    return points
+
+
+def _boundaries(exprs):
+    found = []
+    for expr in exprs:
+        for node in sp.preorder_traversal(expr):
+            if isinstance(node, sp.Piecewise):
+                found += [r.lhs - r.rhs for _, c in node.args for r in c.atoms(sp.core.relational.Relational)]
+            elif isinstance(node, (sp.Max, sp.Min)):
+                found += [a - b for i, a in enumerate(node.args) for b in node.args[i + 1 :]]
+            elif isinstance(node, (sp.Heaviside, sp.sign, sp.Abs)):
+                found.append(node.args[0])
+            elif isinstance(node, _ROUNDING + (sp.Mod,)):
+                arg = node.args[0] / node.args[1] if isinstance(node, sp.Mod) else node.args[0]
+                found += [arg - k for k in (-1, 0, 1)]
+    unique = []
+    for b in found:
+        if b.free_symbols and b not in unique:
+            unique.append(b)
+    return unique[:20]
+
+
+def _beside(x, side):
+    step = side * abs(x) if x != 0 else side
+    return (x - step, x + step)
+
+
+def _inside(value, dom):
+    if isinstance(dom, list):
+        return float(dom[0]) <= value <= float(dom[1])
+    return value > 0 if dom == "positive" else True
 
 
 def _rationalize(expr, rtol):

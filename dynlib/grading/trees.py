@@ -49,6 +49,47 @@ UNARY = {
     "re": lambda z: complex(z.real),
     "im": lambda z: complex(z.imag),
     "conjugate": lambda z: z.conjugate(),
+    "floor": lambda z: complex(math.floor(z.real), math.floor(z.imag)),
+    "ceiling": lambda z: complex(math.ceil(z.real), math.ceil(z.imag)),
+}
+
+
+def _real(z):
+    """The real number ``z`` stands for; ValueError if it is not real (a comparison needs one)."""
+    if abs(z.imag) > 1e-12 * max(1.0, abs(z.real)):
+        raise ValueError("a comparison of numbers that are not real")
+    return z.real
+
+
+def _heaviside(z, at_zero=0.5 + 0j):
+    x = _real(z)
+    return complex(1.0 if x > 0 else 0.0) if x != 0 else at_zero
+
+
+def _mod(a, b):
+    x, y = _real(a), _real(b)
+    if y == 0:
+        raise ZeroDivisionError("Mod by zero")
+    return complex(x - y * math.floor(x / y))  # SymPy's Mod: the sign of the divisor
+
+
+# Functions of more than one argument, or of a variable number: name -> (evaluate, fewest, most).
+SEVERAL = {
+    "atan2": (lambda y, x: complex(math.atan2(_real(y), _real(x))), 2, 2),
+    "Mod": (_mod, 2, 2),
+    "Heaviside": (_heaviside, 1, 2),
+    "Max": (lambda *zs: complex(max(_real(z) for z in zs)), 1, MAX_MATRIX),
+    "Min": (lambda *zs: complex(min(_real(z) for z in zs)), 1, MAX_MATRIX),
+}
+# The functions that switch or jump: an answer using them where the reference does not is under scrutiny.
+SWITCHING = ("floor", "ceiling", "Heaviside", "Max", "Min", "Mod", "sign", "Abs", "Piecewise")
+RELATIONS = {
+    "<": lambda x, y: x < y,
+    "<=": lambda x, y: x <= y,
+    ">": lambda x, y: x > y,
+    ">=": lambda x, y: x >= y,
+    "==": lambda x, y: x == y,
+    "!=": lambda x, y: x != y,
 }
 CONSTANTS = {"pi": complex(math.pi), "E": complex(math.e), "I": 1j}
 
@@ -102,10 +143,21 @@ def _parse(data, depth, counter):
         return Node(op, sub(rest))
     if op == "Fn" and len(rest) >= 2 and isinstance(rest[0], str):
         name = rest[0]
-        arity = 2 if name == "atan2" else 1
-        if (name not in UNARY and name != "atan2") or len(rest) - 1 != arity:
+        fewest, most = SEVERAL[name][1:] if name in SEVERAL else (1, 1)
+        if (name not in UNARY and name not in SEVERAL) or not fewest <= len(rest) - 1 <= most:
             raise TreeError(f"function {name[:MAX_NAME]!r} is not allowed in an answer")
         return Node(op, sub(rest[1:]), value=name)
+    if op == "Piecewise" and rest:
+        if not all(isinstance(pair, list) and len(pair) == 2 for pair in rest) or len(rest) > MAX_MATRIX:
+            raise TreeError("malformed Piecewise")
+        return Node(
+            op,
+            tuple(
+                x
+                for pair in rest
+                for x in (_parse(pair[0], depth + 1, counter), _condition(pair[1], depth + 1, counter))
+            ),
+        )
     if op == "Undef" and len(rest) >= 2:
         return Node(op, sub(rest[1:]), value=_name(rest[0]))
     if op == "Der" and len(rest) >= 2:
@@ -142,6 +194,25 @@ def _parse(data, depth, counter):
     if op == "List":
         return Node(op, sub(rest))
     raise TreeError(f"node {op[:MAX_NAME]!r} is not allowed in an answer")
+
+
+def _condition(data, depth, counter):
+    """A Piecewise condition: a comparison, And/Or/Not of conditions, or true/false."""
+    counter[0] += 1
+    if counter[0] > MAX_NODES or depth > MAX_DEPTH:
+        raise TreeError("answer too large or nested too deeply")
+    if not isinstance(data, list) or not data:
+        raise TreeError("malformed condition")
+    op, rest = data[0], data[1:]
+    if op == "Rel" and len(rest) == 3 and rest[0] in RELATIONS:
+        return Node(op, (_parse(rest[1], depth + 1, counter), _parse(rest[2], depth + 1, counter)), value=rest[0])
+    if op in ("And", "Or") and rest:
+        return Node(op, tuple(_condition(c, depth + 1, counter) for c in rest))
+    if op == "Not" and len(rest) == 1:
+        return Node(op, (_condition(rest[0], depth + 1, counter),))
+    if op == "Bool" and len(rest) == 1 and rest[0] in ("true", "false"):
+        return Node(op, value=rest[0])
+    raise TreeError(f"condition {str(op)[:MAX_NAME]!r} is not allowed in an answer")
 
 
 def _name(raw):
@@ -293,9 +364,14 @@ def evaluate(node, env):
         return _finite(base**exp)
     if op == "Fn":
         values = [evaluate(a, env) for a in node.args]
-        if node.value == "atan2":
-            return complex(math.atan2(values[0].real, values[1].real))
+        if node.value in SEVERAL:
+            return _finite(SEVERAL[node.value][0](*values))
         return _finite(UNARY[node.value](*values))
+    if op == "Piecewise":
+        for value, condition in zip(node.args[::2], node.args[1::2]):
+            if holds(condition, env):
+                return evaluate(value, env)
+        raise ValueError("no branch of the Piecewise holds here")
     if op == "Der":
         inner = node.args[0]
         if inner.op == "Undef" and len(node.value) == 1:
@@ -307,6 +383,23 @@ def evaluate(node, env):
     if op == "Integral":
         raise TreeError("an unevaluated integral (call .doit())")
     raise TreeError(f"a {op} where a single value was expected")
+
+
+def holds(condition, env):
+    """Whether a Piecewise condition holds at ``env`` (a comparison of non-real values raises ValueError)."""
+    op = condition.op
+    if op == "Rel":
+        a, b = (_real(evaluate(x, env)) for x in condition.args)
+        return RELATIONS[condition.value](a, b)
+    if op == "And":
+        return all(holds(c, env) for c in condition.args)
+    if op == "Or":
+        return any(holds(c, env) for c in condition.args)
+    if op == "Not":
+        return not holds(condition.args[0], env)
+    if op == "Bool":
+        return condition.value == "true"
+    raise TreeError(f"a {op} where a condition was expected")
 
 
 def _finite(z):
@@ -324,7 +417,15 @@ def to_sympy(node, symbols):
     """
     import sympy as sp
 
-    table = {name: getattr(sp, name) for name in (*UNARY, "atan2")}
+    table = {name: getattr(sp, name) for name in (*UNARY, *SEVERAL)}
+    relations = {
+        "<": sp.StrictLessThan,
+        "<=": sp.LessThan,
+        ">": sp.StrictGreaterThan,
+        ">=": sp.GreaterThan,
+        "==": sp.Eq,
+        "!=": sp.Ne,
+    }
     constants = {"pi": sp.pi, "E": sp.E, "I": sp.I}
 
     def build(n):
@@ -347,6 +448,17 @@ def to_sympy(node, symbols):
             return sp.Pow(build(n.args[0]), build(n.args[1]), evaluate=False)
         if op == "Fn":
             return table[n.value](*[build(a) for a in n.args], evaluate=False)
+        if op == "Piecewise":
+            pairs = [(build(v), build(c)) for v, c in zip(n.args[::2], n.args[1::2])]
+            return sp.Piecewise(*pairs, evaluate=False)
+        if op == "Rel":
+            return relations[n.value](build(n.args[0]), build(n.args[1]), evaluate=False)
+        if op in ("And", "Or"):
+            return getattr(sp, op)(*[build(a) for a in n.args], evaluate=False)
+        if op == "Not":
+            return sp.Not(build(n.args[0]), evaluate=False)
+        if op == "Bool":
+            return sp.true if n.value == "true" else sp.false
         if op == "Undef":
             return sp.Function(n.value)(*[build(a) for a in n.args])
         if op == "Der":
