@@ -15,8 +15,11 @@ home_is_cwd = int(os.environ.get("HOME") == os.getcwd())
 has_spec = int(os.path.exists("spec.public.json"))
 has_notebook = int(any(name.endswith(".ipynb") for name in os.listdir(".")))
 limits = [resource.getrlimit(resource.RLIMIT_AS)[0], resource.getrlimit(resource.RLIMIT_FSIZE)[0]]
+import sys, dynlib.grading.checker
+light_kernel = int(sys.modules.get("debugpy", 0) is None and not get_ipython().history_manager.enabled)
+dynlib_compiled = int(os.path.exists(dynlib.grading.checker.__cached__))
 """
-NAMES = ["leak", "home_is_cwd", "has_spec", "has_notebook", "limits"]
+NAMES = ["leak", "home_is_cwd", "has_spec", "has_notebook", "limits", "light_kernel", "dynlib_compiled"]
 # In the box: scratch folders are private and empty (a file written there stays there), and
 # the PID namespace shows the kernel only its own few processes (no runner, no other kernel).
 TOKEN = "dynlib-sandbox-probe-token"
@@ -112,6 +115,11 @@ def test_folder_holds_the_public_spec_but_not_the_submission_file(probe):
 def test_limits_are_applied(probe):
     _, seen = probe
     assert seen["limits"] == [1536 * 2**20, 8 * 2**20]
+
+
+def test_kernel_runs_without_debugger_and_history_and_imports_compiled_dynlib(probe):
+    _, seen = probe
+    assert seen["light_kernel"] == 1 and seen["dynlib_compiled"] == 1
 
 
 def test_fallback_without_own_user_still_grades(tmp_path, monkeypatch):

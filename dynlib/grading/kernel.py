@@ -3,8 +3,8 @@
     python -m dynlib.grading.kernel -f CONNECTION_FILE [IPKernelApp options]
 
 It is the kernel JupyterLab starts (same IPython, magics, ``!`` shell commands, display
-machinery), with two parts left out that a batch never talks to and that cost a third of
-the kernel's start-up on every submission:
+machinery), with two parts left out that a batch never talks to and that cost about a
+quarter of the CPU time a kernel takes to start, on every submission:
 
 - the debugger: ``debugpy`` (with its vendored ``pydevd``) is made unimportable for the
   kernel process itself, so ipykernel starts without a debugger, as it does where debugpy
