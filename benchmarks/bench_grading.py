@@ -19,17 +19,13 @@ import sys
 import tempfile
 import time
 
-import yaml
-
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path[:0] = [ROOT, os.path.join(ROOT, "tests")]
 
-from class_submissions import EXERCISE, SOURCE, VARIANTS, write_class  # noqa: E402
+from class_submissions import EXERCISE, VARIANTS, write_class, write_key  # noqa: E402
 
 from dynlib.grading.batch import Batch  # noqa: E402
-from dynlib.grading.build import build_key, write_private  # noqa: E402
 from dynlib.grading.sandbox import capabilities  # noqa: E402
-from dynlib.grading.spec import parse_spec  # noqa: E402
 
 
 def main(argv=None):
@@ -37,12 +33,9 @@ def main(argv=None):
     parser.add_argument("--count", type=int, default=200)
     parser.add_argument("--jobs", type=int, default=2)
     args = parser.parse_args(argv)
-    with open(os.path.join(ROOT, "exercises", "src", f"{EXERCISE}.yaml"), encoding="utf-8") as handle:
-        spec = parse_spec(yaml.safe_load(handle))
     scale = args.count / sum(row["count"] for row in VARIANTS.values())
     with tempfile.TemporaryDirectory(prefix="bench-grading-") as work:
-        key = os.path.join(work, "key", f"{EXERCISE}.key.json")
-        write_private(key, build_key(spec, SOURCE))
+        key = write_key(work)
         subs = os.path.join(work, "submissions")
         expected = write_class(subs, scale)
         out = os.path.join(work, "out")

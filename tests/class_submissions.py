@@ -20,7 +20,7 @@ import os
 import nbformat
 import yaml
 
-from dynlib.grading.build import answer_notebook, student_notebook
+from dynlib.grading.build import answer_notebook, build_key, student_notebook, write_private
 from dynlib.grading.spec import parse_spec
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -122,10 +122,21 @@ VARIANTS = {
 }
 
 
-def student_blank():
+def exercise_spec():
     with open(os.path.join(ROOT, "exercises", "src", f"{EXERCISE}.yaml"), encoding="utf-8") as handle:
-        spec = parse_spec(yaml.safe_load(handle))
-    return student_notebook(nbformat.read(SOURCE, as_version=4), spec)
+        return parse_spec(yaml.safe_load(handle))
+
+
+def write_key(folder):
+    """Build the exercise's key from its source (in the sandbox, as ``dynlib-grade build`` does)
+    into ``folder/key/``; return its path."""
+    key = os.path.join(folder, "key", f"{EXERCISE}.key.json")
+    write_private(key, build_key(exercise_spec(), SOURCE))
+    return key
+
+
+def student_blank():
+    return student_notebook(nbformat.read(SOURCE, as_version=4), exercise_spec())
 
 
 def notebook(variant, blank, source):

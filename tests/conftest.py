@@ -1,4 +1,5 @@
-"""Helpers shared by the test modules, as fixtures: random chains and random states."""
+"""Helpers shared by the test modules, as fixtures: random chains and random states, and the
+grading key of the class exercise (built once per session)."""
 
 import numpy as np
 import pytest
@@ -26,3 +27,12 @@ def random_chain():
 def random_states():
     """``random_states(seed, n, N=8)``: seeded ``(q, qd, qdd)`` arrays of shape (N, n)."""
     return _random_states
+
+
+@pytest.fixture(scope="session")
+def two_link_key(tmp_path_factory):
+    """Path of a key of ``ex_3_2_2_two_link`` built from its source (tests/class_submissions.py),
+    shared by the class and Gradescope tests: building one runs the solution in the sandbox."""
+    from class_submissions import write_key  # tests/ is on sys.path, as for every test module
+
+    return write_key(str(tmp_path_factory.mktemp("two-link-key")))

@@ -16,22 +16,15 @@ import sys
 import time
 
 import pytest
-import yaml
-from class_submissions import EXERCISE, MAX_SCORE, ROOT, SOURCE, write_class
-
-from dynlib.grading.build import build_key, write_private
-from dynlib.grading.spec import parse_spec
+from class_submissions import MAX_SCORE, write_class
 
 pytestmark = pytest.mark.skipif(os.geteuid() != 0, reason="the full sandbox (own user, namespaces) needs root")
 
 
 @pytest.fixture(scope="module")
-def klass(tmp_path_factory):
+def klass(tmp_path_factory, two_link_key):
     work = tmp_path_factory.mktemp("class")
-    with open(os.path.join(ROOT, "exercises", "src", f"{EXERCISE}.yaml"), encoding="utf-8") as handle:
-        spec = parse_spec(yaml.safe_load(handle))
-    key = str(work / "key" / f"{EXERCISE}.key.json")
-    write_private(key, build_key(spec, SOURCE))
+    key = two_link_key
     subs = work / "submissions"
     expected = write_class(str(subs))
     tmp = work / "tmp"

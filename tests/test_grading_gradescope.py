@@ -8,23 +8,18 @@ import subprocess
 import zipfile
 
 import pytest
-import yaml
-from class_submissions import EXERCISE, RIGHT, ROOT, SOURCE, student_blank
+from class_submissions import EXERCISE, RIGHT, student_blank
 
-from dynlib.grading.build import answer_notebook, build_key, write_private
+from dynlib.grading.build import answer_notebook
 from dynlib.grading.cli import main
-from dynlib.grading.spec import parse_spec
 
 pytestmark = pytest.mark.skipif(os.geteuid() != 0, reason="the full sandbox (own user, namespaces) needs root")
 
 
 @pytest.fixture(scope="module")
-def autograder(tmp_path_factory):
+def autograder(tmp_path_factory, two_link_key):
     work = tmp_path_factory.mktemp("gradescope")
-    with open(os.path.join(ROOT, "exercises", "src", f"{EXERCISE}.yaml"), encoding="utf-8") as handle:
-        spec = parse_spec(yaml.safe_load(handle))
-    key = str(work / "key" / f"{EXERCISE}.key.json")
-    write_private(key, build_key(spec, SOURCE))
+    key = two_link_key
     archive = work / "autograder.zip"
     assert main(["gradescope", key, "--out", str(archive)]) == 0
     root = work / "autograder"

@@ -10,6 +10,7 @@ batch leaves either a finished result or none, never half of one.
 """
 
 import csv
+import functools
 import io
 import json
 import os
@@ -23,6 +24,12 @@ LIBRARIES = ("sympy", "numpy", "nbclient", "jupyter_client", "ipykernel")
 
 
 def versions():
+    """The versions of the grader, Python and LIBRARIES (None for one not installed)."""
+    return dict(_versions())
+
+
+@functools.cache
+def _versions():  # read once per process: each look-up scans site-packages (20 ms per result)
     found = {"dynlib-grade": GRADER_VERSION, "python": platform.python_version()}
     for name in LIBRARIES:
         try:
