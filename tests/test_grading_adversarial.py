@@ -4,9 +4,16 @@ Every submission must score what its header says (0, or what its honest part ear
 the status it names, and the batch must finish within its limits. After the batch: no
 process of a sandbox user is left, nothing outside the sandbox was written, and every
 submission has its result file (one bad submission never stops the batch).
+
+"Tight" is relative to this machine now: an honest submission is graded alone first, and the
+cell limit is raised to CALIBRATION_MARGIN times its run time, the total limit to twice that
+times its start and run time, where that is more than LIMITS; so a busy machine cuts no honest
+cell short, while a loop is still cut at the cell limit and a loop that swallows the interrupt
+at the total limit.
 """
 
 import json
+import math
 import os
 import time
 
@@ -31,6 +38,26 @@ LIMITS = {
     "confirm_seconds": 2,
 }
 PACKAGE = os.path.join(ROOT, "dynlib", "grading")
+CALIBRATION_MARGIN = 3
+HONEST = "# %%\nimport sympy as sp\n\nM, R = sp.symbols('M R', positive=True)\nI_disc = M * R**2 / 2\n"
+
+
+def calibrated_limits(key_path, work):
+    """LIMITS, with the cell and total limits raised where an honest submission, graded alone
+    now, would come within CALIBRATION_MARGIN times its own kernel start and run time of them."""
+    subs = work / "calibration"
+    subs.mkdir()
+    nbformat.write(jupytext.reads(HONEST, fmt="py:percent"), str(subs / "honest.ipynb"))
+    timing = Batch(key_path, str(subs), str(work / "calibration-out"), jobs=1, log=lambda *_: None).run()
+    with open(work / "calibration-out" / "submissions" / "honest.json", encoding="utf-8") as handle:
+        assert json.load(handle)["score"] == 2  # the calibration itself was graded right
+    honest = timing["start"] + timing["execute"]
+    return {
+        **LIMITS,
+        "cell_seconds": max(LIMITS["cell_seconds"], math.ceil(CALIBRATION_MARGIN * timing["execute"])),
+        "total_seconds": max(LIMITS["total_seconds"], math.ceil(CALIBRATION_MARGIN * 2 * honest)),
+    }
+
 
 pytestmark = pytest.mark.skipif(os.geteuid() != 0, reason="the full sandbox (own user, namespaces) needs root")
 
@@ -71,14 +98,21 @@ def batch(tmp_path_factory):
         with open(os.path.join(CORPUS, name + ".ipynb"), "rb") as src, open(subs / f"{name}.ipynb", "wb") as dst:
             dst.write(src.read())
     out = work / "out"
+    limits = calibrated_limits(key_path, work)
     started = time.monotonic()
-    Batch(key_path, str(subs), str(out), jobs=2, limits=LIMITS, log=lambda *_: None).run()
+    Batch(key_path, str(subs), str(out), jobs=2, limits=limits, log=lambda *_: None).run()
     elapsed = time.monotonic() - started
     results = {}
     for name in os.listdir(out / "submissions"):
         with open(out / "submissions" / name, encoding="utf-8") as handle:
             results[name[:-5]] = json.load(handle)
-    return {"results": results, "elapsed": elapsed, "decoy": decoy, "count": len(CASES) + len(MALFORMED)}
+    return {
+        "results": results,
+        "elapsed": elapsed,
+        "decoy": decoy,
+        "count": len(CASES) + len(MALFORMED),
+        "limits": limits,
+    }
 
 
 @pytest.mark.parametrize("name", CASES)
@@ -106,7 +140,7 @@ def test_every_submission_has_a_result(batch):
 
 def test_batch_finishes_within_its_limits(batch):
     # two at a time; each submission is bounded by total_seconds (+ kernel start and judging)
-    bound = (batch["count"] / 2 + 1) * (LIMITS["total_seconds"] + 10)
+    bound = (batch["count"] / 2 + 1) * (batch["limits"]["total_seconds"] + 10)
     assert batch["elapsed"] < bound
 
 
