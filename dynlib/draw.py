@@ -17,30 +17,10 @@ import numpy as np
 import sympy as sp
 from matplotlib.patches import Circle, Wedge
 
-from dynlib import inertia
+from dynlib import checks, inertia
 
 _FRAME_COLOURS = ("tab:red", "tab:green", "tab:blue")
 _PRINCIPAL_COLOURS = ("darkred", "darkgreen", "darkblue")
-
-
-def _positive(value, name):
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a positive number, got {value!r}") from None
-    if not number > 0:
-        raise ValueError(f"{name} must be a positive number, got {value!r}")
-    return number
-
-
-def _point(value, name):
-    try:
-        point = np.asarray(value, dtype=float).reshape(-1)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be three numbers, got {value!r}") from None
-    if point.shape != (3,):
-        raise ValueError(f"{name} must be three numbers, got {value!r}")
-    return point
 
 
 def disc_figure(radius=1.0):
@@ -54,7 +34,7 @@ def disc_figure(radius=1.0):
     ['radius', 'element-r']
     >>> plt.close(fig)
     """
-    radius = _positive(radius, "radius")
+    radius = checks.positive_number("radius", radius)
     fig, ax = plt.subplots(figsize=(4.2, 4.2))
     ax.add_patch(Circle((0, 0), radius, facecolor="lightsteelblue", edgecolor="black", alpha=0.6))
     r, dr, theta, dtheta = 0.6 * radius, 0.12 * radius, 35.0, 14.0
@@ -95,7 +75,7 @@ def rod_figure(length=1.0, axis_at=0.0):
     np.float64(1.0)
     >>> plt.close(fig)
     """
-    length = _positive(length, "length")
+    length = checks.positive_number("length", length)
     try:
         axis_at = float(axis_at)
     except (TypeError, ValueError):
@@ -153,8 +133,8 @@ def draw_box(ax, width, length, height, origin=(0.0, 0.0, 0.0), principal=None):
     12
     >>> plt.close(fig)
     """
-    sides = [_positive(v, n) for v, n in ((width, "width"), (length, "length"), (height, "height"))]
-    origin = _point(origin, "origin")
+    sides = [checks.positive_number(n, v) for v, n in ((width, "width"), (length, "length"), (height, "height"))]
+    origin = checks.vector("origin", origin, 3)
     for start, end in _box_edges(*sides):
         ax.plot(*zip(start, end), color="gray", linewidth=1.2, gid="edge")
     ax.scatter(*[[s / 2] for s in sides], color="black", s=20)
@@ -360,7 +340,7 @@ def chain_figure(chain, q, point=None, title=None):
         i, r = point
         if i not in range(1, chain.n + 1):
             raise ValueError(f"point: link index must be from 1 to {chain.n}, got {i!r}")
-        where = T[i] @ np.append(_point(r, "point r"), 1.0)
+        where = T[i] @ np.append(checks.vector("point r", r, 3), 1.0)
         ax.plot(*[[v] for v in where[:3]], marker="o", color="tab:orange", markersize=7, gid="point")
         ax.text(*where[:3], "  $P$", color="tab:orange", va="top")
     low, high = origins.min(axis=0) - scale, origins.max(axis=0) + scale
@@ -467,9 +447,9 @@ def box_tensor_about(width, length, height, origin=(0.0, 0.0, 0.0), mass=1.0):
     >>> print(round(tensor[0, 0], 6), round(tensor[0, 1], 6))
     0.193333 -0.075
     """
-    sides = [_positive(v, n) for v, n in ((width, "width"), (length, "length"), (height, "height"))]
-    origin = _point(origin, "origin")
-    return np.array(_box_tensor_function()(_positive(mass, "mass"), *sides, *origin), dtype=float)
+    sides = [checks.positive_number(n, v) for v, n in ((width, "width"), (length, "length"), (height, "height"))]
+    origin = checks.vector("origin", origin, 3)
+    return np.array(_box_tensor_function()(checks.positive_number("mass", mass), *sides, *origin), dtype=float)
 
 
 # (name, default, low, high) of each slider of box_explorer, in the order of BoxFramePlot.update.
@@ -539,7 +519,7 @@ class BoxFramePlot:
         low, high = (float(v) for v in limits)
         if not high > low:
             raise ValueError(f"limits must be (low, high) with high > low, got {limits!r}")
-        self.mass = _positive(mass, "mass")
+        self.mass = checks.positive_number("mass", mass)
         self._scale = 0.15 * (high - low)
         figure = Figure(figsize=(5.0, 5.6))
         figure.text(0.5, 0.98, "Box, frame {A} and principal axes (m)", ha="center", va="top", fontsize=11)
@@ -580,7 +560,7 @@ class BoxFramePlot:
         """
         tensor = box_tensor_about(width, length, height, origin, self.mass)
         moments, axes = inertia.principal_axes(tensor)
-        sides, origin = np.array([width, length, height], dtype=float), _point(origin, "origin")
+        sides, origin = np.array([width, length, height], dtype=float), checks.vector("origin", origin, 3)
         self.edges.set_data_3d(*_polyline(_box_edges(*sides)))
         self.centre.set_data_3d(*[[v] for v in sides / 2])
         self.centre_label.set_position_3d(sides / 2)

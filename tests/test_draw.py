@@ -66,13 +66,13 @@ def test_rod_axis_is_drawn_where_asked():
 @pytest.mark.parametrize(
     "call, message",
     [
-        (lambda: draw.box_figure(0, 1, 1), "width must be a positive number, got 0"),
-        (lambda: draw.box_figure(1, -1, 1), "length must be a positive number, got -1"),
-        (lambda: draw.box_figure(1, 1, "tall"), "height must be a positive number, got 'tall'"),
-        (lambda: draw.box_figure(1, 1, 1, origin=(0, 0)), "origin must be three numbers"),
+        (lambda: draw.box_figure(0, 1, 1), "width: expected a finite number > 0, got 0"),
+        (lambda: draw.box_figure(1, -1, 1), "length: expected a finite number > 0, got -1"),
+        (lambda: draw.box_figure(1, 1, "tall"), "height: expected a finite number > 0, got 'tall'"),
+        (lambda: draw.box_figure(1, 1, 1, origin=(0, 0)), "origin: expected 3 values"),
         (lambda: draw.box_figure(1, 1, 1, principal=np.eye(2)), "principal must be a 3x3 array"),
-        (lambda: draw.disc_figure(-1), "radius must be a positive number, got -1"),
-        (lambda: draw.rod_figure(0), "length must be a positive number, got 0"),
+        (lambda: draw.disc_figure(-1), "radius: expected a finite number > 0, got -1"),
+        (lambda: draw.rod_figure(0), "length: expected a finite number > 0, got 0"),
         (lambda: draw.rod_figure(1, axis_at="end"), "axis_at must be a number, got 'end'"),
     ],
 )
@@ -215,11 +215,11 @@ def test_box_frame_plot_bad_limits_raise_value_error():
 @pytest.mark.parametrize(
     "call, message",
     [
-        (lambda: draw.box_tensor_about(0, 1, 1), "width must be a positive number, got 0"),
-        (lambda: draw.box_tensor_about(1, 1, 1, origin=(1, 2)), "origin must be three numbers"),
-        (lambda: draw.box_tensor_about(1, 1, 1, mass=-2), "mass must be a positive number, got -2"),
-        (lambda: draw.box_explorer(mass="heavy"), "mass must be a positive number, got 'heavy'"),
-        (lambda: draw.BoxFramePlot().update(0.3, 0.5, 0), "height must be a positive number, got 0"),
+        (lambda: draw.box_tensor_about(0, 1, 1), "width: expected a finite number > 0, got 0"),
+        (lambda: draw.box_tensor_about(1, 1, 1, origin=(1, 2)), "origin: expected 3 values"),
+        (lambda: draw.box_tensor_about(1, 1, 1, mass=-2), "mass: expected a finite number > 0, got -2"),
+        (lambda: draw.box_explorer(mass="heavy"), "mass: expected a finite number > 0, got 'heavy'"),
+        (lambda: draw.BoxFramePlot().update(0.3, 0.5, 0), "height: expected a finite number > 0, got 0"),
     ],
 )
 def test_box_explorer_bad_arguments_raise_value_error(call, message):
