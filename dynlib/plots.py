@@ -5,15 +5,14 @@ time and one column per joint, and returns a new :class:`matplotlib.figure.Figur
 Torques in N m (or N for a prismatic joint), angles in rad, energies in J.
 """
 
-import io
 from collections.abc import Sequence
 
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
-from PIL import Image
 
 from dynlib.animate import arm_points, draw_arm
+from dynlib.notebook import BlittedFigure
 
 
 def _check_times(t):
@@ -302,7 +301,8 @@ class ArmMotionPlot:
     The figure is made once, without pyplot (a notebook shows it only when asked), with
     fixed axes limits, so its axes, ticks and labels never change: :meth:`update` only
     replaces the data of the lines, and :meth:`_repr_png_` (what a notebook or widget
-    displays) draws only those lines over a cached picture of the rest.
+    displays) draws only those lines over a cached picture of the rest
+    (:class:`dynlib.notebook.BlittedFigure`).
 
     Parameters
     ----------
@@ -328,12 +328,8 @@ class ArmMotionPlot:
     """
 
     def __init__(self, n, reach, duration, snapshots=6, joint_names=None):
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
-        from matplotlib.figure import Figure
-
         names = _check_names(joint_names, n)
         self.figure = Figure(figsize=(8.4, 3.6))
-        self._canvas = FigureCanvasAgg(self.figure)
         plane, angles = self.figure.subplots(1, 2, width_ratios=(1, 1.4))
         self.figure.subplots_adjust(left=0.08, right=0.98, bottom=0.14, top=0.92, wspace=0.25)
         self.snapshots = [plane.plot([], [], "-o", color="0.75", lw=1.5, ms=3)[0] for _ in range(snapshots)]
@@ -347,8 +343,8 @@ class ArmMotionPlot:
         angles.set_xlabel("t (s)")
         angles.set_ylabel("angle (rad, wrapped)")
         angles.legend(fontsize="small", loc="upper right")
-        self._moving = [*self.snapshots, self.path, self.arm, self.tip, self.title, *self.angles]
-        self._background = None
+        moving = [*self.snapshots, self.path, self.arm, self.tip, self.title, *self.angles]
+        self._picture = BlittedFigure(self.figure, moving)
 
     def update(self, t, q, lengths):
         """Show the motion ``q`` (rad, shape (N, n)) at times ``t`` (s) of an arm with ``lengths`` (m)."""
@@ -371,23 +367,7 @@ class ArmMotionPlot:
         return f"<ArmMotionPlot of {len(self.angles)} links>"
 
     def _repr_png_(self):
-        canvas = self._canvas
-        if self._background is None:
-            # Draw everything that never changes once, without the lines, and keep it.
-            for artist in self._moving:
-                artist.set_visible(False)
-            canvas.draw()
-            self._background = canvas.copy_from_bbox(self.figure.bbox)
-            for artist in self._moving:
-                artist.set_visible(True)
-        canvas.restore_region(self._background)
-        for artist in self._moving:
-            artist.axes.draw_artist(artist)
-        image = Image.frombuffer("RGBA", canvas.get_width_height(), canvas.buffer_rgba())
-        buffer = io.BytesIO()
-        # the fastest zlib level: every slider move re-encodes; the file is only ~10 % larger
-        image.save(buffer, format="png", compress_level=1)
-        return buffer.getvalue()
+        return self._picture._repr_png_()
 
 
 def plot_arm_motion(
