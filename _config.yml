@@ -56,7 +56,12 @@ sphinx:
         enableBraille: false
         enableExplorer: false
         enableComplexity: false
-        menuOptions: {settings: {assistiveMml: true}}
+        # MathJax 4's menu (loaded with it) overrides the five options above from its own
+        # settings, whose defaults turn enrichment, speech and Braille on: off here too, or
+        # the speech worker runs anyway (20 to 40 s of typesetting on a long page on 2 cores
+        # instead of about 1).
+        menuOptions:
+          settings: {assistiveMml: true, enrich: false, speech: false, braille: false, collapsible: false}
     # The scroll box and edge cue of a display equation that cannot break, on every page.
     html_static_path: [book/_static]
     html_css_files: [math.css]
