@@ -38,7 +38,11 @@ EDITIONS = {"": "en", "zh/": "zh-CN"}  # page prefix: the <html lang> of its pag
 REDIRECTS = {"index.html", "zh/index.html"}  # Jupyter Book's one-line redirects to the first page
 # The instructor edition shares every other page with the student book: open only its own.
 SOLUTION_PAGES = [p for p in _pages(INSTRUCTOR) if p.startswith("exercises/src/")]
-MATHJAX_CONFIG = "<script>window.MathJax = {loader: {paths: {fonts: '[mathjax]/fonts'}}};</script>"
+# The book's own MathJax settings that matter here (_config.yml): its font, and no speech engine.
+MATHJAX_CONFIG = (
+    "<script>window.MathJax = {loader: {paths: {fonts: '[mathjax]/fonts'}}, options: {menuOptions:"
+    " {settings: {enrich: false, speech: false, braille: false}}}};</script>"
+)
 
 
 def _needs_chromium():
@@ -46,13 +50,13 @@ def _needs_chromium():
         pytest.skip("Chromium is not installed")
 
 
-def _with_mathjax(folder, body, head=""):
-    """A page in ``folder`` that loads the built book's MathJax (default options unless ``head``)."""
+def _with_mathjax(folder, body, head="", config=MATHJAX_CONFIG):
+    """A page in ``folder`` that loads the built book's MathJax (the book's settings unless ``config``)."""
     (folder / "_static").mkdir(exist_ok=True)
     if not (folder / "_static" / "mathjax").exists():
         (folder / "_static" / "mathjax").symlink_to(HTML / "_static" / "mathjax")
     return (
-        f"<html><head>{MATHJAX_CONFIG}{head}<script defer src='_static/mathjax/tex-mml-chtml.js'></script>"
+        f"<html><head>{config}{head}<script defer src='_static/mathjax/tex-mml-chtml.js'></script>"
         f"</head><body><main>{body}</main></body></html>"
     )
 
@@ -135,6 +139,16 @@ def test_check_detects_math_that_mathjax_rejects(tmp_path):
     )
     (report,) = browser_check.check_book(tmp_path, pages=["bad.html"])
     assert any("MathJax could not typeset" in problem for problem in report.problems), report.problems
+
+
+def test_check_detects_the_speech_engine(tmp_path):
+    """MathJax 4 with its default settings starts its speech engine: reported, since it would
+    multiply the typesetting time of every page."""
+    _needs_chromium()
+    defaults = "<script>window.MathJax = {loader: {paths: {fonts: '[mathjax]/fonts'}}};</script>"
+    (tmp_path / "speech.html").write_text(_with_mathjax(tmp_path, "<p>\\(E = m c^2\\)</p>", config=defaults))
+    (report,) = browser_check.check_book(tmp_path, pages=["speech.html"])
+    assert any("speech engine" in problem for problem in report.problems), report.problems
 
 
 @pytest.mark.parametrize("edition", EDITIONS)

@@ -7,10 +7,10 @@ page that would need the network fails here. Each page is opened at a laptop's w
 phone's (:data:`VIEWPORTS`). At the laptop's width it checks that the math is typeset by MathJax
 (no raw ``$$``, ``\\begin`` or ``\\frac`` and no stray ``$`` left in the visible text, no
 formula MathJax rejected, no running prose typeset as one formula, every ``\\tag`` shown),
-that every image has loaded, that every animation plays when its Play button is pressed, and
-that the console shows no error. At both widths it measures every display equation: none may
-be wider than the text column, except, on the phone, a matrix that scrolls inside its own box
-with a visible cue. It saves a full-page screenshot at each width for a person to look at.
+that every image has loaded, that every animation plays when its Play button is pressed,
+that MathJax's speech engine stays off, and that the console shows no error. At both widths it
+measures every display equation: none may be wider than the text column, except, on the phone,
+a matrix that scrolls inside its own box with a visible cue. It saves a full-page screenshot at each width for a person to look at.
 The test suite calls :func:`check_book`.
 """
 
@@ -187,11 +187,20 @@ def _serve(root: Path):
     return server
 
 
+def _speech_engine(url, report):
+    """MathJax's speech engine (its ``sre/`` folder) must not load: it re-parses every formula in
+    a worker, many times the cost of typesetting (``menuOptions`` in ``_config.yml``)."""
+    problem = "MathJax started its speech engine (sre/): turn speech, Braille and enrichment off"
+    if "/mathjax/sre/" in url and problem not in report.problems:
+        report.problems.append(problem)
+
+
 def _open(context, base_url, relative, report):
     page = context.new_page()
     page.on("console", lambda msg: msg.type == "error" and report.problems.append(f"console error: {msg.text}"))
     page.on("pageerror", lambda error: report.problems.append(f"page error: {error}"))
     page.on("requestfailed", lambda request: report.problems.append(f"request failed: {request.url}"))
+    page.on("request", lambda request: _speech_engine(request.url, report))
     # Only start loading: the pages of every viewport then load side by side.
     page.goto(f"{base_url}/{relative}", wait_until="commit")
     return page
