@@ -68,9 +68,10 @@ test-browser: $(STAMP) chromium
 	$(PY) -m pytest -q tests/test_book_pages.py tests/test_search.py
 
 # The notebooks live: in JupyterLab (headless Chromium), and in a new virtual environment
-# made only from the book's wheel and requirements.
+# made only from the book's wheel and requirements. One file a worker: the lab's waits on its
+# browser overlap the other file's pip install and notebook runs.
 test-live: $(STAMP) chromium
-	$(PY) -m pytest -q tests/test_lab.py tests/test_run_elsewhere.py
+	$(PY) -m pytest -n $(JOBS) --dist loadfile -q tests/test_lab.py tests/test_run_elsewhere.py
 
 # Debian's Chromium for the browser check; installed when missing and we may (root + apt).
 chromium:

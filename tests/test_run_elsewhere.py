@@ -68,7 +68,17 @@ def environment():
         env["PATH"] = f"{venv / 'bin'}{os.pathsep}{env['PATH']}"
         for variable in ("JUPYTER_CONFIG_DIR", "JUPYTER_DATA_DIR", "JUPYTER_RUNTIME_DIR", "IPYTHONDIR"):
             env[variable] = str(home / variable.lower())
-        pip = [str(venv / "bin" / "python"), "-m", "pip", "install", "--quiet", "--disable-pip-version-check"]
+        # --no-compile: Python compiles what the notebooks import when they import it; compiling
+        # all 1.2 GB up front was a third of pip's time here.
+        pip = [
+            str(venv / "bin" / "python"),
+            "-m",
+            "pip",
+            "install",
+            "--quiet",
+            "--disable-pip-version-check",
+            "--no-compile",
+        ]
         subprocess.run(pip + ["-r", str(HTML / "run" / "requirements.txt")], check=True, env=env, cwd=home)
         runner = home / "run_notebook.py"
         runner.write_text(RUNNER)
