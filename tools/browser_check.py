@@ -10,8 +10,8 @@ formula MathJax rejected, no running prose typeset as one formula, every ``\\tag
 that every image has loaded, that every animation plays when its Play button is pressed,
 that MathJax's speech engine stays off, and that the console shows no error. At both widths it
 measures every display equation: none may be wider than the text column, except, on the phone,
-a matrix that scrolls inside its own box with a visible cue. It saves a full-page screenshot at each width for a person to look at.
-The test suite calls :func:`check_book`.
+a matrix that scrolls inside its own box with a visible cue. It saves a full-page screenshot at
+each width for a person to look at. The test suite calls :func:`check_book`.
 """
 
 import argparse
