@@ -208,6 +208,38 @@ class GeneratedModel:
         """The values of the parameters left as arguments (none here; see NumericModel)."""
         return ()
 
+    def state_rate(self, applied: Callable) -> Callable:
+        """The integrator's right-hand side ``f(state, time) = (qd, qdd)``, as one lean function.
+
+        ``state`` is ``(q, qd)`` of ``2 n`` values and ``applied(time, q, qd)`` gives the ``n``
+        generalized forces. It does what ``acceleration`` does without checking its arguments
+        per call, for :func:`dynlib.simulate.forward_dynamics_trajectory`, which checks them
+        once (an integrator calls it thousands of times).
+
+        >>> x, v = sp.symbols("x v")
+        >>> spring = GeneratedModel((x,), (v,), sp.Matrix([[2]]), sp.Matrix([0]), sp.Matrix([3 * x]), v**2, 0)
+        >>> rate = spring.state_rate(lambda time, q, qd: [1.0])  # 2 qdd = tau - 3 x
+        >>> np.array(rate(np.array([1.0, 0.5]), 0.0))
+        array([ 0.5, -1. ])
+        """
+        n, values = self.n, self._values()
+        if self._qdd is not None:
+            qdd = self._qdd
+
+            def rate(state, time):
+                qd = state[n:]
+                return [*qd, *qdd(*state, *applied(time, state[:n], qd), *values)]
+
+            return rate
+        M_and_bias = self._M_and_bias.scalar
+
+        def rate(state, time):
+            q, qd = state[:n], state[n:]
+            parts = np.array(M_and_bias(*state, *values))
+            return [*qd, *np.linalg.solve(parts[: n * n].reshape(n, n), applied(time, q, qd) - parts[n * n :])]
+
+        return rate
+
     def _columns(self, **arrays: object) -> list:
         """Check ``(n,)`` or ``(N, n)`` arrays of one shape; return their columns, then the parameter values."""
         columns, shape = [], None

@@ -24,7 +24,7 @@ import numpy as np
 from scipy.integrate import odeint
 
 from dynlib import checks
-from dynlib.generated import MatrixModel, NumericModelProtocol
+from dynlib.generated import GeneratedModel, MatrixModel, NumericModelProtocol
 
 __all__ = [
     "DEFAULT_ATOL",
@@ -166,15 +166,18 @@ def forward_dynamics_trajectory(
     q0, qd0 = checks.vector("q0", q0, n), checks.vector("qd0", qd0, n)
     times = checks.sample_times("t", t)
     rtol, atol = checks.positive_number("rtol", rtol), checks.positive_number("atol", atol)
-    accelerate = model.acceleration
     applied = _applied_forces(tau, damping, n)
     first = np.asarray(applied(times[0], q0, qd0), dtype=float)
     if first.shape != (n,):
         raise ValueError(f"tau: the callback must return {n} values, got shape {first.shape}")
 
-    def rate(state, time):
-        q, qd = state[:n], state[n:]
-        return np.concatenate((qd, accelerate(q, qd, applied(time, q, qd))))
+    if isinstance(model, GeneratedModel):
+        rate = model.state_rate(applied)
+    else:
+
+        def rate(state, time):
+            q, qd = state[:n], state[n:]
+            return np.concatenate((qd, model.acceleration(q, qd, applied(time, q, qd))))
 
     states, info = odeint(
         rate, np.concatenate((q0, qd0)), times, rtol=rtol, atol=atol, full_output=True, mxstep=1_000_000

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy.special import ellipk
 
-from dynlib import lagrange, models, simulate
+from dynlib import lagrange, models, robots, simulate
 
 PENDULUM = {"m": 1.5, "l": 0.8, "g": 9.81}
 ARM = {"m1": 1.0, "m2": 0.6, "d1": 0.7, "d2": 0.5, "g": 9.81}
@@ -188,3 +188,29 @@ def test_inverse_dynamics_shape_mismatch(arm):
         simulate.inverse_dynamics(arm, np.zeros((3, 2)), np.zeros((2, 2)), np.zeros((3, 2)))
     with pytest.raises(ValueError, match="qdd: expected finite values"):
         simulate.inverse_dynamics(arm, np.zeros(2), np.zeros(2), [np.nan, 0])
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        pytest.param(lambda: lagrange.numeric_model(models.two_link_arm(), ARM), id="two-link, symbolic qdd"),
+        pytest.param(lambda: robots.puma560_arm().compile(), id="PUMA arm, M and bias solved by NumPy"),
+    ],
+)
+def test_generated_state_rate_integrates_as_the_checked_acceleration_does(make):
+    """The lean right-hand side a generated model gives the integrator follows the same path."""
+    model = make()
+    n = model.n
+    q0, qd0 = np.linspace(0.3, -0.4, n), np.linspace(-0.5, 0.8, n)
+    t = np.linspace(0.0, 1.5, 31)
+
+    def push(time, q, qd):
+        return np.sin(time + np.arange(n)) - 0.2 * q
+
+    lean = simulate.forward_dynamics_trajectory(model, q0, qd0, t, tau=push, damping=0.3, rtol=1e-10, atol=1e-10)
+    checked = simulate.forward_dynamics_trajectory(
+        MatrixOnly(model), q0, qd0, t, tau=push, damping=0.3, rtol=1e-10, atol=1e-10
+    )
+    assert np.max(np.abs(lean.q - q0)) > 0.1  # it moved
+    np.testing.assert_allclose(lean.q, checked.q, atol=1e-7)
+    np.testing.assert_allclose(lean.qd, checked.qd, atol=1e-7)
