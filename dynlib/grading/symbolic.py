@@ -28,7 +28,7 @@ import sympy as sp
 import sympy.physics.units  # noqa: F401  (simplify imports it on first use, which takes seconds: paid
 from sympy.core.function import AppliedUndef  # here once, in the grading process, not in every judge fork)
 
-from .trees import derivative_name
+from .trees import SWITCHING, derivative_name
 
 DIGITS = 40
 EXACT_ZERO = 1e-25  # relative size below which a 40-digit value of an exact difference counts as 0
@@ -81,7 +81,7 @@ def _simplified(expr):
     return expr if expr == 0 else sp.simplify(expr)
 
 
-_SWITCHING = (sp.Piecewise, sp.Max, sp.Min, sp.floor, sp.ceiling, sp.Mod, sp.Heaviside, sp.sign, sp.Abs)
+_SWITCHING = tuple(getattr(sp, name) for name in SWITCHING)
 _ROUNDING = (sp.floor, sp.ceiling)
 SIDES = (1e-9, 1e-6, 1e-3, 1e-1)  # relative distances from a switching point, on both sides
 MAX_SWITCH_POINTS = 240
