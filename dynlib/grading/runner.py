@@ -33,6 +33,8 @@ import time
 # URI formats we never validate. Marking it absent makes jsonschema skip it.
 sys.modules.setdefault("rfc3987_syntax", None)
 
+from .zygote import WarmStart, Zygote, ZygoteError, holder_command  # noqa: E402
+
 DEFAULTS = {
     "cell_seconds": 60,
     "total_seconds": 180,
@@ -137,7 +139,13 @@ def _execute(job, limits, sources, result):
     sandbox.precompile_dynlib()
     uid = sandbox.pick_uid()
     boxed = uid is not None and sandbox.capabilities()["namespaces"]
-    result["sandbox"] = {**sandbox.capabilities(), "own_user": uid is not None, "namespaces": boxed}
+    zygote = _zygote() if boxed else None
+    result["sandbox"] = {
+        **sandbox.capabilities(),
+        "own_user": uid is not None,
+        "namespaces": boxed,
+        "warm": zygote is not None,
+    }
     folder = sandbox.make_folder(uid)
     _ACTIVE.update(uid=uid, folder=folder, pgid=None)
     _write_state(job.get("state"))
@@ -153,10 +161,17 @@ def _execute(job, limits, sources, result):
     # descriptors (its I/O threads' event fds) that the default shared one never gives back.
     context = zmq.asyncio.Context()
     km = _box_manager_class()(kernel_name="python3", context=context)
-    km.box, box_fd = (
-        sandbox.options_through_pipe(sandbox.box_command(uid, folder, job.get("hide", []))) if boxed else ([], None)
-    )
     km.connection_file = os.path.join(folder, "kernel.json")
+    warm = zygote and WarmStart()
+    box_fd, pass_fds, stdin = None, (), subprocess.DEVNULL
+    if boxed:
+        words = sandbox.box_command(uid, folder, job.get("hide", []))
+        km.box, box_fd = sandbox.options_through_pipe(warm.box_words(words) if warm else words)
+        pass_fds = (box_fd, *(warm.pass_fds if warm else ()))
+    if warm:
+        km.command, stdin = holder_command(warm.ready_w), warm.hold_r
+        request = {"uid": uid, "folder": folder, "connection_file": km.connection_file, "limits": job.get("limits", {})}
+        km.after_launch = lambda: warm.launched(zygote, request)
     if boxed:  # no network in the box: talk over Unix sockets in its folder
         km.transport = "ipc"
         km.ip = os.path.join(folder, "ipc")
@@ -193,10 +208,10 @@ def _execute(job, limits, sources, result):
             cwd=folder,
             env=sandbox.kernel_env(folder),
             cleanup_kc=True,
-            stdin=subprocess.DEVNULL,
+            stdin=stdin,
             stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL,
-            pass_fds=() if box_fd is None else (box_fd,),
+            pass_fds=pass_fds,
             preexec_fn=sandbox.preexec(uid, job.get("limits", {}), km.connection_file),
         ):
             box_fd = _close(box_fd)
@@ -233,6 +248,8 @@ def _execute(job, limits, sources, result):
             result["message"] = f"{type(err).__name__}: {str(err)[:200]}"
     finally:
         _close(box_fd)
+        if warm:
+            warm.close()
         stop.set()
         _end_active()
         context.destroy(linger=0)
@@ -304,12 +321,37 @@ def _box_manager_class():
         """
 
         box = []
+        command = None  # the box's command when the zygote starts the kernel: its holder
+        after_launch = None  # then called once bwrap runs
 
         def format_kernel_cmd(self, extra_arguments=None):
+            if self.command:
+                return [*self.box, *self.command]
             command = [sys.executable, "-m", "dynlib.grading.kernel", "-f", self.connection_file]
             return [*self.box, *command, "--IPKernelApp.parent_handle=0"] if self.box else command
 
+        async def _async_launch_kernel(self, kernel_cmd, **kw):
+            await super()._async_launch_kernel(kernel_cmd, **kw)
+            if self.after_launch:
+                self.after_launch()
+
     return BoxManager
+
+
+_ZYGOTE = []
+
+
+def _zygote():
+    """This runner's zygote (started at its first boxed kernel, again if it died), or None when
+    it cannot start: kernels are then started by exec, as without it."""
+    if _ZYGOTE and _ZYGOTE[0].alive():
+        return _ZYGOTE[0]
+    _ZYGOTE.clear()
+    try:
+        _ZYGOTE.append(Zygote())
+    except (ZygoteError, OSError):
+        return None
+    return _ZYGOTE[0]
 
 
 # The kernel being run now ({"uid", "folder", "pgid"}), so that a SIGTERM to the runner, or a

@@ -330,23 +330,29 @@ def check_kernel_dynlib():
         )
 
 
+def apply_limits(uid, limits):
+    """Set the kernel's resource limits (soft and hard) in the calling process, from
+    :data:`DEFAULTS` updated with ``limits``; the process limit only for a user of its own."""
+    limits = {**DEFAULTS, **limits}
+    mb = 2**20
+    settings = [
+        (resource.RLIMIT_AS, limits["memory_mb"] * mb),
+        (resource.RLIMIT_CPU, int(limits["cpu_seconds"])),
+        (resource.RLIMIT_FSIZE, limits["file_mb"] * mb),
+        (resource.RLIMIT_NOFILE, limits["open_files"]),
+        (resource.RLIMIT_CORE, 0),
+    ]
+    if uid is not None:
+        settings.append((resource.RLIMIT_NPROC, limits["processes"]))
+    for which, value in settings:
+        resource.setrlimit(which, (value, value))
+
+
 def preexec(uid, limits, connection_file):
     """The function Popen runs in the kernel's process (or its ``bwrap``) just before exec."""
-    limits = {**DEFAULTS, **limits}
 
     def apply():
-        mb = 2**20
-        settings = [
-            (resource.RLIMIT_AS, limits["memory_mb"] * mb),
-            (resource.RLIMIT_CPU, int(limits["cpu_seconds"])),
-            (resource.RLIMIT_FSIZE, limits["file_mb"] * mb),
-            (resource.RLIMIT_NOFILE, limits["open_files"]),
-            (resource.RLIMIT_CORE, 0),
-        ]
-        if uid is not None:
-            settings.append((resource.RLIMIT_NPROC, limits["processes"]))
-        for which, value in settings:
-            resource.setrlimit(which, (value, value))
+        apply_limits(uid, limits)
         if uid is not None:
             os.chown(connection_file, uid, uid)
             if not capabilities()["namespaces"]:  # else setpriv, inside the box, drops to uid

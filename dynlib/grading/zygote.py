@@ -1,0 +1,373 @@
+"""Start each boxed kernel by forking a process that has already imported what kernels import.
+
+    python -P -m dynlib.grading.zygote      (one JSON request a line on stdin, one reply a line on stdout)
+
+A kernel spends about a second of CPU importing ipykernel, SymPy, NumPy and dynlib before
+it runs a student's first line. The zygote imports them once (:data:`PRELOAD`); each kernel
+is a fork of it, so it starts with them in memory. The box is still made by ``bwrap``, as
+for a kernel started by exec (:func:`dynlib.grading.sandbox.box_command`); only the last
+step differs. For one submission:
+
+1. The runner starts ``bwrap`` with :data:`HOLDER` (run by ``setpriv`` as the sandbox user)
+   as the box's command, in place of the kernel. ``bwrap`` reports the box's first process
+   (``--info-fd``); once the box is made, the holder reports the box's namespaces, then waits
+   for the kernel's PID on its stdin and lives exactly as long as the kernel, so that the box,
+   and the runner's view of "the kernel is alive", end with it.
+2. The runner asks the zygote to start a kernel in that box (:class:`Zygote`). A child of the
+   zygote opens the namespaces of the box's process, checks that each is the one the holder
+   reported and is not the zygote's own, and enters them (``setns``): from then on its root
+   is the box's, and it sees only what the box shows. It forks the kernel, which is born in
+   the box's PID namespace, and waits for it.
+3. The kernel (:func:`_become_kernel`) puts /dev/null on its standard streams, closes every
+   other file descriptor, applies the limits, drops to the sandbox user with no groups, no
+   capabilities (bounding, ambient and inheritable sets empty) and no way to gain privileges,
+   checks in /proc/self/status that it has, takes the kernel's scrubbed environment and
+   folder, and starts ipykernel as :mod:`dynlib.grading.kernel` does.
+
+Nothing is exec'd between the zygote and the kernel, so whatever the zygote holds, the kernel
+holds too: the zygote is started with the kernel's scrubbed environment, imports libraries
+only, and is never given a key, a submission or a result; a request carries only the box's
+PID and namespaces, the sandbox user id, the kernel's folder and connection file, and limits.
+"""
+
+import ctypes
+import json
+import os
+import select
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+
+# What every kernel of a grading run imports: the kernel itself, and the exercises' first cell.
+PRELOAD = ("ipykernel.kernelapp", "ipykernel.ipkernel", "numpy", "sympy", "dynlib.grading", "dynlib.grading.serialize")
+# setns(2) types of the namespaces a box has, in the order they are entered: mount last, since
+# after it /proc (where the others are opened) is the box's. The box must have its own of
+# each but cgroup, which bwrap makes only where the machine allows (--unshare-cgroup-try).
+NAMESPACES = {
+    "net": 0x40000000,
+    "ipc": 0x08000000,
+    "uts": 0x04000000,
+    "cgroup": 0x02000000,
+    "pid": 0x20000000,
+    "mnt": 0x00020000,
+}
+OPTIONAL = {"cgroup"}
+# The box's command while the zygote starts the kernel: `python -I -S -c HOLDER FD NAMES`. It
+# writes the box's namespaces NAMES on FD, then reads the kernel's PID (in the box) from stdin and returns
+# when that process has ended (a pidfd becomes readable then, parent or not).
+HOLDER = """import os, select, sys
+ready, names = int(sys.argv[1]), sys.argv[2].split(",")
+os.write(ready, (" ".join(f"{n}:{os.stat('/proc/self/ns/' + n).st_ino}" for n in names) + "\\n").encode())
+os.close(ready)
+line = sys.stdin.readline().strip()
+if not line.isdigit():
+    sys.exit(1)
+try:
+    kernel = os.pidfd_open(int(line))
+except OSError:
+    sys.exit(1)
+select.select([kernel], [], [])
+"""
+TIMEOUT = 30  # seconds for each step of a start: the box's report, the kernel's PID
+
+_PR_SET_PDEATHSIG, _PR_SET_DUMPABLE, _PR_CAPBSET_DROP, _PR_SET_NO_NEW_PRIVS = 1, 4, 24, 38
+_PR_CAP_AMBIENT, _PR_CAP_AMBIENT_CLEAR_ALL = 47, 4
+_libc = ctypes.CDLL(None, use_errno=True)
+
+
+class ZygoteError(RuntimeError):
+    """The zygote could not start a kernel in the box (the submission's start fails closed)."""
+
+
+def _call(name, *args):
+    if getattr(_libc, name)(*args) != 0:
+        errno = ctypes.get_errno()
+        raise OSError(errno, f"{name}: {os.strerror(errno)}")
+
+
+def holder_command(ready_fd):
+    """The box's command: the holder, reporting on ``ready_fd`` (a pipe passed to ``bwrap``)."""
+    return [sys.executable, "-I", "-S", "-c", HOLDER, str(ready_fd), ",".join(NAMESPACES)]
+
+
+def read_report(fd, timeout=TIMEOUT):
+    """Everything written on the pipe ``fd`` until its writers close it (bwrap's --info-fd JSON,
+    the holder's line); raise ZygoteError when that takes longer than ``timeout`` seconds."""
+    data = b""
+    while True:
+        if not select.select([fd], [], [], timeout)[0]:
+            raise ZygoteError("the box did not report in time")
+        chunk = os.read(fd, 4096)
+        if not chunk:
+            return data.decode()
+        data += chunk
+
+
+def parse_namespaces(line):
+    """The holder's line ``"net:4026532176 ipc:..."`` as {name: inode}.
+
+    >>> parse_namespaces("net:11 mnt:12")
+    {'net': 11, 'mnt': 12}
+    """
+    pairs = (item.split(":") for item in line.split())
+    return {name: int(inode) for name, inode in pairs}
+
+
+class Zygote:
+    """The runner's handle on one zygote process: started once, asked once per kernel.
+
+    >>> zygote = Zygote()                                    # doctest: +SKIP
+    >>> zygote.start_kernel({"box": 4242, "ns": {...}, ...})  # doctest: +SKIP
+    3
+    """
+
+    def __init__(self):
+        from .sandbox import kernel_env
+
+        self.proc = subprocess.Popen(
+            [sys.executable, "-P", "-m", "dynlib.grading.zygote"],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.DEVNULL,
+            env=kernel_env(tempfile.gettempdir()),
+            cwd="/",
+        )
+        hello = self._reply(timeout=120)
+        here = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
+        if hello.get("dynlib") != here:
+            self.close()
+            raise ZygoteError(f"the zygote imported dynlib from {hello.get('dynlib')}, not {here}")
+
+    def alive(self):
+        return self.proc.poll() is None
+
+    def start_kernel(self, request):
+        """Ask for a kernel in the box described by ``request``; return its PID in the box."""
+        try:
+            self.proc.stdin.write((json.dumps(request) + "\n").encode())
+            self.proc.stdin.flush()
+        except OSError:
+            raise ZygoteError("the zygote is not running") from None
+        reply = self._reply(timeout=TIMEOUT)
+        if "pid" not in reply:
+            raise ZygoteError(reply.get("error", "no answer from the zygote"))
+        return reply["pid"]
+
+    def _reply(self, timeout):
+        fd = self.proc.stdout.fileno()
+        if not select.select([fd], [], [], timeout)[0]:
+            self.close()
+            raise ZygoteError("the zygote did not answer in time")
+        line = self.proc.stdout.readline()
+        try:
+            return json.loads(line)
+        except ValueError:
+            self.close()
+            raise ZygoteError("the zygote ended") from None
+
+    def close(self):
+        if self.proc.poll() is None:
+            self.proc.kill()
+        self.proc.wait()
+        for stream in (self.proc.stdin, self.proc.stdout):
+            try:
+                stream.close()
+            except OSError:
+                pass
+
+
+class WarmStart:
+    """The pipes of one kernel started by the zygote: bwrap's report (``--info-fd``), the
+    holder's report, and the holder's stdin (where the runner writes the kernel's PID).
+
+    The runner puts :meth:`box_words` in place of the box's words, runs the holder
+    (:func:`holder_command` with :attr:`ready_w`) with :attr:`pass_fds` and ``stdin`` set to
+    :attr:`hold_r`, then calls :meth:`launched`; :meth:`close` closes what is left.
+    """
+
+    def __init__(self):
+        self.info_r, self.info_w = os.pipe()
+        self.ready_r, self.ready_w = os.pipe()
+        self.hold_r, self.hold_w = os.pipe()
+        self.pass_fds = (self.info_w, self.ready_w)
+
+    def box_words(self, words):
+        """``words`` (:func:`dynlib.grading.sandbox.box_command`) with ``--info-fd`` among bwrap's options."""
+        split = words.index("--")
+        return [*words[:split], "--info-fd", str(self.info_w), *words[split:]]
+
+    def launched(self, zygote, request):
+        """Once bwrap runs: read the box's reports, have ``zygote`` start the kernel in it (the
+        ``request`` names uid, folder, connection_file and limits) and tell the holder its PID."""
+        self._close("info_w", "ready_w", "hold_r")  # the box holds its own copies
+        try:
+            box = json.loads(read_report(self.info_r))["child-pid"]
+        except (ValueError, KeyError, TypeError):
+            raise ZygoteError("bwrap did not report the box") from None
+        namespaces = parse_namespaces(read_report(self.ready_r))
+        pid = zygote.start_kernel({**request, "box": box, "ns": namespaces})
+        os.write(self.hold_w, f"{pid}\n".encode())
+        self._close("hold_w")
+
+    def close(self):
+        self._close("info_r", "info_w", "ready_r", "ready_w", "hold_r", "hold_w")
+
+    def _close(self, *names):
+        for name in names:
+            fd = getattr(self, name)
+            if fd is not None:
+                os.close(fd)
+                setattr(self, name, None)
+
+
+def _serve():
+    """The zygote's loop: preload, say hello, then start one kernel per request line."""
+    _call("prctl", _PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)  # the runner gone, so are we
+    sys.modules["debugpy"] = None  # as in dynlib.grading.kernel: no debugger in a grading kernel
+    for module in PRELOAD:
+        __import__(module)
+    if threading.active_count() != 1 or len(os.listdir("/proc/self/task")) != 1:
+        _say({"error": "the zygote has threads after its imports, so it cannot fork safely"})
+        return 1
+    import dynlib
+
+    root = os.stat("/")
+    _say({"dynlib": os.path.dirname(os.path.realpath(dynlib.__file__))})
+    for line in sys.stdin:
+        while _reap():
+            pass
+        try:
+            request = json.loads(line)
+            _say({"pid": _spawn(request, (root.st_dev, root.st_ino))})
+        except (ZygoteError, OSError, ValueError, KeyError, TypeError) as err:
+            _say({"error": f"{type(err).__name__}: {err}"[:300]})
+    return 0
+
+
+def _say(message):
+    sys.stdout.write(json.dumps(message) + "\n")
+    sys.stdout.flush()
+
+
+def _reap():
+    try:
+        return os.waitpid(-1, os.WNOHANG)[0] > 0
+    except ChildProcessError:
+        return False
+
+
+def _spawn(request, host_root):
+    """Fork the child that enters the box and forks the kernel; return the kernel's PID in
+    the box (the kernel writes it on a pipe), or raise ZygoteError with the child's reason."""
+    read_fd, write_fd = os.pipe()
+    pid = os.fork()
+    if pid == 0:
+        code = 1
+        try:
+            os.close(read_fd)
+            _enter_box(request, host_root)
+            kernel = os.fork()
+            if kernel == 0:
+                _become_kernel(request, write_fd)  # never returns
+            os.close(write_fd)
+            os.waitpid(kernel, 0)
+            code = 0
+        except BaseException as err:  # noqa: BLE001 - a child of the zygote must never return
+            try:
+                os.write(write_fd, f"error {type(err).__name__}: {err}"[:300].encode())
+            except OSError:
+                pass
+        finally:
+            os._exit(code)
+    os.close(write_fd)
+    try:
+        words = read_report(read_fd).split(maxsplit=1)
+    finally:
+        os.close(read_fd)
+    if len(words) == 2 and words[0] == "pid" and words[1].isdigit():
+        return int(words[1])
+    raise ZygoteError(words[1] if len(words) == 2 else "the kernel did not start")
+
+
+def _enter_box(request, host_root):
+    """Enter the namespaces of the box's process ``request["box"]``: only those the holder
+    reported in ``request["ns"]``, and each one the box's own, never the zygote's."""
+    opened = {}
+    try:
+        for name in NAMESPACES:
+            fd = os.open(f"/proc/{int(request['box'])}/ns/{name}", os.O_RDONLY | os.O_CLOEXEC)
+            opened[name] = fd
+            inode, ours = os.fstat(fd).st_ino, os.stat(f"/proc/self/ns/{name}").st_ino
+            if inode != request["ns"].get(name):
+                raise ZygoteError(f"the box's {name} namespace is not the one its holder reported")
+            if inode == ours and name not in OPTIONAL:
+                raise ZygoteError(f"the box has no {name} namespace of its own")
+        for name, fd in opened.items():
+            if os.fstat(fd).st_ino != os.stat(f"/proc/self/ns/{name}").st_ino:
+                _call("setns", fd, NAMESPACES[name])
+    finally:
+        for fd in opened.values():
+            os.close(fd)
+    here = os.stat("/")
+    if (here.st_dev, here.st_ino) == host_root:
+        raise ZygoteError("the box's root is the machine's root")
+
+
+def _become_kernel(request, report_fd):
+    """In the box: report the PID, shed every file, limit and privilege, and run the kernel."""
+    code = 1
+    try:
+        os.write(report_fd, f"pid {os.getpid()}".encode())
+        null = os.open("/dev/null", os.O_RDWR)
+        for fd in (0, 1, 2):
+            os.dup2(null, fd)
+        os.closerange(3, os.sysconf("SC_OPEN_MAX"))
+        os.setsid()
+        for signum in (signal.SIGINT, signal.SIGTERM, signal.SIGCHLD, signal.SIGPIPE):
+            signal.signal(signum, signal.SIG_DFL)
+        from . import kernel, sandbox
+
+        uid, folder = int(request["uid"]), request["folder"]
+        sandbox.apply_limits(uid, request.get("limits", {}))
+        drop_privileges(uid)
+        os.chdir(folder)
+        os.environ.clear()
+        os.environ.update(sandbox.kernel_env(folder))
+        sys.path.insert(0, folder)  # as for `python -m ...` started in the folder
+        if "numpy.random" in sys.modules:  # a fresh kernel seeds NumPy from the OS, so must a fork
+            sys.modules["numpy.random"].seed()
+        kernel.main(["-f", request["connection_file"], "--IPKernelApp.parent_handle=0"])
+        code = 0
+    except BaseException:  # noqa: BLE001 - whatever happens, never return into the zygote
+        pass
+    finally:
+        os._exit(code)
+
+
+def drop_privileges(uid):
+    """Become ``uid`` (also as group, no supplementary groups) with no capabilities in any
+    set and ``no_new_privs``, as ``setpriv --reuid --regid --clear-groups --no-new-privs
+    --inh-caps=-all --bounding-set=-all`` does; then check /proc/self/status, else raise."""
+    _call("prctl", _PR_SET_NO_NEW_PRIVS, 1, 0, 0, 0)
+    with open("/proc/sys/kernel/cap_last_cap", encoding="ascii") as handle:
+        last = int(handle.read())
+    for cap in range(last + 1):
+        _call("prctl", _PR_CAPBSET_DROP, cap, 0, 0, 0)
+    _call("prctl", _PR_CAP_AMBIENT, _PR_CAP_AMBIENT_CLEAR_ALL, 0, 0, 0)
+    os.setgroups([])
+    os.setresgid(uid, uid, uid)
+    os.setresuid(uid, uid, uid)
+    # A change of user leaves a process undumpable, which would make its own /proc entries
+    # root's; an exec'd kernel is dumpable, and this one holds nothing the user may not read.
+    _call("prctl", _PR_SET_DUMPABLE, 1, 0, 0, 0)
+    status = dict(line.split(":", 1) for line in open("/proc/self/status", encoding="ascii") if ":" in line)
+    ids = [int(x) for x in status["Uid"].split() + status["Gid"].split()]
+    caps = [int(status[name], 16) for name in ("CapInh", "CapPrm", "CapEff", "CapBnd", "CapAmb")]
+    if ids != [uid] * 8 or status["Groups"].split() or any(caps) or status["NoNewPrivs"].strip() != "1":
+        raise PermissionError("the kernel could not drop its privileges")
+
+
+if __name__ == "__main__":
+    sys.exit(_serve())
