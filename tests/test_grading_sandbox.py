@@ -40,15 +40,35 @@ for place in ("/dev/shm", "/var/tmp", "/run/lock", "/tmp"):
         handle.write("x")
 processes = len([p for p in os.listdir("/proc") if p.isdigit()])
 sees_solutions = int(os.path.exists({SOLUTIONS!r}))
+# Forked from the zygote, not exec'd: no capability in any set, no new privileges, no groups, one
+# user id of the sandbox's, and an environment at start (what /proc shows) as scrubbed as os.environ
+_status = dict(line.split(":", 1) for line in open("/proc/self/status") if ":" in line)
+_ids = set(_status["Uid"].split() + _status["Gid"].split())
+unprivileged = int(
+    all(int(_status[k], 16) == 0 for k in ("CapInh", "CapPrm", "CapEff", "CapBnd", "CapAmb"))
+    and _status["NoNewPrivs"].strip() == "1" and not _status["Groups"].split()
+    and len(_ids) == 1 and {sandbox.UID_BASE} <= int(_ids.pop()) < {sandbox.UID_BASE} + 5000
+)
+environ_clean = int(b"DYNLIB_TEST_SECRET" not in open("/proc/self/environ", "rb").read())
+_links = []
+for _fd in os.listdir("/proc/self/fd"):
+    try:
+        _links.append(os.readlink("/proc/self/fd/" + _fd))
+    except OSError:  # the listing's own descriptor, closed by now
+        pass
+# (ipykernel puts pipes of its own on 1 and 2, to capture what is written there)
+stdin_null = int(os.readlink("/proc/self/fd/0") == "/dev/null")
+import sympy as _sp
+pipes = _sp.Symbol(" ".join(link[6:-1] for link in _links if link.startswith("pipe:")) or "none")
 """
-BOX_NAMES = ["scratch_private", "processes", "sees_solutions"]
+BOX_NAMES = ["scratch_private", "processes", "sees_solutions", "unprivileged", "environ_clean", "stdin_null"]
 
 
 def run_probe(folder, box=False):
     path = folder / "probe.ipynb"
     cells = [nbformat.v4.new_code_cell(PROBE + (BOX_PROBE if box else ""))]
     nbformat.write(nbformat.v4.new_notebook(cells=cells), str(path))
-    names = NAMES + (BOX_NAMES if box else [])
+    names = NAMES + (BOX_NAMES + ["pipes"] if box else [])
     job = {
         "notebook": str(path),
         "names": names,
@@ -56,14 +76,22 @@ def run_probe(folder, box=False):
         "limits": {"memory_mb": 1536, "file_mb": 8},
     }
     os.environ["DYNLIB_TEST_SECRET"] = "do-not-leak"
+    runner.stop_zygote()  # so that the zygote, too, starts while the grader holds the secret
     try:
         result = runner.run(job)
+        zygote_pipes = (
+            {str(os.fstat(f.fileno()).st_ino) for f in (runner._ZYGOTE[0].proc.stdin, runner._ZYGOTE[0].proc.stdout)}
+            if runner._ZYGOTE
+            else set()
+        )
     finally:
         del os.environ["DYNLIB_TEST_SECRET"]
     assert result["status"] == "ok", result
     answers = result["payload"]["answers"]
-    flat = {name: int(answers[name][1]) for name in names if name != "limits"}
+    flat = {name: int(answers[name][1]) for name in names if name not in ("limits", "pipes")}
     flat["limits"] = [int(item[1]) for item in answers["limits"][1:]]
+    if box:
+        flat["pipes_to_zygote"] = set(answers["pipes"][1].split()) & zygote_pipes
     return result, flat
 
 
@@ -89,6 +117,22 @@ def test_kernel_sees_only_its_own_processes_and_not_the_solutions(probe):
     _, seen = probe
     assert 1 <= seen["processes"] <= 4  # the box's init and the kernel (the host has hundreds)
     assert os.path.exists(SOLUTIONS) and seen["sees_solutions"] == 0
+
+
+@pytest.mark.skipif(not BOXED, reason="needs root and bubblewrap (bwrap)")
+def test_kernel_forked_from_the_zygote_holds_no_privilege_nor_any_of_its_files(probe):
+    result, seen = probe
+    assert result["sandbox"]["warm"] is True
+    assert seen["unprivileged"] == 1 and seen["environ_clean"] == 1
+    assert seen["stdin_null"] == 1 and seen["pipes_to_zygote"] == set()
+
+
+@pytest.mark.skipif(not BOXED, reason="needs root and bubblewrap (bwrap)")
+def test_without_a_zygote_the_kernel_is_boxed_all_the_same(tmp_path, monkeypatch):
+    monkeypatch.setattr(runner, "_zygote", lambda: None)
+    result, seen = run_probe(tmp_path, box=True)
+    assert result["sandbox"]["warm"] is False and result["sandbox"]["namespaces"] is True
+    assert seen["scratch_private"] == 1 and seen["sees_solutions"] == 0 and seen["unprivileged"] == 1
 
 
 @pytest.mark.skipif(not BOXED, reason="needs root and bubblewrap (bwrap)")

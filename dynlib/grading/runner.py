@@ -354,6 +354,12 @@ def _zygote():
     return _ZYGOTE[0]
 
 
+def stop_zygote():
+    """End this runner's zygote, if it has one (the next boxed kernel starts a new one)."""
+    while _ZYGOTE:
+        _ZYGOTE.pop().close()
+
+
 # The kernel being run now ({"uid", "folder", "pgid"}), so that a SIGTERM to the runner, or a
 # later batch reading the state file after the runner was killed, can end and remove it.
 _ACTIVE = {}
