@@ -42,11 +42,12 @@ def main(argv=None):
         started = time.monotonic()
         timing = Batch(key, subs, out, jobs=args.jobs, log=lambda *_: None).run()
         wall = time.monotonic() - started
-        got = {}
+        got, warm = {}, 0
         for name in os.listdir(os.path.join(out, "submissions")):
             with open(os.path.join(out, "submissions", name), encoding="utf-8") as handle:
                 result = json.load(handle)
             got[result["student"]] = (result["score"], result["status"])
+            warm += bool((result.get("sandbox") or {}).get("warm"))
     wrong = {s: (got.get(s), e) for s, e in expected.items() if got.get(s) != e}
     if wrong or set(got) != set(expected):
         print(
@@ -60,7 +61,10 @@ def main(argv=None):
         f"graded {n} submissions of {EXERCISE}, {args.jobs} at a time, every verdict as expected: "
         f"{wall:.1f} s wall clock ({wall / n:.2f} s per submission; goal for 200: under 120 s)"
     )
-    print(f"sandbox: own user {box['own_user']}, namespaces (bwrap) {box['namespaces']}; {os.cpu_count()} cores")
+    print(
+        f"sandbox: own user {box['own_user']}, namespaces (bwrap) {box['namespaces']}; "
+        f"{warm} kernels forked from the zygote; {os.cpu_count()} cores"
+    )
     busy = timing["runner"] + timing["judge"]
     rest = timing["runner"] - timing["start"] - timing["execute"]
     print("summed over submissions (seconds, and share of the busy time):")

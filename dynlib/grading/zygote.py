@@ -40,8 +40,17 @@ import sys
 import tempfile
 import threading
 
-# What every kernel of a grading run imports: the kernel itself, and the exercises' first cell.
-PRELOAD = ("ipykernel.kernelapp", "ipykernel.ipkernel", "numpy", "sympy", "dynlib.grading", "dynlib.grading.serialize")
+# What every kernel of a grading run imports: the kernel itself, and the exercises' first cell,
+# whose `sp.init_printing()` imports IPython's terminal shell (to ask whether it runs in one).
+PRELOAD = (
+    "ipykernel.kernelapp",
+    "ipykernel.ipkernel",
+    "numpy",
+    "sympy",
+    "IPython.terminal.interactiveshell",
+    "dynlib.grading",
+    "dynlib.grading.serialize",
+)
 # setns(2) types of the namespaces a box has, in the order they are entered: mount last, since
 # after it /proc (where the others are opened) is the box's. The box must have its own of
 # each but cgroup, which bwrap makes only where the machine allows (--unshare-cgroup-try).
