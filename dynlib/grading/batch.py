@@ -31,7 +31,7 @@ import time
 from . import GRADER_VERSION
 from .keyed import batch_salt, probe_indices, student_seed
 from .limits import judge_submission
-from .results import gradebook_csv, gradescope, load_results, versions, write_atomic, write_json
+from .results import gradebook_csv, gradescope, load_results, read_json, versions, write_atomic, write_json
 from .runner import DEFAULTS as RUN_DEFAULTS
 from .runner import sweep_state
 from .sandbox import check_kernel_dynlib
@@ -137,7 +137,7 @@ class Batch:
 
     def previous(self, student):
         """The stored result of ``student`` (None if there is none or it cannot be read)."""
-        return _read_json(self.result_path(student))
+        return read_json(self.result_path(student))
 
     def done(self, student, paths):
         """Whether ``student`` was graded (status ``graded``) from these very files, key and grader."""
@@ -241,7 +241,7 @@ class Batch:
 
     def finish(self, student, path, job, probes, run=None):
         if run is None:
-            run = _read_json(job["out"]) or {
+            run = read_json(job["out"]) or {
                 "status": "runner failed",
                 "message": "the runner stopped unexpectedly",
                 "payload": None,
@@ -450,11 +450,3 @@ class _Worker:
             os.close(self.reply)
         self.proc, self.reply = None, None
         self._alive.get(self.work, set()).discard(self)
-
-
-def _read_json(path):
-    try:
-        with open(path, encoding="utf-8") as handle:
-            return json.load(handle)
-    except (OSError, ValueError):
-        return None

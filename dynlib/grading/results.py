@@ -39,6 +39,15 @@ def _versions():  # read once per process: each look-up scans site-packages (20 
     return found
 
 
+def read_json(path):
+    """The JSON document in the file ``path``, or None when it is missing or cannot be read."""
+    try:
+        with open(path, encoding="utf-8") as handle:
+            return json.load(handle)
+    except (OSError, ValueError):
+        return None
+
+
 def write_atomic(path, text):
     folder = os.path.dirname(os.path.abspath(path))
     os.makedirs(folder, exist_ok=True)

@@ -33,6 +33,7 @@ import time
 # URI formats we never validate. Marking it absent makes jsonschema skip it.
 sys.modules.setdefault("rfc3987_syntax", None)
 
+from .results import read_json  # noqa: E402
 from .zygote import WarmStart, Zygote, ZygoteError, holder_command  # noqa: E402
 
 DEFAULTS = {
@@ -396,7 +397,7 @@ def sweep_state(path):
     """
     from . import sandbox
 
-    state = _read_json_file(path)
+    state = read_json(path)
     if not isinstance(state, dict):
         return _remove_quietly(path)
     try:
@@ -424,14 +425,6 @@ def _remove_quietly(path):
         os.remove(path)
     except OSError:
         pass
-
-
-def _read_json_file(path):
-    try:
-        with open(path, encoding="utf-8") as handle:
-            return json.load(handle)
-    except (OSError, ValueError):
-        return None
 
 
 def _read_payload(cell, mime, limits):
