@@ -12,7 +12,7 @@ JB     := $(VENV)/bin/jupyter-book
 STAMP  := $(VENV)/.installed
 JOBS   ?= 2
 
-.PHONY: book book-zh translations test lint test-lib test-notebooks test-book test-browser test-live lab notebooks bench chromium bwrap clean
+.PHONY: book book-zh translations test lint test-lib test-notebooks test-book book-english-strict book-chinese-strict test-browser test-live lab notebooks bench chromium bwrap clean
 
 $(STAMP): requirements.txt pyproject.toml
 	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info < (3, 11) and "Python 3.11 or newer is needed (set PYTHON=...)")'
@@ -43,7 +43,7 @@ translations: $(STAMP) $(NODE_STAMP)
 	$(PY) tools/zh_edition.py pot _build/gettext
 	$(VENV)/bin/sphinx-intl update --pot-dir _build/gettext --locale-dir locale --language zh_CN --no-obsolete
 
-test: lint test-lib test-notebooks test-book book-instructor test-browser test-live
+test: lint test-lib test-notebooks test-book test-browser test-live
 
 # ruff: lint and format check, configured in pyproject.toml.
 lint: $(STAMP)
@@ -59,9 +59,16 @@ test-lib: $(STAMP) $(NODE_STAMP) bwrap
 test-notebooks: $(STAMP)
 	$(PY) -m pytest -n $(JOBS) --dist loadfile -q -p no:cacheprovider --nbval chapters exercises/src
 
+# The three editions with warnings as errors, two builds at a time (a Sphinx build uses one core;
+# each keeps its own output and doctrees).
 test-book: $(STAMP) $(NODE_STAMP)
 	rm -rf _build/html _build/.doctrees _build/.doctrees-zh
+	$(MAKE) --no-print-directory -j2 book-english-strict book-chinese-strict book-instructor
+
+book-english-strict: $(STAMP) $(NODE_STAMP)
 	$(JB) build --quiet --warningiserror --keep-going .
+
+book-chinese-strict: $(STAMP) $(NODE_STAMP)
 	$(PY) tools/zh_edition.py build --strict
 
 test-browser: $(STAMP) chromium
