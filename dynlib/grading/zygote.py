@@ -127,9 +127,12 @@ def parse_namespaces(line):
 class Zygote:
     """The runner's handle on one zygote process: started once, asked once per kernel.
 
-    >>> zygote = Zygote()                                    # doctest: +SKIP
-    >>> zygote.start_kernel({"box": 4242, "ns": {...}, ...})  # doctest: +SKIP
-    3
+    As root, with a box made by bwrap running the holder (see :class:`WarmStart`)::
+
+        zygote = Zygote()
+        zygote.start_kernel({"box": 4242, "ns": {"net": 4026532176, ...}, "uid": 61007,
+                             "folder": "/tmp/dynlib-grade-x1", "connection_file": ".../kernel.json"})
+        # -> 3, the kernel's PID in the box
     """
 
     def __init__(self):
