@@ -54,8 +54,8 @@ def box(root, *unshare):
     for fd in (info_w, ready_w, hold_r):
         os.close(fd)
     try:
-        child = json.loads(zygote.read_report(info_r))["child-pid"]
-        namespaces = zygote.parse_namespaces(zygote.read_report(ready_r))
+        child = json.loads(zygote.read_report(info_r, end="}\n"))["child-pid"]
+        namespaces = zygote.parse_namespaces(zygote.read_report(ready_r, end="\n"))
     finally:
         os.close(info_r)
         os.close(ready_r)

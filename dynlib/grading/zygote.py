@@ -101,17 +101,25 @@ def holder_command(ready_fd):
     return [sys.executable, "-I", "-S", "-c", HOLDER, str(ready_fd), ",".join(NAMESPACES)]
 
 
-def read_report(fd, timeout=TIMEOUT):
-    """Everything written on the pipe ``fd`` until its writers close it (bwrap's --info-fd JSON,
-    the holder's line); raise ZygoteError when that takes longer than ``timeout`` seconds."""
+def read_report(fd, timeout=TIMEOUT, end=None):
+    """What is written on the pipe ``fd`` until its writers close it, or until it ends with
+    ``end`` (bwrap's --info-fd JSON ends with "}\\n", the holder's line with "\\n": a copy of the
+    pipe some process keeps open must not stall a start); raise ZygoteError when that takes
+    longer than ``timeout`` seconds.
+
+    >>> read_fd, write_fd = os.pipe()
+    >>> _ = os.write(write_fd, b"net:11 mnt:12\\n")
+    >>> read_report(read_fd, end="\\n")  # while the writer is still open
+    'net:11 mnt:12\\n'
+    """
     data = b""
     while True:
         if not select.select([fd], [], [], timeout)[0]:
             raise ZygoteError("the box did not report in time")
         chunk = os.read(fd, 4096)
-        if not chunk:
-            return data.decode()
         data += chunk
+        if not chunk or (end and data.endswith(end.encode())):
+            return data.decode()
 
 
 def parse_namespaces(line):
@@ -215,10 +223,10 @@ class WarmStart:
         ``request`` names uid, folder, connection_file and limits) and tell the holder its PID."""
         self._close("info_w", "ready_w", "hold_r")  # the box holds its own copies
         try:
-            box = json.loads(read_report(self.info_r))["child-pid"]
+            box = json.loads(read_report(self.info_r, end="}\n"))["child-pid"]
         except (ValueError, KeyError, TypeError):
             raise ZygoteError("bwrap did not report the box") from None
-        namespaces = parse_namespaces(read_report(self.ready_r))
+        namespaces = parse_namespaces(read_report(self.ready_r, end="\n"))
         pid = zygote.start_kernel({**request, "box": box, "ns": namespaces})
         os.write(self.hold_w, f"{pid}\n".encode())
         self._close("hold_w")
