@@ -50,15 +50,54 @@ def _needs_chromium():
         pytest.skip("Chromium is not installed")
 
 
-def _with_mathjax(folder, body, head="", config=MATHJAX_CONFIG):
-    """A page in ``folder`` that loads the built book's MathJax (the book's settings unless ``config``)."""
-    (folder / "_static").mkdir(exist_ok=True)
-    if not (folder / "_static" / "mathjax").exists():
-        (folder / "_static" / "mathjax").symlink_to(HTML / "_static" / "mathjax")
+def _with_mathjax(body, head="", config=MATHJAX_CONFIG):
+    """A made page that loads the built book's MathJax (the book's settings unless ``config``)."""
     return (
         f"<html><head>{config}{head}<script defer src='_static/mathjax/tex-mml-chtml.js'></script>"
         f"</head><body><main>{body}</main></body></html>"
     )
+
+
+ANIMATION = (  # matplotlib's player, reduced to an image and its two buttons; {play} starts it
+    '<html><body><main><img id="_anim_imgX" src="data:image/gif;base64,R0lGODlhAQABAAAAACw=">'
+    '<button onclick="animX.play_animation()">play</button><button onclick="animX.pause_animation()">'
+    "pause</button><script>var animX = {{play_animation() {{{play}}}, pause_animation() {{}}}};</script>"
+    "</main></body></html>"
+)
+LONG_SUM = " + ".join(f"m_{{{i}}} \\dot q_{{{i}}}^2" for i in range(80))
+WIDE_MATRIX = "\\begin{bmatrix}" + " & ".join(f"a_{{{i}}} + b_{{{i}}}" for i in range(8)) + "\\end{bmatrix}"
+SCROLL_BOX = (
+    "<style>mjx-container { overflow-x: auto;"
+    " background: linear-gradient(to left, #ccc, #fff) right / 1em 100% no-repeat; }</style>"
+)
+# Pages made to fail (or pass) one check each, for the tests of the check itself below.
+MADE_PAGES = {
+    "raw.html": "<html><body><main><p>$$\\frac{1}{2} m v^2$$</p><img src='missing.png'></main></body></html>",
+    # \\tag inside split: MathJax rejects it.
+    "bad.html": _with_mathjax('<div class="math">\\[\\begin{split}a \\\\ b \\tag{3.1}\\end{split}\\]</div>'),
+    # MathJax 4's default settings, which start its speech engine.
+    "speech.html": _with_mathjax(
+        "<p>\\(E = m c^2\\)</p>",
+        config="<script>window.MathJax = {loader: {paths: {fonts: '[mathjax]/fonts'}}};</script>",
+    ),
+    "frozen.html": ANIMATION.format(play=""),
+    "runaway.html": ANIMATION.format(
+        play="let k = 0; setInterval(() => "
+        "document.getElementById('_anim_imgX').setAttribute('src', 'data:,' + k++), 50);"
+    ),
+    # The garbled errata entry: `$d_1` lost, so a `$` is left in the prose and the rest of the
+    # sentence is typeset as one formula.
+    "garbled.html": _with_mathjax(
+        "<p>The book writes the link lengths , d_2$ throughout; the printed coefficients {ij}$, {ijk}$ and "
+        '<span class="math">\\( agree with the CAS when {ijk}\\)</span> is read as the symmetric coefficient.</p>'
+    ),
+    "fine.html": _with_mathjax(
+        '<div class="math">\\[\\tau = m l^2 \\ddot\\theta \\quad \\text{of the rod} \\tag{3.10}\\]</div>'
+    ),
+    "long.html": _with_mathjax(f'<div class="math">\\[K = {LONG_SUM}\\]</div>'),
+    "bare.html": _with_mathjax(f'<div class="math">\\[{WIDE_MATRIX}\\]</div>'),
+    "boxed.html": _with_mathjax(f'<div class="math">\\[{WIDE_MATRIX}\\]</div>', head=SCROLL_BOX),
+}
 
 
 @pytest.fixture(scope="module")
@@ -69,6 +108,18 @@ def reports():
         pytest.skip("Chromium is not installed and could not be (Debian package 'chromium'); pages not checked")
     found = browser_check.check_book(HTML, screenshots=ROOT / "_build" / "screenshots", pages=PAGES)
     return {report.page: report for report in found}
+
+
+@pytest.fixture(scope="module")
+def made(tmp_path_factory):
+    """The reports of :data:`MADE_PAGES`, checked together in one browser."""
+    _needs_chromium()
+    folder = tmp_path_factory.mktemp("made_pages")
+    (folder / "_static").mkdir()
+    (folder / "_static" / "mathjax").symlink_to(HTML / "_static" / "mathjax")
+    for name, html in MADE_PAGES.items():
+        (folder / name).write_text(html)
+    return {report.page: report for report in browser_check.check_book(folder, pages=list(MADE_PAGES))}
 
 
 @pytest.fixture(scope="module")
@@ -120,35 +171,21 @@ def test_math_is_typeset_somewhere(reports, edition):
 # --- The check itself must be able to fail ------------------------------------------------
 
 
-def test_check_detects_raw_tex(tmp_path):
+def test_check_detects_raw_tex(made):
     """The check itself must be able to fail: a page with untypeset TeX is reported."""
-    _needs_chromium()
-    (tmp_path / "raw.html").write_text(
-        "<html><body><main><p>$$\\frac{1}{2} m v^2$$</p><img src='missing.png'></main></body></html>"
-    )
-    (report,) = browser_check.check_book(tmp_path, pages=["raw.html"])
-    problems = "\n".join(report.problems)
+    problems = "\n".join(made["raw.html"].problems)
     assert "raw TeX" in problems and "image not loaded" in problems
 
 
-def test_check_detects_math_that_mathjax_rejects(tmp_path):
+def test_check_detects_math_that_mathjax_rejects(made):
     """A formula MathJax cannot typeset (here \\tag inside split) is reported, with its reason."""
-    _needs_chromium()
-    (tmp_path / "bad.html").write_text(
-        _with_mathjax(tmp_path, '<div class="math">\\[\\begin{split}a \\\\ b \\tag{3.1}\\end{split}\\]</div>')
-    )
-    (report,) = browser_check.check_book(tmp_path, pages=["bad.html"])
-    assert any("MathJax could not typeset" in problem for problem in report.problems), report.problems
+    assert any("MathJax could not typeset" in problem for problem in made["bad.html"].problems), made["bad.html"]
 
 
-def test_check_detects_the_speech_engine(tmp_path):
+def test_check_detects_the_speech_engine(made):
     """MathJax 4 with its default settings starts its speech engine: reported, since it would
     multiply the typesetting time of every page."""
-    _needs_chromium()
-    defaults = "<script>window.MathJax = {loader: {paths: {fonts: '[mathjax]/fonts'}}};</script>"
-    (tmp_path / "speech.html").write_text(_with_mathjax(tmp_path, "<p>\\(E = m c^2\\)</p>", config=defaults))
-    (report,) = browser_check.check_book(tmp_path, pages=["speech.html"])
-    assert any("speech engine" in problem for problem in report.problems), report.problems
+    assert any("speech engine" in problem for problem in made["speech.html"].problems), made["speech.html"]
 
 
 @pytest.mark.parametrize("edition", EDITIONS)
@@ -157,80 +194,41 @@ def test_animations_play(reports, edition):
     assert reports[f"{edition}chapters/3_2_3_two_link_simulation.html"].animations >= 2
 
 
-def test_check_detects_an_animation_that_does_not_play(tmp_path):
-    _needs_chromium()
-    (tmp_path / "frozen.html").write_text(
-        '<html><body><main><img id="_anim_imgX" src="data:image/gif;base64,R0lGODlhAQABAAAAACw=">'
-        '<button onclick="animX.play_animation()">play</button><button onclick="animX.pause_animation()">'
-        "pause</button><script>var animX = {play_animation() {}, pause_animation() {}};</script></main></body></html>"
-    )
-    (report,) = browser_check.check_book(tmp_path, pages=["frozen.html"])
+def test_check_detects_an_animation_that_does_not_play(made):
+    report = made["frozen.html"]
     assert report.animations == 1
     assert any("does not play" in problem for problem in report.problems), report.problems
 
 
-def test_check_detects_an_animation_that_does_not_pause(tmp_path):
-    if browser_check.find_chromium() is None:
-        pytest.skip("Chromium is not installed")
-    (tmp_path / "runaway.html").write_text(
-        '<html><body><main><img id="_anim_imgX" src="data:image/gif;base64,R0lGODlhAQABAAAAACw=">'
-        '<button onclick="animX.play_animation()">play</button><button onclick="animX.pause_animation()">'
-        "pause</button><script>var animX = {play_animation() { let k = 0; setInterval(() => "
-        "document.getElementById('_anim_imgX').setAttribute('src', 'data:,' + k++), 50); },"
-        " pause_animation() {}};</script></main></body></html>"
-    )
-    (report,) = browser_check.check_book(tmp_path, pages=["runaway.html"])
-    assert any("does not pause" in problem for problem in report.problems), report.problems
+def test_check_detects_an_animation_that_does_not_pause(made):
+    assert any("does not pause" in problem for problem in made["runaway.html"].problems), made["runaway.html"]
 
 
-def test_check_detects_a_stray_dollar_and_prose_typeset_as_math(tmp_path):
-    """The garbled errata entry: `$d_1` lost, so a `$` is left in the prose and the rest of the
-    sentence is typeset as one formula."""
-    _needs_chromium()
-    garbled = (
-        "The book writes the link lengths , d_2$ throughout; the printed coefficients {ij}$, {ijk}$ and "
-        '<span class="math">\\( agree with the CAS when {ijk}\\)</span> is read as the symmetric coefficient.'
-    )
-    (tmp_path / "garbled.html").write_text(_with_mathjax(tmp_path, f"<p>{garbled}</p>"))
-    (report,) = browser_check.check_book(tmp_path, pages=["garbled.html"])
-    problems = "\n".join(report.problems)
+def test_check_detects_a_stray_dollar_and_prose_typeset_as_math(made):
+    problems = "\n".join(made["garbled.html"].problems)
     assert "stray '$'" in problems, problems
     assert "prose typeset as math ('agree with the CAS when')" in problems, problems
 
 
-def test_check_passes_words_set_as_text_in_math(tmp_path):
-    _needs_chromium()
-    (tmp_path / "fine.html").write_text(
-        _with_mathjax(
-            tmp_path, '<div class="math">\\[\\tau = m l^2 \\ddot\\theta \\quad \\text{of the rod} \\tag{3.10}\\]</div>'
-        )
-    )
-    (report,) = browser_check.check_book(tmp_path, pages=["fine.html"])
+def test_check_passes_words_set_as_text_in_math(made):
+    report = made["fine.html"]
     assert report.problems == [] and report.displays["desktop"] == (1, 0), (report.problems, report.displays)
 
 
-def test_check_measures_displays_at_both_widths(tmp_path):
+def test_check_measures_displays_at_both_widths(made):
     """A long sum with no line breaking is too wide at both widths; a wide matrix may exceed the
     phone's column only inside a box that scrolls and shows a cue."""
-    _needs_chromium()
-    long_sum = " + ".join(f"m_{{{i}}} \\dot q_{{{i}}}^2" for i in range(80))
-    matrix = "\\begin{bmatrix}" + " & ".join(f"a_{{{i}}} + b_{{{i}}}" for i in range(8)) + "\\end{bmatrix}"
-    boxed = (
-        "<style>mjx-container { overflow-x: auto;"
-        " background: linear-gradient(to left, #ccc, #fff) right / 1em 100% no-repeat; }</style>"
-    )
-    (tmp_path / "long.html").write_text(_with_mathjax(tmp_path, f'<div class="math">\\[K = {long_sum}\\]</div>'))
-    (tmp_path / "bare.html").write_text(_with_mathjax(tmp_path, f'<div class="math">\\[{matrix}\\]</div>'))
-    (tmp_path / "boxed.html").write_text(_with_mathjax(tmp_path, f'<div class="math">\\[{matrix}\\]</div>', head=boxed))
-    reports = {r.page: r for r in browser_check.check_book(tmp_path, pages=["long.html", "bare.html", "boxed.html"])}
-    too_wide = {page: [p for p in r.problems if "wider than the text column" in p] for page, r in reports.items()}
+    too_wide = {
+        page: [p for p in made[page].problems if "wider than the text column" in p]
+        for page in ("long.html", "bare.html", "boxed.html")
+    }
     assert any("desktop width" in p for p in too_wide["long.html"]) and any(
         "phone width" in p for p in too_wide["long.html"]
     )
     assert [p for p in too_wide["bare.html"] if "phone width" in p] and not [
         p for p in too_wide["bare.html"] if "desktop" in p
     ]
-    assert too_wide["boxed.html"] == [] and reports["boxed.html"].displays["phone"] == (1, 1), reports["boxed.html"]
+    assert too_wide["boxed.html"] == [] and made["boxed.html"].displays["phone"] == (1, 1), made["boxed.html"]
 
 
 # --- Display equations, titles and search of the built book ---------------------------------

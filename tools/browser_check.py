@@ -3,18 +3,21 @@
     python tools/browser_check.py _build/html --screenshots _build/screenshots
 
 The pages are served from 127.0.0.1 and every request to any other host is refused, so a
-page that would need the network fails here. Each page is opened at a laptop's width and at a
-phone's (:data:`VIEWPORTS`). At the laptop's width it checks that the math is typeset by MathJax
+page that would need the network fails here. Each page is opened at a laptop's width, then
+resized to a phone's (:data:`VIEWPORTS`) and its math typeset again for that width. At the
+laptop's width it checks that the math is typeset by MathJax
 (no raw ``$$``, ``\\begin`` or ``\\frac`` and no stray ``$`` left in the visible text, no
 formula MathJax rejected, no running prose typeset as one formula, every ``\\tag`` shown),
 that every image has loaded, that every animation plays when its Play button is pressed,
 that MathJax's speech engine stays off, and that the console shows no error. At both widths it
 measures every display equation: none may be wider than the text column, except, on the phone,
 a matrix that scrolls inside its own box with a visible cue. It saves a full-page screenshot at
-each width for a person to look at. The test suite calls :func:`check_book`.
+each width for a person to look at. A few pages are checked at once (:data:`PAGES_AT_ONCE`).
+The test suite calls :func:`check_book`.
 """
 
 import argparse
+import asyncio
 import functools
 import http.server
 import re
@@ -38,6 +41,12 @@ RAW_TEX = ("$$", "\\begin", "\\frac")
 # (name, width, height): a laptop, and a phone held upright.
 VIEWPORTS = [("desktop", 1366, 768), ("phone", 390, 844)]
 TIMEOUT_MS = 120_000
+# Pages open at once: while one waits on its load event, MathJax or a paused animation, another
+# lays out or is screenshot, which keeps two cores busy.
+PAGES_AT_ONCE = 2
+# JPEG, not PNG: a full page is up to 1366 x 18000 pixels, and PNG's encoding of it took as long
+# as loading the page; at this quality text and formulas read as sharply.
+SCREENSHOT_QUALITY = 90
 WAIT_FOR_MATHJAX = """async () => {
     if (!document.querySelector('.math, .MathJax_Preview, script[type^="math/tex"]')) return 'no math';
     for (let i = 0; i < 200 && !(window.MathJax && MathJax.startup && MathJax.startup.promise); i++)
@@ -93,6 +102,12 @@ FORMULAS = """() => {
 PROSE_IN_MATH = re.compile(r"(?:\b[A-Za-z]{2,}\b[ ,;:]+){2,}\b[A-Za-z]{2,}\b")
 TEXT_IN_MATH = re.compile(r"\\(?:text|mathrm|operatorname|textrm|mbox)\s*\{[^{}]*\}|\\[A-Za-z]+")
 TAG = re.compile(r"\\tag\*?\s*\{")
+# After the page is resized to the phone's width: MathJax typesets again from the step where it
+# measures each formula's container, so display equations break at the phone's column exactly as
+# on a page loaded at that width (checked on every page of the book when this was written), at a
+# quarter of the cost of loading the page again. TeX is not parsed again.
+RETYPESET_AT_NEW_WIDTH = """() => MathJax.startup.document
+    .rerenderPromise(MathJax._.core.MathItem.STATE.METRICS).then(() => true)"""
 IMAGES_NOT_LOADED = """() => Array.from(document.images)
     .filter(img => !(img.complete && img.naturalWidth > 0))
     .map(img => img.getAttribute('src').slice(0, 80))"""
@@ -151,22 +166,22 @@ def _check_display_widths(formulas, viewport, report):
         )
 
 
-def _check_animations(page, report):
+async def _check_animations(page, report):
     """Press Play on every embedded animation (matplotlib's player) and see the frame change,
     then Pause and see it stay."""
-    for image in page.locator('img[id^="_anim_img"]').all():
-        key = image.get_attribute("id").removeprefix("_anim_img")
-        before = image.get_attribute("src")
-        page.locator(f'button[onclick="anim{key}.play_animation()"]').click()
-        page.wait_for_timeout(500)
-        after = image.get_attribute("src")
-        page.locator(f'button[onclick="anim{key}.pause_animation()"]').click()
-        paused = image.get_attribute("src")
-        page.wait_for_timeout(500)
+    for image in await page.locator('img[id^="_anim_img"]').all():
+        key = (await image.get_attribute("id")).removeprefix("_anim_img")
+        before = await image.get_attribute("src")
+        await page.locator(f'button[onclick="anim{key}.play_animation()"]').click()
+        await page.wait_for_timeout(500)
+        after = await image.get_attribute("src")
+        await page.locator(f'button[onclick="anim{key}.pause_animation()"]').click()
+        paused = await image.get_attribute("src")
+        await page.wait_for_timeout(500)
         report.animations += 1
         if after == before:
             report.problems.append(f"animation {key} does not play: its frame did not change after Play")
-        elif image.get_attribute("src") != paused:
+        elif await image.get_attribute("src") != paused:
             report.problems.append(f"animation {key} does not pause: its frame still changes after Pause")
 
 
@@ -195,37 +210,50 @@ def _speech_engine(url, report):
         report.problems.append(problem)
 
 
-def _open(context, base_url, relative, report):
-    page = context.new_page()
+async def _open(browser, base_url, relative, report):
+    """A new page at the laptop's size in its own context, whose every request to another host
+    than the local server is refused and reported against this page; loaded up to its load event."""
+    _, width, height = VIEWPORTS[0]
+    context = await browser.new_context(viewport={"width": width, "height": height})
+    # Several pages load side by side on a runner with two cores: give each time.
+    context.set_default_timeout(TIMEOUT_MS)
+
+    async def only_local(route):
+        if route.request.url.startswith(base_url):
+            await route.continue_()
+        else:
+            report.problems.append(f"tried to reach the network: {route.request.url}")
+            await route.abort()
+
+    await context.route("**/*", only_local)
+    page = await context.new_page()
     page.on("console", lambda msg: msg.type == "error" and report.problems.append(f"console error: {msg.text}"))
     page.on("pageerror", lambda error: report.problems.append(f"page error: {error}"))
     page.on("requestfailed", lambda request: report.problems.append(f"request failed: {request.url}"))
     page.on("request", lambda request: _speech_engine(request.url, report))
-    # Only start loading: the pages of every viewport then load side by side.
-    page.goto(f"{base_url}/{relative}", wait_until="commit")
+    await page.goto(f"{base_url}/{relative}", wait_until="load")  # images included; MathJax is awaited next
     return page
 
 
-def _typeset(page, report):
-    """Wait for the page and its math; return what MathJax typeset (empty when there is no math)."""
-    page.wait_for_load_state("load")  # images included; MathJax is awaited below
-    status = page.evaluate(WAIT_FOR_MATHJAX)
+async def _typeset(page, report):
+    """Wait for the page's math; return what MathJax typeset (empty when there is no math)."""
+    status = await page.evaluate(WAIT_FOR_MATHJAX)
     if status == "MathJax did not load" and status not in report.problems:
         report.problems.append(status)
-    return page.evaluate(FORMULAS) if status == "typeset" else []
+    return await page.evaluate(FORMULAS) if status == "typeset" else []
 
 
-def _check_reading(page, report, formulas):
+async def _check_reading(page, report, formulas):
     """Everything that does not depend on the width: typeset math, prose, images, animations."""
-    report.math_elements = page.locator("mjx-container").count()
+    report.math_elements = await page.locator("mjx-container").count()
     if formulas and report.math_elements == 0:
         report.problems.append("page has math but MathJax produced no output")
-    for error in page.locator("mjx-merror").all():
+    for error in await page.locator("mjx-merror").all():
         report.problems.append(
-            f"MathJax could not typeset: {error.get_attribute('data-mjx-error') or error.inner_text()}"
+            f"MathJax could not typeset: {await error.get_attribute('data-mjx-error') or await error.inner_text()}"
         )
     _check_formulas(formulas, report)
-    text = page.evaluate(VISIBLE_PROSE)
+    text = await page.evaluate(VISIBLE_PROSE)
     for raw in RAW_TEX:
         if raw in text:
             at = text.index(raw)
@@ -233,26 +261,48 @@ def _check_reading(page, report, formulas):
     if "$" in text.replace("$$", ""):
         at = text.replace("$$", "  ").index("$")
         report.problems.append(f"stray '$' in visible text: ...{text[max(0, at - 40) : at + 40]!r}...")
-    for src in page.evaluate(IMAGES_NOT_LOADED):
+    for src in await page.evaluate(IMAGES_NOT_LOADED):
         report.problems.append(f"image not loaded: {src}")
-    _check_animations(page, report)
+    await _check_animations(page, report)
 
 
-def _check_page(contexts, base_url, html_root, path, screenshots):
-    relative = path.relative_to(html_root).as_posix()
-    report = PageReport(relative)
-    pages = {name: _open(context, base_url, relative, report) for name, context in contexts.items()}
-    for name, page in pages.items():
-        formulas = _typeset(page, report)
-        if name == VIEWPORTS[0][0]:
-            _check_reading(page, report, formulas)
-        _check_display_widths(formulas, name, report)
-        if screenshots is not None:
-            shot = screenshots / name / (relative.removesuffix(".html") + ".png")
-            shot.parent.mkdir(parents=True, exist_ok=True)
-            page.screenshot(path=str(shot), full_page=True)
-        page.close()
-    return report
+async def _screenshot(page, screenshots, viewport, report):
+    if screenshots is not None:
+        shot = screenshots / viewport / (report.page.removesuffix(".html") + ".jpg")
+        shot.parent.mkdir(parents=True, exist_ok=True)
+        await page.screenshot(path=str(shot), full_page=True, type="jpeg", quality=SCREENSHOT_QUALITY)
+
+
+async def _check_page(browser, base_url, report, screenshots):
+    """One page: everything at the laptop's width, then the display widths again at the phone's."""
+    page = await _open(browser, base_url, report.page, report)
+    formulas = await _typeset(page, report)
+    await _check_reading(page, report, formulas)
+    (laptop, *_), (phone, width, height) = VIEWPORTS
+    _check_display_widths(formulas, laptop, report)
+    await _screenshot(page, screenshots, laptop, report)
+    await page.set_viewport_size({"width": width, "height": height})
+    if formulas:
+        await page.evaluate(RETYPESET_AT_NEW_WIDTH)
+        formulas = await page.evaluate(FORMULAS)
+    _check_display_widths(formulas, phone, report)
+    await _screenshot(page, screenshots, phone, report)
+    await page.context.close()
+
+
+async def _check_pages(base_url, reports, screenshots):
+    from playwright.async_api import async_playwright
+
+    async with async_playwright() as playwright:
+        browser = await playwright.chromium.launch(executable_path=find_chromium(), args=CHROMIUM_ARGS)
+        open_pages = asyncio.Semaphore(PAGES_AT_ONCE)
+
+        async def check(report):
+            async with open_pages:
+                await _check_page(browser, base_url, report, screenshots)
+
+        await asyncio.gather(*(check(report) for report in reports))
+        await browser.close()
 
 
 def check_book(html_root, screenshots=None, pages=None):
@@ -260,43 +310,18 @@ def check_book(html_root, screenshots=None, pages=None):
 
     ``pages`` limits the check to some pages (paths relative to ``html_root``). Requests to
     any host but the local server are aborted and reported, so the check runs offline.
+    :data:`PAGES_AT_ONCE` pages are open at once, each in its own browser context. Screenshots are
+    JPEG files, ``<screenshots>/<viewport>/<page>.jpg``.
     """
-    from playwright.sync_api import sync_playwright
-
     html_root = Path(html_root)
     paths = sorted(html_root.rglob("*.html"))
     paths = [p for p in paths if "_static" not in p.parts and p.name not in ("genindex.html", "search.html")]
     if pages is not None:
         paths = [html_root / p for p in pages]
+    reports = [PageReport(path.relative_to(html_root).as_posix()) for path in paths]
     server = _serve(html_root)
-    base_url = f"http://127.0.0.1:{server.server_address[1]}"
-    reports = []
     try:
-        with sync_playwright() as playwright:
-            browser = playwright.chromium.launch(executable_path=find_chromium(), args=CHROMIUM_ARGS)
-            contexts = {
-                name: browser.new_context(viewport={"width": width, "height": height})
-                for name, width, height in VIEWPORTS
-            }
-            offsite = []
-
-            def only_local(route):
-                if route.request.url.startswith(base_url):
-                    route.continue_()
-                else:
-                    offsite.append(route.request.url)
-                    route.abort()
-
-            for context in contexts.values():
-                context.route("**/*", only_local)
-                # Two pages load side by side on a runner with two cores: give each time.
-                context.set_default_timeout(TIMEOUT_MS)
-            for path in paths:
-                report = _check_page(contexts, base_url, html_root, path, screenshots)
-                report.problems.extend(f"tried to reach the network: {url}" for url in offsite)
-                offsite.clear()
-                reports.append(report)
-            browser.close()
+        asyncio.run(_check_pages(f"http://127.0.0.1:{server.server_address[1]}", reports, screenshots))
     finally:
         server.shutdown()
     return reports
