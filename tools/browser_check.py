@@ -20,6 +20,7 @@ import argparse
 import asyncio
 import functools
 import http.server
+import posixpath
 import re
 import shutil
 import sys
@@ -108,6 +109,7 @@ TAG = re.compile(r"\\tag\*?\s*\{")
 # quarter of the cost of loading the page again. TeX is not parsed again.
 RETYPESET_AT_NEW_WIDTH = """() => MathJax.startup.document
     .rerenderPromise(MathJax._.core.MathItem.STATE.METRICS).then(() => true)"""
+REFRESH = re.compile(r'<meta\s+http-equiv="refresh"\s+content="\d+;\s*url=([^"]+)"', re.IGNORECASE)
 IMAGES_NOT_LOADED = """() => Array.from(document.images)
     .filter(img => !(img.complete && img.naturalWidth > 0))
     .map(img => img.getAttribute('src').slice(0, 80))"""
@@ -210,9 +212,23 @@ def _speech_engine(url, report):
         report.problems.append(problem)
 
 
-async def _open(browser, base_url, relative, report):
+def _landing(relative, html):
+    """The page a reader lands on when opening ``relative``, whose source is ``html``: where its
+    ``<meta http-equiv="Refresh">`` sends them (Jupyter Book's one-line ``index.html``), else itself.
+
+    >>> _landing("zh/index.html", '<meta http-equiv="Refresh" content="0; url=book/preface.html" />')
+    'zh/book/preface.html'
+    >>> _landing("book/preface.html", "<html><body>...</body></html>")
+    'book/preface.html'
+    """
+    found = REFRESH.search(html)
+    return posixpath.normpath(posixpath.join(posixpath.dirname(relative), found.group(1))) if found else relative
+
+
+async def _open(browser, base_url, relative, landing, report):
     """A new page at the laptop's size in its own context, whose every request to another host
-    than the local server is refused and reported against this page; loaded up to its load event."""
+    than the local server is refused and reported against this page; loaded up to the load event
+    of the page it lands on (``landing``, see :func:`_landing`)."""
     _, width, height = VIEWPORTS[0]
     context = await browser.new_context(viewport={"width": width, "height": height})
     # Several pages load side by side on a runner with two cores: give each time.
@@ -232,6 +248,8 @@ async def _open(browser, base_url, relative, report):
     page.on("requestfailed", lambda request: report.problems.append(f"request failed: {request.url}"))
     page.on("request", lambda request: _speech_engine(request.url, report))
     await page.goto(f"{base_url}/{relative}", wait_until="load")  # images included; MathJax is awaited next
+    if landing != relative:
+        await page.wait_for_url(f"{base_url}/{landing}", wait_until="load")
     return page
 
 
@@ -273,9 +291,9 @@ async def _screenshot(page, screenshots, viewport, report):
         await page.screenshot(path=str(shot), full_page=True, type="jpeg", quality=SCREENSHOT_QUALITY)
 
 
-async def _check_page(browser, base_url, report, screenshots):
+async def _check_page(browser, base_url, report, landing, screenshots):
     """One page: everything at the laptop's width, then the display widths again at the phone's."""
-    page = await _open(browser, base_url, report.page, report)
+    page = await _open(browser, base_url, report.page, landing, report)
     formulas = await _typeset(page, report)
     await _check_reading(page, report, formulas)
     (laptop, *_), (phone, width, height) = VIEWPORTS
@@ -290,7 +308,7 @@ async def _check_page(browser, base_url, report, screenshots):
     await page.context.close()
 
 
-async def _check_pages(base_url, reports, screenshots):
+async def _check_pages(html_root, base_url, reports, screenshots):
     from playwright.async_api import async_playwright
 
     async with async_playwright() as playwright:
@@ -298,8 +316,9 @@ async def _check_pages(base_url, reports, screenshots):
         open_pages = asyncio.Semaphore(PAGES_AT_ONCE)
 
         async def check(report):
+            landing = _landing(report.page, (html_root / report.page).read_text(encoding="utf-8", errors="replace"))
             async with open_pages:
-                await _check_page(browser, base_url, report, screenshots)
+                await _check_page(browser, base_url, report, landing, screenshots)
 
         await asyncio.gather(*(check(report) for report in reports))
         await browser.close()
@@ -321,7 +340,7 @@ def check_book(html_root, screenshots=None, pages=None):
     reports = [PageReport(path.relative_to(html_root).as_posix()) for path in paths]
     server = _serve(html_root)
     try:
-        asyncio.run(_check_pages(f"http://127.0.0.1:{server.server_address[1]}", reports, screenshots))
+        asyncio.run(_check_pages(html_root, f"http://127.0.0.1:{server.server_address[1]}", reports, screenshots))
     finally:
         server.shutdown()
     return reports
