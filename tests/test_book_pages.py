@@ -11,6 +11,7 @@ edition's solution pages are opened too.
 
 import posixpath
 import re
+import shutil
 import sys
 from pathlib import Path
 
@@ -48,6 +49,14 @@ MATHJAX_CONFIG = (
 def _needs_chromium():
     if browser_check.find_chromium() is None:
         pytest.skip("Chromium is not installed")
+
+
+def _emptied(screenshots):
+    """``screenshots`` with its viewports' folders removed, so that a person looks at this run's
+    pages only (not at a page since renamed, or an older run's PNG files)."""
+    for viewport, *_ in browser_check.VIEWPORTS:
+        shutil.rmtree(screenshots / viewport, ignore_errors=True)
+    return screenshots
 
 
 def _with_mathjax(body, head="", config=MATHJAX_CONFIG):
@@ -106,7 +115,7 @@ def reports():
         pytest.fail("the book is not built: run `make book` first")
     if browser_check.find_chromium() is None:
         pytest.skip("Chromium is not installed and could not be (Debian package 'chromium'); pages not checked")
-    found = browser_check.check_book(HTML, screenshots=ROOT / "_build" / "screenshots", pages=PAGES)
+    found = browser_check.check_book(HTML, screenshots=_emptied(ROOT / "_build" / "screenshots"), pages=PAGES)
     return {report.page: report for report in found}
 
 
@@ -128,7 +137,7 @@ def solution_reports():
         pytest.fail("the instructor edition is not built: run `make book-instructor` first")
     _needs_chromium()
     found = browser_check.check_book(
-        INSTRUCTOR, screenshots=ROOT / "_build" / "screenshots" / "instructor", pages=SOLUTION_PAGES
+        INSTRUCTOR, screenshots=_emptied(ROOT / "_build" / "screenshots" / "instructor"), pages=SOLUTION_PAGES
     )
     return {report.page: report for report in found}
 
