@@ -17,13 +17,18 @@ network; under Sphinx 7 it also declares its script twice, a console error on ev
 The book runs offline, so its scripts are dropped from each page.
 
 A downloaded notebook needs dynlib and the pinned libraries: the build puts a wheel of the
-repository's dynlib and a copy of ``requirements.txt`` into ``_build/html/run/``, where the
-page ``book/run_yourself.md`` links them. The wheel is built from a copy of the package in a
-temporary folder (setuptools would leave a ``build/`` folder in the working tree), and the
-build fails if the page does not name the wheel just built (e.g. after a version change).
+repository's dynlib and a ``requirements.txt`` into ``_build/html/run/``, where the page
+``book/run_yourself.md`` links them. That ``requirements.txt`` holds only what the notebooks need
+in JupyterLab, at the repository's pins (written by ``tools/student_requirements.py``; the
+repository's own list also pins the book's build, the tests and the lint). The wheel is built
+from a copy of the package in a temporary folder (setuptools would leave a ``build/`` folder in
+the working tree), and the build fails if the page does not name the wheel just built (e.g.
+after a version change).
 """
 
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 from sphinx.errors import ExtensionError
@@ -79,7 +84,12 @@ def _copy_run_files(app, exception):
         wheel = build_wheel(target)
     except ValueError as error:
         raise ExtensionError(f"offline_book: {error}") from error
-    shutil.copy2(repository / "requirements.txt", target / "requirements.txt")
+    tool = repository / "tools" / "student_requirements.py"
+    written = subprocess.run(
+        [sys.executable, str(tool), "--out", str(target / "requirements.txt")], capture_output=True, text=True
+    )
+    if written.returncode != 0:
+        raise ExtensionError(f"offline_book: {written.stderr.strip()}")
     if wheel.name not in (repository / RUN_PAGE).read_text(encoding="utf-8"):
         raise ExtensionError(f"offline_book: {RUN_PAGE} must name the wheel {wheel.name} (its commands install it)")
 
