@@ -56,8 +56,10 @@ AFTER_BOOK := tests/test_book_pages.py tests/test_search.py tests/test_lab.py te
 test-lib: $(STAMP) $(NODE_STAMP) bwrap
 	$(PY) -m pytest -n $(JOBS) -q tests dynlib $(addprefix --ignore=,$(AFTER_BOOK))
 
+# The exercise sources (with their solutions; not offered). The chapters' nbval run is in test-live:
+# tests/test_run_elsewhere.py compares their outputs in a student's environment, made from the book.
 test-notebooks: $(STAMP)
-	$(PY) -m pytest -n $(JOBS) --dist loadfile -q -p no:cacheprovider --nbval chapters exercises/src
+	$(PY) -m pytest -n $(JOBS) --dist loadfile -q -p no:cacheprovider --nbval exercises/src
 
 test-book: $(STAMP) $(NODE_STAMP)
 	rm -rf _build/html _build/.doctrees _build/.doctrees-zh
@@ -67,9 +69,10 @@ test-book: $(STAMP) $(NODE_STAMP)
 test-browser: $(STAMP) chromium
 	$(PY) -m pytest -q tests/test_book_pages.py tests/test_search.py
 
-# The notebooks live: in JupyterLab (headless Chromium), and in a new virtual environment
-# made only from the book's wheel and requirements. One file a worker: the lab's waits on its
-# browser overlap the other file's pip install and notebook runs.
+# The notebooks live: in JupyterLab (headless Chromium), and under nbval in a new virtual
+# environment made only from the book's wheel and requirements (the chapters' one nbval run).
+# One file a worker: the lab's waits on its browser overlap the other file's pip install and
+# notebook runs.
 test-live: $(STAMP) chromium
 	$(PY) -m pytest -n $(JOBS) --dist loadfile -q tests/test_lab.py tests/test_run_elsewhere.py
 

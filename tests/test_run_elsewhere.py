@@ -1,10 +1,15 @@
 """Every notebook the built book offers for download runs outside the repository.
 
 A new virtual environment under /tmp gets only the two files the book's page "Run the
-notebooks yourself" links: ``run/requirements.txt`` and the wheel in ``run/``. First, before
-the wheel is installed, a notebook must stop at its first code cell with the two-line message
-that says how to install dynlib. Then, with the wheel, each notebook a page's download button
-offers (the file the site serves, copied to a folder of its own) must run with no error.
+notebooks yourself" links: ``run/requirements.txt`` (what the notebooks need, not the
+repository's development list) and the wheel in ``run/``. pip must install exactly that list.
+First, before the wheel is installed, a notebook must stop at its first code cell with the
+two-line message that says how to install dynlib. Then, with the wheel (and pytest and nbval
+as test tools, at the repository's pins), nbval runs each notebook a page's download button
+offers (the files the site serves, copied to a folder of their own) in that environment: each
+chapter must reproduce its stored outputs (cells tagged ``nbval-ignore-output`` excepted),
+each exercise (stored without outputs) must run with no error. This is the chapters' one
+nbval run (``make test-notebooks`` runs the exercise sources only).
 Run after the book is built (``make test`` builds it first).
 """
 
@@ -14,13 +19,29 @@ import shutil
 import subprocess
 import sys
 import tempfile
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pytest
+from packaging.utils import canonicalize_name
 
 ROOT = Path(__file__).resolve().parents[1]
 HTML = ROOT / "_build" / "html"
+sys.path.insert(0, str(ROOT / "tools"))
+
+from student_requirements import pins_of  # noqa: E402
+
+# Installed beside the student's list to run the notebooks under nbval, at the repository's pins.
+TEST_TOOLS = ("pytest", "pytest-xdist", "nbval")
+# What the notebooks and dynlib import, and what runs them: read from the notebooks' import
+# cells and dynlib's grading checker, not from tools/student_requirements.py.
+NOTEBOOK_NEEDS = (
+    "sympy numpy scipy matplotlib pillow ipywidgets pin confusable-homoglyphs pyyaml nbformat nbclient "
+    "ipykernel jupyterlab"
+).split()
+# The repository's development tools, which a student does not need.
+DEVELOPMENT_ONLY = (
+    "jupyter-book sphinx jupytext pytest pytest-xdist nbval playwright ruff sphinx-intl polib jieba".split()
+)
 # Runs one notebook with nbclient inside the new environment; prints the first error's output.
 RUNNER = """
 import sys, nbformat
@@ -51,6 +72,17 @@ def offered_notebooks(edition=""):
     return sorted(found)
 
 
+def _pins(text):
+    """``{canonical name: version}`` of ``name==version`` lines, comments left out."""
+    pins = {}
+    for line in text.splitlines():
+        line = line.split("#", 1)[0].strip()
+        if line:
+            name, version = line.split("==")
+            pins[canonicalize_name(name)] = version
+    return pins
+
+
 @pytest.fixture(scope="module")
 def environment():
     if not (HTML / "run" / "requirements.txt").is_file():
@@ -69,7 +101,7 @@ def environment():
         for variable in ("JUPYTER_CONFIG_DIR", "JUPYTER_DATA_DIR", "JUPYTER_RUNTIME_DIR", "IPYTHONDIR"):
             env[variable] = str(home / variable.lower())
         # --no-compile: Python compiles what the notebooks import when they import it; compiling
-        # all 1.2 GB up front was a third of pip's time here.
+        # everything up front was a third of pip's time here (measured with the development list).
         pip = [
             str(venv / "bin" / "python"),
             "-m",
@@ -79,10 +111,28 @@ def environment():
             "--disable-pip-version-check",
             "--no-compile",
         ]
+        listing = [str(venv / "bin" / "python"), "-m", "pip", "list", "--disable-pip-version-check", "--format=freeze"]
+
+        def listed():
+            return _pins(subprocess.run(listing, env=env, capture_output=True, text=True, check=True).stdout)
+
+        bare = listed()  # what the new venv comes with: pip, and setuptools before Python 3.12
         subprocess.run(pip + ["-r", str(HTML / "run" / "requirements.txt")], check=True, env=env, cwd=home)
+        # What pip installed for the list alone, before the test tools and the wheel join it.
+        installed = {name: version for name, version in listed().items() if name not in bare}
+        tools = pins_of()
+        subprocess.run(pip + [f"{name}=={tools[name]}" for name in TEST_TOOLS], check=True, env=env, cwd=home)
         runner = home / "run_notebook.py"
         runner.write_text(RUNNER)
-        yield {"home": home, "venv": venv, "env": env, "runner": runner, "wheel": wheel, "pip": pip}
+        yield {
+            "home": home,
+            "venv": venv,
+            "env": env,
+            "runner": runner,
+            "wheel": wheel,
+            "pip": pip,
+            "installed": installed,
+        }
     finally:
         shutil.rmtree(home, ignore_errors=True)
 
@@ -128,15 +178,33 @@ def test_without_dynlib_the_first_cell_says_how_to_install_it(environment):
     assert "pip install -r requirements.txt robot_dynamics_executable-*.whl" in lines[1]
 
 
-def test_every_offered_notebook_runs_with_only_the_wheel_and_requirements(environment):
+def test_the_served_requirements_are_what_the_notebooks_need_at_the_repository_pins():
+    served = _pins((HTML / "run" / "requirements.txt").read_text(encoding="utf-8"))
+    repository = pins_of()
+    assert [name for name in DEVELOPMENT_ONLY if name in served] == []
+    for name in NOTEBOOK_NEEDS:
+        assert served.get(name) == repository[name], name
+    differ = {name: (v, repository[name]) for name, v in served.items() if name in repository and v != repository[name]}
+    assert differ == {}
+
+
+def test_pip_installs_exactly_the_served_requirements(environment):
+    """pip resolves the list by itself: it must add no distribution the list lacks (a missed
+    dependency would come unpinned) and install each at the listed version."""
+    served = _pins((HTML / "run" / "requirements.txt").read_text(encoding="utf-8"))
+    assert environment["installed"] == served
+
+
+def test_every_offered_notebook_runs_and_each_chapter_reproduces_its_outputs(environment):
     subprocess.run(
         environment["pip"] + ["--no-deps", str(environment["wheel"])],
         check=True,
         env=environment["env"],
         cwd=environment["home"],
     )
+    python = str(environment["venv"] / "bin" / "python")
     where = subprocess.run(
-        [str(environment["venv"] / "bin" / "python"), "-c", "import dynlib; print(dynlib.__file__)"],
+        [python, "-c", "import dynlib; print(dynlib.__file__)"],
         env=environment["env"],
         cwd=environment["home"],
         capture_output=True,
@@ -144,8 +212,26 @@ def test_every_offered_notebook_runs_with_only_the_wheel_and_requirements(enviro
         check=True,
     )
     assert where.stdout.startswith(str(environment["venv"])), where.stdout  # not the repository's dynlib
-    offered = offered_notebooks()
-    with ThreadPoolExecutor(max_workers=2) as pool:
-        results = dict(zip(offered, pool.map(lambda p: run_notebook(environment, p), offered)))
-    failed = {path: (r.stdout + r.stderr)[-1500:] for path, r in results.items() if r.returncode != 0}
-    assert failed == {}, "\n\n".join(f"{path}:\n{text}" for path, text in failed.items())
+    folder = environment["home"] / "offered"
+    copies = {"chapters": [], "exercises": []}
+    for relative in offered_notebooks():
+        kind = "exercises" if "/exercises/" in f"/{relative}" else "chapters"
+        (folder / kind).mkdir(parents=True, exist_ok=True)
+        copies[kind].append(shutil.copy2(HTML / relative, folder / kind / Path(relative).name))
+    assert copies["chapters"] and copies["exercises"]
+    (folder / "pytest.ini").write_text("[pytest]\n")  # no configuration from a folder above applies
+    # Chapters: outputs compared with the stored ones. Exercises hold no stored outputs, so
+    # --nbval-lax: every cell must run without an error, and no output is compared.
+    failed = {}
+    for kind, mode in (("chapters", "--nbval"), ("exercises", "--nbval-lax")):
+        result = subprocess.run(
+            [python, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-n", "2", "--dist", "loadfile"]
+            + [mode, "--nbval-current-env", kind],
+            cwd=folder,
+            env=environment["env"],
+            capture_output=True,
+            text=True,
+        )
+        if result.returncode != 0:
+            failed[kind] = (result.stdout + result.stderr)[-6000:]
+    assert failed == {}, "\n\n".join(f"{kind}:\n{text}" for kind, text in failed.items())

@@ -3,7 +3,7 @@
     python tools/student_requirements.py [--out FILE]
 
 ``requirements.txt`` pins everything the project uses: the book's build, the tests, the lint
-(about 1.2 GB installed). A student who downloads the chapters and exercises needs only what
+(about 1.4 GB installed). A student who downloads the chapters and exercises needs only what
 they import and what runs them: dynlib's dependencies (``dependencies`` in ``pyproject.toml``,
 with the ``grading`` extra for the exercises' checks and ``crosscheck`` for Pinocchio in 3.3.2),
 JupyterLab and the kernel (:data:`TOP_LEVEL`). :func:`student_requirements` follows their
