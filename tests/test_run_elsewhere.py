@@ -33,7 +33,8 @@ from student_requirements import pins_of  # noqa: E402
 # Installed beside the student's list to run the notebooks under nbval, at the repository's pins.
 TEST_TOOLS = ("pytest", "pytest-xdist", "nbval")
 # What the notebooks and dynlib import, and what runs them: read from the notebooks' import
-# cells and dynlib's grading checker, not from tools/student_requirements.py.
+# cells, pyproject's dependencies and its grading extra (the exercises' checker), not from
+# tools/student_requirements.py.
 NOTEBOOK_NEEDS = (
     "sympy numpy scipy matplotlib pillow ipywidgets pin confusable-homoglyphs pyyaml nbformat nbclient "
     "ipykernel jupyterlab"
