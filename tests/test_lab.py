@@ -130,7 +130,7 @@ def test_notebook_works_live_in_jupyterlab(lab, path):
         assert lab_session.stderr_outputs(page) == []
         assert page.evaluate(lab_session.CELLS_NOT_RUN) == 0
         report = browser_check.PageReport(path)
-        browser_check._check_animations(page, report)
+        browser_check.record_animations(page.evaluate(browser_check.PLAY_ANIMATIONS), report)
         assert report.problems == [] and report.animations == stored_outputs(ROOT / path)[1]
         assert move_every_control(page, name) == []
         page.screenshot(path=str(SCREENSHOTS / f"{name}-run.png"))

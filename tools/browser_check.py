@@ -168,23 +168,42 @@ def _check_display_widths(formulas, viewport, report):
         )
 
 
-async def _check_animations(page, report):
-    """Press Play on every embedded animation (matplotlib's player) and see the frame change,
-    then Pause and see it stay."""
-    for image in await page.locator('img[id^="_anim_img"]').all():
-        key = (await image.get_attribute("id")).removeprefix("_anim_img")
-        before = await image.get_attribute("src")
-        await page.locator(f'button[onclick="anim{key}.play_animation()"]').click()
-        await page.wait_for_timeout(500)
-        after = await image.get_attribute("src")
-        await page.locator(f'button[onclick="anim{key}.pause_animation()"]').click()
-        paused = await image.get_attribute("src")
-        await page.wait_for_timeout(500)
+# Every embedded animation (matplotlib's player): press Play and see the frame change, then
+# Pause and see it stay. One script, so that the async book check and the (sync) JupyterLab
+# test press the same buttons: `record_animations(await page.evaluate(PLAY_ANIMATIONS), report)`.
+PLAY_ANIMATIONS = """async () => {
+    const wait = ms => new Promise(done => setTimeout(done, ms));
+    const found = [];
+    for (const image of document.querySelectorAll('img[id^="_anim_img"]')) {
+        const key = image.id.slice('_anim_img'.length);
+        const press = action => document.querySelector(`button[onclick="anim${key}.${action}_animation()"]`).click();
+        const before = image.src;
+        press('play');
+        await wait(500);
+        const after = image.src;
+        press('pause');
+        const paused = image.src;
+        await wait(500);
+        found.push({key, plays: after !== before, pauses: image.src === paused});
+    }
+    return found;
+}"""
+
+
+def record_animations(found, report):
+    """Count the animations :data:`PLAY_ANIMATIONS` found and report each that does not play or pause.
+
+    >>> report = PageReport("p.html")
+    >>> record_animations([{"key": "a1", "plays": True, "pauses": False}], report)
+    >>> report.animations, report.problems
+    (1, ['animation a1 does not pause: its frame still changes after Pause'])
+    """
+    for animation in found:
         report.animations += 1
-        if after == before:
-            report.problems.append(f"animation {key} does not play: its frame did not change after Play")
-        elif await image.get_attribute("src") != paused:
-            report.problems.append(f"animation {key} does not pause: its frame still changes after Pause")
+        if not animation["plays"]:
+            report.problems.append(f"animation {animation['key']} does not play: its frame did not change after Play")
+        elif not animation["pauses"]:
+            report.problems.append(f"animation {animation['key']} does not pause: its frame still changes after Pause")
 
 
 def find_chromium():
@@ -281,7 +300,7 @@ async def _check_reading(page, report, formulas):
         report.problems.append(f"stray '$' in visible text: ...{text[max(0, at - 40) : at + 40]!r}...")
     for src in await page.evaluate(IMAGES_NOT_LOADED):
         report.problems.append(f"image not loaded: {src}")
-    await _check_animations(page, report)
+    record_animations(await page.evaluate(PLAY_ANIMATIONS), report)
 
 
 async def _screenshot(page, screenshots, viewport, report):
