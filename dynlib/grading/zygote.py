@@ -248,6 +248,7 @@ def _serve():
     sys.modules["debugpy"] = None  # as in dynlib.grading.kernel: no debugger in a grading kernel
     for module in PRELOAD:
         __import__(module)
+    _warm_printing()
     if threading.active_count() != 1 or len(os.listdir("/proc/self/task")) != 1:
         _say({"error": "the zygote has threads after its imports, so it cannot fork safely"})
         return 1
@@ -264,6 +265,18 @@ def _serve():
         except (ZygoteError, OSError, ValueError, KeyError, TypeError) as err:
             _say({"error": f"{type(err).__name__}: {err}"[:300]})
     return 0
+
+
+def _warm_printing():
+    """Print one small matrix as the exercises display theirs, in text and in LaTeX: a process's
+    first pretty print fills the printers' lazy tables (0.25-0.3 s in a kernel), which every
+    forked kernel then finds filled. Only these made-up symbols are printed."""
+    import sympy
+
+    x, y = sympy.symbols("x y", positive=True)
+    shown = sympy.Matrix([[x**2 + 2 * x * y * sympy.cos(y), -sympy.sin(x + y) / 2], [y, x * y**2]])
+    sympy.pretty(shown, use_unicode=True)
+    sympy.latex(shown)
 
 
 def _say(message):
