@@ -3,8 +3,9 @@
     python -P -m dynlib.grading.zygote      (one JSON request a line on stdin, one reply a line on stdout)
 
 A kernel spends about a second of CPU importing ipykernel, SymPy, NumPy and dynlib before
-it runs a student's first line. The zygote imports them once (:data:`PRELOAD`); each kernel
-is a fork of it, so it starts with them in memory. The box is still made by ``bwrap``, as
+it runs a student's first line, and a quarter of a second printing its first SymPy answer.
+The zygote imports them once (:data:`PRELOAD`) and prints one made-up matrix; each kernel is
+a fork of it, so it starts with them in memory. The box is still made by ``bwrap``, as
 for a kernel started by exec (:func:`dynlib.grading.sandbox.box_command`); only the last
 step differs. For one submission:
 
