@@ -13,6 +13,7 @@ nbval run (``make test-notebooks`` runs the exercise sources only).
 Run after the book is built (``make test`` builds it first).
 """
 
+import json
 import os
 import re
 import shutil
@@ -161,13 +162,19 @@ def test_the_book_offers_every_chapter_and_exercise(edition):
 
 
 def test_both_editions_offer_the_same_notebooks():
-    """The Chinese edition's buttons give the same notebooks (the English sources), so running
+    """The Chinese edition's buttons give the same notebooks with their markdown in Chinese
+    (book/_ext/edition_notebooks.py): the same code cells, outputs and metadata, so running
     the English edition's set runs both."""
     english = offered_notebooks()
     chinese = offered_notebooks("zh/")
     assert [p.removeprefix("zh/") for p in chinese] == english
     for path in english:
-        assert (HTML / "zh" / path).read_bytes() == (HTML / path).read_bytes(), path
+        ours, theirs = (json.loads((HTML / edition / path).read_text(encoding="utf-8")) for edition in ("zh", ""))
+        assert [c for c in ours["cells"] if c["cell_type"] == "code"] == [
+            c for c in theirs["cells"] if c["cell_type"] == "code"
+        ], path
+        assert ours["metadata"] == theirs["metadata"], path
+        assert ours["cells"] != theirs["cells"], f"{path}: the Chinese edition offers the English notebook"
 
 
 def test_without_dynlib_the_first_cell_says_how_to_install_it(environment):

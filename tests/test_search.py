@@ -2,8 +2,10 @@
 
 The built book (``make book``) is served from 127.0.0.1 and its search page is opened in
 headless Chromium with a query, as a reader would type it. Chinese has no spaces, so the
-Chinese edition's index is cut into words by jieba (``tools/zh_edition.py``); a whole term
-such as 惯性张量 must be found, not only its parts.
+Chinese edition's index is cut into words by jieba (``book/_ext/chinese_search.py``); a whole
+term such as 惯性张量 must be found, not only its parts; the root of a compound (拉格朗日 in
+拉格朗日方程) must find the page that writes only the compound; and each name of a term must
+find the page that uses another of its names (the glossary's synonyms, ``book/notation.md``).
 """
 
 import functools
@@ -26,6 +28,14 @@ SEARCHES = [  # (edition, query, a page it must find)
     ("zh/", "惯性张量", "chapters/3_1_2_inertia_tensor.html"),
     ("zh/", "伪惯量矩阵", "chapters/3_3_1_trace_form.html"),
     ("zh/", "科里奥利力", "chapters/3_2_2_two_link_arm.html"),
+    # The book writes 伪惯量矩阵, 哥氏力 and 质量矩阵; students also type these.
+    ("zh/", "伪惯性矩阵", "chapters/3_3_1_trace_form.html"),
+    ("zh/", "哥氏力", "chapters/3_2_2_two_link_arm.html"),
+    ("zh/", "科氏力", "chapters/3_2_2_two_link_arm.html"),
+    ("zh/", "质量矩阵", "chapters/3_2_2_two_link_arm.html"),
+    ("zh/", "惯性矩阵", "chapters/3_2_2_two_link_arm.html"),
+    # The page of (3.9)-(3.10) writes only 拉格朗日函数 and 拉格朗日方程.
+    ("zh/", "拉格朗日", "chapters/3_2_1_energy_spring_mass.html"),
 ]
 
 

@@ -6,7 +6,9 @@
 The Chinese edition is the English book built again from the same ``_toc.yml``,
 ``_config.yml`` and notebooks (with their stored outputs), with Sphinx applying the message
 catalogues ``locale/zh_CN/LC_MESSAGES/<page>.po`` (``locale_dirs`` in ``_config.yml``).
-Only ``ZH_SETTINGS`` differ, so the two editions cannot drift apart. Jupyter Book's command
+Only ``ZH_SETTINGS`` differ, so the two editions cannot drift apart. The same catalogues
+make the notebooks its download buttons give (``book/_ext/edition_notebooks.py``), and
+``locale/zh_CN/LC_MESSAGES/sphinx.po`` the words of its furniture (``book/_ext/editions.py``). Jupyter Book's command
 line cannot override a Sphinx setting or choose the doctree folder, hence this script; it
 calls the function ``jupyter-book build`` calls. Each build keeps its own doctrees: Sphinx
 would otherwise re-read every page on each switch of language or builder.
