@@ -32,8 +32,8 @@ into ``_build/html/zh`` with the same page paths. This extension:
 import gettext
 from pathlib import Path
 
-from babel.messages.pofile import read_po
 from docutils import nodes
+from edition_notebooks import read_catalogue
 from sphinx import addnodes, locale
 from sphinx.locale import init as init_locale
 from sphinx.transforms import SphinxTransform
@@ -76,16 +76,9 @@ class _Preferred(gettext.NullTranslations):
         return self.messages.get(message) or super().gettext(message)
 
 
-def _furniture_catalogue(app):
-    path = Path(app.srcdir) / app.config.locale_dirs[0] / (app.config.language or "") / "LC_MESSAGES" / "sphinx.po"
-    if not path.is_file():
-        return {}
-    with open(path, "rb") as handle:
-        return {m.id: m.string for m in read_po(handle) if isinstance(m.id, str) and m.id and m.string}
-
-
 def _theme_words_first(app):
-    messages = _furniture_catalogue(app)
+    furniture = Path(app.srcdir) / app.config.locale_dirs[0] / (app.config.language or "") / "LC_MESSAGES"
+    messages = read_catalogue(furniture / "sphinx.po")
     key = ("general", "booktheme")
     if messages and key in locale.translators:
         locale.translators[key] = _Preferred(messages, locale.translators[key])
