@@ -51,7 +51,7 @@ lint: $(STAMP)
 	$(VENV)/bin/ruff format --check .
 
 # Tests that need the built book (test-book builds it) are left to the later targets.
-AFTER_BOOK := tests/test_book_pages.py tests/test_search.py tests/test_lab.py tests/test_run_elsewhere.py
+AFTER_BOOK := tests/test_book_pages.py tests/test_search.py tests/test_glued_prose.py tests/test_lab.py tests/test_run_elsewhere.py
 
 test-lib: $(STAMP) $(NODE_STAMP) bwrap
 	$(PY) -m pytest -n $(JOBS) -q tests dynlib $(addprefix --ignore=,$(AFTER_BOOK))
@@ -74,7 +74,7 @@ book-chinese-strict: $(STAMP) $(NODE_STAMP)
 	$(PY) tools/zh_edition.py build --strict
 
 test-browser: $(STAMP) chromium
-	$(PY) -m pytest -q tests/test_book_pages.py tests/test_search.py
+	$(PY) -m pytest -q tests/test_book_pages.py tests/test_search.py tests/test_glued_prose.py
 
 # The notebooks live: in JupyterLab (headless Chromium), and under nbval in a new virtual
 # environment made only from the book's wheel and requirements (the chapters' one nbval run).

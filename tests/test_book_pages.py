@@ -292,7 +292,19 @@ def test_titles_carry_the_chapters_headings():
     headings += re.findall(r"caption-text\">(.*?)<", (HTML / "book" / "preface.html").read_text(encoding="utf-8"))
     missing = [h for h in CHAPTER_HEADINGS if not any(h in line for line in headings)]
     assert not missing, missing
-    assert any(t.startswith("3.2.2 ") and "拉格朗日方程 —" in t for t in _titles(HTML).values())
+    chapters = [t for page, t in _titles(HTML).items() if page.startswith("chapters/")]
+    assert any(t.startswith("3.2.2 The simple pendulum · 单摆拉格朗日方程") for t in chapters), chapters
+
+
+def test_chapter_titles_are_short():
+    """A page's title is its number, a short English title and the Chinese one (so that on a phone
+    it does not fill the first screen); the long form is the page's first sentence."""
+    for root in (HTML, HTML / "zh"):
+        for page in _pages(root):
+            if page.startswith("chapters/"):
+                heading = re.search(r"<h1[^>]*>(.*?)</h1>", (root / page).read_text(encoding="utf-8"), re.S)
+                text = re.sub(r"<[^>]+>|¶|#", "", heading.group(1)).strip()
+                assert re.match(r"3\.\d\.\d ", text) and len(text) <= 45, (root, page, text)
 
 
 def test_search_finds_chinese_and_english_words_offline():
