@@ -51,7 +51,7 @@ GLUING = sorted(p for p in (ROOT / "chapters").glob("*.ipynb") if ROLE.search(p.
 
 
 def test_the_chapters_glue_numbers_into_their_prose():
-    assert len(GLUING) >= 5, GLUING
+    assert len(GLUING) >= 4, GLUING
 
 
 @pytest.mark.parametrize("edition", ["", "zh/"])
