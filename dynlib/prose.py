@@ -24,12 +24,12 @@ def glue_output(name: str, value: numbers.Real) -> dict:
     """The notebook output :func:`glue` displays: ``{"data": ..., "metadata": ...}``.
 
     One MIME type, ``text/plain`` behind MyST-NB's prefix, holds the number's Python literal:
-    an integer as it is, a float to 12 significant digits, so that the last bits of a sum,
+    an integer as it is, a float to 10 significant digits, so that the last bits of a sum,
     which may differ between machines, do not change the stored output that nbval compares.
     The ``scrapbook`` metadata names it.
 
     >>> glue_output("share", np.float64(0.2131147540983607))["data"]
-    {'application/papermill.record/text/plain': '0.213114754098'}
+    {'application/papermill.record/text/plain': '0.2131147541'}
     >>> glue_output("count", 305)["metadata"]
     {'scrapbook': {'name': 'count', 'mime_prefix': 'application/papermill.record/'}}
     """
@@ -43,7 +43,7 @@ def glue_output(name: str, value: numbers.Real) -> dict:
         value = float(value)
         if not np.isfinite(value):
             raise ValueError(f"value: expected a finite number, got {value!r}")
-        text = repr(float(f"{value:.12g}"))
+        text = repr(float(f"{value:.10g}"))
     return {
         "data": {GLUE_PREFIX + "text/plain": text},
         "metadata": {"scrapbook": {"name": name, "mime_prefix": GLUE_PREFIX}},

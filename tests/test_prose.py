@@ -49,9 +49,9 @@ def test_glued_numbers_read_back_formatted_as_the_prose_asks(glued):
     assert format_plain_text(glued["big"], ",d") == "66,271"
 
 
-def test_a_float_is_kept_to_twelve_significant_digits(glued):
-    assert glued["share"] == "0.213114754098"
-    assert math.isclose(float(glued["torque"]), -1.024164, rel_tol=1e-12)
+def test_a_float_is_kept_to_ten_significant_digits(glued):
+    assert glued["share"] == "0.2131147541"
+    assert math.isclose(float(glued["torque"]), -1.024164, rel_tol=1e-10)
 
 
 def test_the_output_is_what_myst_nb_glue_writes(monkeypatch):
