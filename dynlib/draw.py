@@ -8,6 +8,11 @@ frame's axes, ``"principal-1"`` etc. for principal axes, ``"axis"`` for an axis 
 :func:`box_explorer` is the one interactive figure: sliders for the box's edges and the
 frame's origin, for :func:`dynlib.notebook.show_interactive`; its figure, :class:`BoxFramePlot`,
 is made once and updated in place.
+
+Texts are in English and Chinese (one figure serves both editions of the book), drawn with
+dynlib's Chinese font (:func:`dynlib.notebook.use_cjk_font`, called when this module is
+imported). Chinese never shares a line with ``$...$`` math, which Matplotlib typesets without
+font fallback.
 """
 
 import functools
@@ -18,9 +23,18 @@ import sympy as sp
 from matplotlib.patches import Circle, Wedge
 
 from dynlib import checks, inertia
+from dynlib.notebook import use_cjk_font
+
+use_cjk_font()
 
 _FRAME_COLOURS = ("tab:red", "tab:green", "tab:blue")
 _PRINCIPAL_COLOURS = ("darkred", "darkgreen", "darkblue")
+
+
+def _monospace():
+    """A fixed-width font, followed by the fallbacks of ``font.family`` (dynlib's Chinese font)."""
+    families = plt.rcParams["font.family"]
+    return ["monospace", *([] if isinstance(families, str) else families[1:])]
 
 
 def disc_figure(radius=1.0):
@@ -55,12 +69,12 @@ def disc_figure(radius=1.0):
     )
     ax.plot([0], [0], marker="o", markersize=9, markerfacecolor="white", markeredgecolor="black", gid="axis")
     ax.plot([0], [0], marker=".", color="black", gid="axis")
-    ax.text(0.05 * radius, -0.15 * radius, "$z$ (out of the page)", fontsize=9)
+    ax.text(-0.08 * radius, -0.08 * radius, "$z$ out of the page\n垂直纸面向外", fontsize=9, ha="right", va="top")
     ax.set_xlim(-1.25 * radius, 1.25 * radius)
     ax.set_ylim(-1.25 * radius, 1.35 * radius)
     ax.set_aspect("equal")
     ax.set_axis_off()
-    ax.set_title("Uniform disc about its axis (figure 3-1)")
+    ax.set_title("Uniform disc about its axis (figure 3-1)\n均质圆盘绕其轴转动（图 3-1）")
     return fig
 
 
@@ -84,7 +98,7 @@ def rod_figure(length=1.0, axis_at=0.0):
     fig, ax = plt.subplots(figsize=(6.0, 2.4))
     ax.plot([-half, half], [0, 0], color="dimgray", linewidth=8, solid_capstyle="butt", gid="rod")
     ax.plot([axis_at, axis_at], [-0.25 * length, 0.25 * length], color="black", linestyle="-.", gid="axis")
-    ax.text(axis_at + 0.02 * length, 0.27 * length, "axis", fontsize=9)
+    ax.text(axis_at + 0.02 * length, 0.27 * length, "axis · 转轴", fontsize=9)
     x, dx = axis_at + 0.3 * length if axis_at + 0.35 * length < half else axis_at - 0.3 * length, 0.05 * length
     ax.add_patch(plt.Rectangle((x - dx / 2, -0.035 * length), dx, 0.07 * length, color="tab:orange", zorder=3))
     ax.annotate("", xy=(x, -0.12 * length), xytext=(axis_at, -0.12 * length), arrowprops={"arrowstyle": "<->"})
@@ -97,7 +111,7 @@ def rod_figure(length=1.0, axis_at=0.0):
     ax.set_ylim(-0.4 * length, 0.35 * length)
     ax.set_aspect("equal")
     ax.set_axis_off()
-    ax.set_title("Uniform rod about a perpendicular axis (figure 3-2)")
+    ax.set_title("Uniform rod about a perpendicular axis (figure 3-2)\n均质细杆绕垂直轴转动（图 3-2）")
     return fig
 
 
@@ -185,9 +199,10 @@ def box_figure(width, length, height, origin=(0.0, 0.0, 0.0), principal=None, ti
     ax = fig.add_subplot(projection="3d")
     draw_box(ax, width, length, height, origin, principal)
     ax.view_init(elev=22, azim=-58)
-    ax.set_title(title or "Uniform box, frame {A} and principal axes (figure 3-4)")
+    default = "Uniform box, frame {A} and principal axes (figure 3-4)\n均质长方体、坐标系 {A} 与惯性主轴（图 3-4）"
+    ax.set_title(title or default)
     if caption:
-        fig.text(0.5, 0.0, caption, ha="center", va="top", family="monospace", fontsize=9)
+        fig.text(0.5, 0.0, caption, ha="center", va="top", family=_monospace(), fontsize=9)
     return fig
 
 
@@ -262,7 +277,7 @@ def spring_mass_damper_figure():
     ax.text(0.26, piston, "$c$", va="center")
     datum = 1.35
     ax.plot([-1.0, -0.7], [datum, datum], color="black", linestyle="-.", lw=1)
-    ax.text(-1.0, datum + 0.05, "datum", fontsize=8)
+    ax.text(-1.0, datum + 0.05, "datum · 基准", fontsize=8)
     _arrow(ax, (-0.85, datum), (-0.85, 0.925), "coordinate-x0", "$x_0$", offset=(-0.13, 0.0))
     _arrow(ax, (-0.6, datum), (-0.6, -0.1), "coordinate-x1", "$x_1$", offset=(0.04, 0.0))
     for x, y in ((-0.85, 0.925), (-0.6, -0.1)):
@@ -276,7 +291,9 @@ def spring_mass_damper_figure():
     ax.set_aspect("equal")
     ax.set_axis_off()
     ax.set_title(
-        "Support and body on a spring and damper (figure 3-5)\n$x_0$, $x_1$ and gravity point down", fontsize=10
+        "Support and body on a spring and damper (figure 3-5)\n$x_0$, $x_1$ and gravity point down\n"
+        "支座与物体由弹簧和阻尼器相连（图 3-5），x₀、x₁ 与重力均向下",
+        fontsize=10,
     )
     return fig
 
@@ -354,7 +371,7 @@ def chain_figure(chain, q, point=None, title=None):
     ax.set_ylabel("$y_0$")
     ax.set_zlabel("$z_0$")
     ax.view_init(elev=20, azim=-60)
-    ax.set_title(title or f"{chain.n}-link chain and its DH frames", fontsize=10)
+    ax.set_title(title or f"{chain.n}-link chain and its DH frames\n{chain.n} 连杆链及其 DH 坐标系", fontsize=10)
     return fig
 
 
@@ -414,9 +431,9 @@ def planar_chain_figure(chain, q, gravity=True, title=None):
     ax.set_xlim(points[:, 0].min(), points[:, 0].max())
     ax.set_ylim(points[:, 1].min(), points[:, 1].max())
     ax.set_aspect("equal")
-    ax.set_xlabel("base $x_0$ (m)")
-    ax.set_ylabel("base $y_0$ (m)")
-    ax.set_title(title or "The chain in its plane, with its DH frames", fontsize=10)
+    ax.set_xlabel("base $x_0$ (m)\n基坐标")
+    ax.set_ylabel("base $y_0$ (m)\n基坐标")
+    ax.set_title(title or "The chain in its plane, with its DH frames\n平面内的连杆链及其 DH 坐标系", fontsize=10)
     return fig
 
 
@@ -522,7 +539,8 @@ class BoxFramePlot:
         self.mass = checks.positive_number("mass", mass)
         self._scale = 0.15 * (high - low)
         figure = Figure(figsize=(5.0, 5.6))
-        figure.text(0.5, 0.98, "Box, frame {A} and principal axes (m)", ha="center", va="top", fontsize=11)
+        heading = "Box, frame {A} and principal axes (m)\n长方体、坐标系 {A} 与惯性主轴"
+        figure.text(0.5, 0.98, heading, ha="center", va="top", fontsize=11)
         ax = figure.add_axes((0.0, 0.2, 0.95, 0.76), projection="3d")
         # Room above the highest origin for the frame's axes.
         cube = (low, high + self._scale)
@@ -543,9 +561,10 @@ class BoxFramePlot:
             self.principal += ax.plot([], [], [], gid=f"principal-{k + 1}", **style)
             self.principal_labels.append(ax.text(0, 0, 0, f" $e_{k + 1}$", color=_PRINCIPAL_COLOURS[k], fontsize=9))
         # Only the numbers are redrawn on a move, not their headings: each glyph costs.
-        numbers = {"family": "monospace", "fontsize": 9, "va": "top"}
-        figure.text(0.06, 0.13, "tensor about the origin of {A} (kg m²)", fontsize=9, va="bottom")
-        figure.text(0.94, 0.13, "principal moments (kg m²)", fontsize=9, va="bottom", ha="right")
+        numbers = {"family": _monospace(), "fontsize": 9, "va": "top"}
+        tensor_heading = "tensor about the origin of {A} (kg m²)\n对 {A} 原点的惯性张量"
+        figure.text(0.06, 0.13, tensor_heading, fontsize=9, va="bottom")
+        figure.text(0.94, 0.13, "principal moments (kg m²)\n主惯性矩", fontsize=9, va="bottom", ha="right")
         self.tensor = figure.text(0.06, 0.12, "", gid="tensor", **numbers)
         self.moments = figure.text(0.94, 0.12, "", gid="moments", ha="right", **numbers)
         lines = [self.edges, self.centre, *self.frame, *self.principal]

@@ -3,7 +3,12 @@
 Stored notebook outputs are compared with a fresh run by nbval, so everything that
 could make two runs print differently is fixed here, once: SymPy prints LaTeX in a
 stable order, NumPy prints a fixed number of digits, Matplotlib draws PNGs at a fixed
-size and resolution with no timestamp.
+size and resolution with no timestamp. It also gives Matplotlib a Chinese font (shipped with
+dynlib, see :data:`CJK_FONT`), so that the figures' Chinese labels show on any machine.
+
+A still figure is shown with :func:`show_figure`, which stores beside its picture a text
+alternative in English and in Chinese (what a screen reader says instead of the picture): the
+English book shows the first, the Chinese edition the second (book/_ext/figure_alt.py).
 
 Interactive figures have one pattern, :func:`live_figure` shown by :func:`show_interactive`:
 the figure is an image the controls redraw through an observer, so it shows as soon as the
@@ -15,18 +20,50 @@ through :class:`BlittedFigure`, which redraws only what moves.
 import base64
 import io
 import itertools
+import re
 import uuid
+from pathlib import Path
 
 import ipywidgets
 import matplotlib
 import numpy as np
 import sympy as sp
 
+#: dynlib's Chinese font: Noto Sans CJK SC cut down to GB 2312 (SIL Open Font License 1.1,
+#: ``fonts/OFL.txt`` beside it; made by tools/cjk_font.py). It travels in the wheel, so a
+#: student's own environment has it without any system font.
+CJK_FONT = Path(__file__).resolve().parent / "fonts" / "NotoSansCJKsc-dynlib.otf"
+CJK_FAMILY = "Noto Sans CJK SC dynlib"
+
+
+def use_cjk_font():
+    """Let Matplotlib draw Chinese: add :data:`CJK_FONT`, and its family after those of ``font.family``.
+
+    Matplotlib looks a character up in each family of ``font.family`` in turn, so Latin text
+    keeps its font (DejaVu Sans by default) and a Chinese character comes from this one.
+    Mathtext has no such fallback: keep Chinese on a line of a label without ``$...$`` (a line
+    of its own is fine: Matplotlib typesets each line of a text separately). Calling it again
+    changes nothing; :mod:`dynlib.draw` and :mod:`dynlib.plots` call it when imported.
+
+    >>> use_cjk_font()
+    >>> matplotlib.rcParams["font.family"]
+    ['sans-serif', 'Noto Sans CJK SC dynlib']
+    """
+    from matplotlib import font_manager
+
+    if CJK_FAMILY not in {entry.name for entry in font_manager.fontManager.ttflist}:
+        font_manager.fontManager.addfont(str(CJK_FONT))
+    families = matplotlib.rcParams["font.family"]
+    families = [families] if isinstance(families, str) else list(families)
+    if CJK_FAMILY not in families:
+        matplotlib.rcParams["font.family"] = [*families, CJK_FAMILY]
+
 
 def setup():
     """Configure SymPy, NumPy and Matplotlib for stable, readable notebook output.
 
-    Call it once, in a notebook's import cell.
+    Call it once, in a notebook's import cell. Matplotlib gets dynlib's Chinese font
+    (:func:`use_cjk_font`).
 
     >>> setup()
     >>> np.get_printoptions()["precision"]
@@ -34,6 +71,7 @@ def setup():
     """
     sp.init_printing(use_latex="mathjax")
     np.set_printoptions(precision=6, suppress=True, linewidth=100)
+    use_cjk_font()
     matplotlib.rcParams.update(
         {
             "figure.figsize": (6.4, 4.0),
@@ -73,6 +111,69 @@ def show(name, expr):
     from sympy.physics.vector import vlatex
 
     display(Math(f"{name} = {vlatex(expr)}"))
+
+
+_CJK = re.compile(r"[\u3400-\u9fff]")
+# Three English words in a row: an English sentence, not a symbol or a name (DH, PUMA 560) in Chinese text.
+_ENGLISH_WORDS = re.compile(r"[A-Za-z]{2,}(?:[ ,;:'-]+[A-Za-z]{2,}){2,}")
+_FILE_NAME = re.compile(r"^\S*(\.(png|jpe?g|gif|svg)|/\S*)$", re.IGNORECASE)
+
+
+def alt_metadata(alt: str, alt_zh: str) -> dict:
+    """The output metadata that carries a picture's text alternative in both languages.
+
+    ``alt`` is English, ``alt_zh`` Chinese; each says what the picture shows, in a sentence or
+    two, for a reader who cannot see it. They are stored as ``{"image/png": {"alt": ...,
+    "alt_zh_CN": ...}}``: ``alt`` is where nbconvert and others look for a PNG's alt text;
+    the book's extension book/_ext/figure_alt.py puts ``alt`` on the English page and
+    ``alt_zh_CN`` (``alt_`` and Sphinx's language) on the Chinese one.
+
+    Raises ``ValueError`` naming the argument for a text that is empty, a file name, English
+    with Chinese in it, or Chinese that is not Chinese.
+
+    >>> alt_metadata("A disc and its radius R.", "圆盘及其半径 R。")
+    {'image/png': {'alt': 'A disc and its radius R.', 'alt_zh_CN': '圆盘及其半径 R。'}}
+    >>> alt_metadata("disc.png", "圆盘")
+    Traceback (most recent call last):
+    ValueError: alt: expected a sentence saying what the picture shows, got a file name 'disc.png'
+    """
+    for name, text in (("alt", alt), ("alt_zh", alt_zh)):
+        if not isinstance(text, str) or not text.strip():
+            raise ValueError(f"{name}: expected a sentence saying what the picture shows, got {text!r}")
+        if _FILE_NAME.match(text.strip()):
+            raise ValueError(f"{name}: expected a sentence saying what the picture shows, got a file name {text!r}")
+    if _CJK.search(alt):
+        raise ValueError(f"alt: expected English (the Chinese text goes in alt_zh), got {alt!r}")
+    if not _CJK.search(alt_zh) or _ENGLISH_WORDS.search(alt_zh):
+        raise ValueError(f"alt_zh: expected Chinese (symbols and names may stay Latin), got {alt_zh!r}")
+    return {"image/png": {"alt": alt.strip(), "alt_zh_CN": alt_zh.strip()}}
+
+
+def show_figure(figure, *, alt: str, alt_zh: str) -> None:
+    """Display a still figure as a PNG with its text alternative in English and Chinese.
+
+    Use it instead of ``plt.show()`` or leaving the figure as a cell's last value: the picture
+    is the same (the notebook's PNG, tight bounding box, no metadata), and the output carries
+    :func:`alt_metadata` ``(alt, alt_zh)``, which the book shows as the image's alt text. A
+    pyplot figure is closed afterwards, so that Jupyter does not show it a second time.
+
+    Parameters
+    ----------
+    figure : matplotlib.figure.Figure, or an object with ``_repr_png_``
+    alt, alt_zh : str
+        What the figure shows, in English and in Chinese (see :func:`alt_metadata`).
+
+    >>> from matplotlib.figure import Figure
+    >>> show_figure(Figure(), alt="An empty figure.", alt_zh="Figure")
+    Traceback (most recent call last):
+    ValueError: alt_zh: expected Chinese (symbols and names may stay Latin), got 'Figure'
+    """
+    from IPython.display import display
+
+    metadata = alt_metadata(alt, alt_zh)
+    text = repr(figure)
+    png = _png(figure, argument="figure")
+    display({"image/png": base64.b64encode(png).decode("ascii"), "text/plain": text}, metadata=metadata, raw=True)
 
 
 def live_figure(draw, controls):
@@ -128,7 +229,7 @@ def live_figure(draw, controls):
     return LiveFigure(draw, controls)
 
 
-def _png(picture):
+def _png(picture, argument="draw"):
     """PNG bytes of a Matplotlib figure (closed afterwards) or of an object with ``_repr_png_``."""
     import matplotlib.pyplot as plt
     from matplotlib.figure import Figure
@@ -140,7 +241,8 @@ def _png(picture):
         return buffer.getvalue()
     if hasattr(picture, "_repr_png_"):
         return picture._repr_png_()
-    raise ValueError(f"draw: expected it to return a Matplotlib figure or an object with _repr_png_, got {picture!r}")
+    expected = "it to return a Matplotlib figure" if argument == "draw" else "a Matplotlib figure"
+    raise ValueError(f"{argument}: expected {expected} or an object with _repr_png_, got {picture!r}")
 
 
 class BlittedFigure:
@@ -250,23 +352,28 @@ class LiveFigure(ipywidgets.HBox):
         self.image.value = _png(self.drawn)
 
 
-def show_interactive(live):
+def show_interactive(live, *, alt: str, alt_zh: str):
     """Display a :func:`live_figure`: live in Jupyter, a still picture in the HTML book.
 
     The output carries two representations: the widget view, which Jupyter renders and
     keeps live, and the PNG the widget shows now (its default state), which the HTML book
-    shows instead, since a static page has no kernel to drive the controls.
+    shows instead, since a static page has no kernel to drive the controls; and the PNG's
+    text alternative in both languages (:func:`alt_metadata`), which says what that default
+    state shows.
 
     Parameters
     ----------
     live : LiveFigure
         Made by :func:`live_figure` (an ``ipywidgets.interactive`` is refused: built with
         its defaults it draws nothing live when its callback returns a figure).
+    alt, alt_zh : str
+        What the still picture shows, in English and in Chinese.
     """
     from IPython.display import display
 
     if not isinstance(live, LiveFigure):
         raise ValueError(f"live: expected a widget made by dynlib.notebook.live_figure, got {type(live).__name__}")
+    metadata = alt_metadata(alt, alt_zh)
     bundle = dict(live._repr_mimebundle_())
     bundle["image/png"] = base64.b64encode(live.image.value).decode("ascii")
-    display(bundle, raw=True)
+    display(bundle, metadata=metadata, raw=True)

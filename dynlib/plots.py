@@ -3,6 +3,13 @@
 Every function takes plain NumPy arrays sampled at the times ``t`` (s), one row per
 time and one column per joint, and returns a new :class:`matplotlib.figure.Figure`.
 Torques in N m (or N for a prismatic joint), angles in rad, energies in J.
+
+Labels are in English and Chinese, ``"energy (J) · 能量"``, since one figure serves both
+editions of the book; they are drawn with dynlib's Chinese font, which this module gives
+Matplotlib when it is imported (:func:`dynlib.notebook.use_cjk_font`). Names passed in
+(``joint_names``, ``labels``, ``title``) may be bilingual too; a name with ``$...$`` math must
+not hold Chinese on the same line (mathtext has no font fallback): use Unicode symbols instead,
+``"θ₁ shoulder · 肩关节"``.
 """
 
 from collections.abc import Sequence
@@ -12,7 +19,9 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from dynlib.animate import arm_points, draw_arm
-from dynlib.notebook import BlittedFigure
+from dynlib.notebook import BlittedFigure, use_cjk_font
+
+use_cjk_font()
 
 
 def _check_times(t):
@@ -46,11 +55,15 @@ def _check_samples(name, values, rows=None, joints=None):
 
 def _check_names(joint_names, n):
     if joint_names is None:
-        return [f"joint {j + 1}" for j in range(n)]
+        return [f"joint {j + 1} · 关节 {j + 1}" for j in range(n)]
     names = list(joint_names)
     if len(names) != n:
         raise ValueError(f"joint_names: expected {n} names, one per joint, got {len(names)}")
     return [str(name) for name in names]
+
+
+# The axis label of a joint's generalized force, by its unit.
+_AXIS_OF_UNIT = {"N m": "torque (N m) · 力矩", "N": "force (N) · 力"}
 
 
 def _joint_axes(n):
@@ -64,6 +77,7 @@ def plot_torque_split(
     velocity_terms: object,
     gravity_terms: object,
     joint_names: Sequence[str] | None = None,
+    units: Sequence[str] | None = None,
 ) -> Figure:
     """Plot the joint torques along a trajectory, split into their three physical terms.
 
@@ -79,20 +93,29 @@ def plot_torque_split(
     inertia_terms, velocity_terms, gravity_terms : array_like, shape (N, n) or (N,)
         The three torque terms at those times, one column per joint, in N m.
     joint_names : sequence of str, optional
-        Panel titles; default "joint 1", "joint 2", ...
+        Panel titles; default "joint 1 · 关节 1", "joint 2 · 关节 2", ...
+    units : sequence of str, optional
+        Each joint's unit, "N m" (a revolute joint: a torque, the default) or "N" (a
+        prismatic joint: a force); it labels the panel's axis.
 
     Returns
     -------
     matplotlib.figure.Figure
-        Each panel has four lines, labelled "inertia  M qdd", "centripetal/Coriolis  C qd",
-        "gravity  G" and "total  tau", in that order.
+        Each panel has four lines, labelled "inertia  M qdd · 惯性项", "centripetal/Coriolis
+        C qd · 向心/哥氏项", "gravity  G · 重力项" and "total  tau · 合力矩", in that order.
 
     Examples
     --------
     >>> t = np.linspace(0.0, 1.0, 5)
-    >>> fig = plot_torque_split(t, t, 0 * t, np.ones(5))
-    >>> [line.get_label() for line in fig.axes[0].get_lines()]
-    ['inertia  M qdd', 'centripetal/Coriolis  C qd', 'gravity  G', 'total  tau']
+    >>> fig = plot_torque_split(t, t, 0 * t, np.ones(5), units=["N"])
+    >>> for line in fig.axes[0].get_lines():
+    ...     print(line.get_label())
+    inertia  M qdd · 惯性项
+    centripetal/Coriolis  C qd · 向心/哥氏项
+    gravity  G · 重力项
+    total  tau · 合力矩
+    >>> fig.axes[0].get_ylabel()
+    'force (N) · 力'
     >>> fig.axes[0].get_lines()[-1].get_ydata().tolist()
     [1.0, 1.25, 1.5, 1.75, 2.0]
     >>> plt.close(fig)
@@ -103,19 +126,22 @@ def plot_torque_split(
     velocity_terms = _check_samples("velocity_terms", velocity_terms, t.size, n)
     gravity_terms = _check_samples("gravity_terms", gravity_terms, t.size, n)
     names = _check_names(joint_names, n)
+    units = ["N m"] * n if units is None else list(units)
+    if len(units) != n or not set(units) <= set(_AXIS_OF_UNIT):
+        raise ValueError(f"units: expected {n} units, each 'N m' (revolute joint) or 'N' (prismatic), got {units!r}")
     total = inertia_terms + velocity_terms + gravity_terms
     fig, axes = _joint_axes(n)
     terms = [
-        ("inertia  M qdd", inertia_terms, dict(color="C0")),
-        ("centripetal/Coriolis  C qd", velocity_terms, dict(color="C1")),
-        ("gravity  G", gravity_terms, dict(color="C2")),
-        ("total  tau", total, dict(color="black", lw=2.2)),
+        ("inertia  M qdd · 惯性项", inertia_terms, dict(color="C0")),
+        ("centripetal/Coriolis  C qd · 向心/哥氏项", velocity_terms, dict(color="C1")),
+        ("gravity  G · 重力项", gravity_terms, dict(color="C2")),
+        ("total  tau · 合力矩", total, dict(color="black", lw=2.2)),
     ]
     for j, ax in enumerate(axes):
         for label, values, style in terms:
             ax.plot(t, values[:, j], label=label, **style)
         ax.set_title(names[j], fontsize="medium")
-        ax.set_ylabel("torque (N m)")
+        ax.set_ylabel(_AXIS_OF_UNIT[units[j]])
     axes[0].legend(fontsize="small", ncols=2, loc="best")
     axes[-1].set_xlabel("t (s)")
     fig.tight_layout()
@@ -188,9 +214,9 @@ def plot_phase_portrait(
     fig, axes = plt.subplots(1, q.shape[1], squeeze=False, figsize=(3.4 * q.shape[1], 3.2))
     for j, ax in enumerate(axes[0]):
         ax.plot(q[:, j], qd[:, j], lw=1)
-        ax.plot(q[0, j], qd[0, j], "o", color="C3", label="start")
-        ax.set_xlabel(f"angle, {names[j]} (rad)")
-        ax.set_ylabel("velocity (rad/s)")
+        ax.plot(q[0, j], qd[0, j], "o", color="C3", label="start · 起点")
+        ax.set_xlabel(f"angle (rad), {names[j]}\n角度")
+        ax.set_ylabel("velocity (rad/s) · 角速度")
     axes[0, 0].legend(fontsize="small")
     if title is not None:
         fig.suptitle(title, fontsize="medium")
@@ -226,13 +252,13 @@ def plot_energy(t: object, kinetic: object, potential: object) -> Figure:
     potential = _check_samples("potential", potential, t.size, 1)[:, 0]
     total = kinetic + potential
     fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(6.4, 4.4))
-    top.plot(t, kinetic, label="kinetic K")
-    top.plot(t, potential, label="potential P")
-    top.plot(t, total, color="black", lw=2, label="total K + P")
-    top.set_ylabel("energy (J)")
+    top.plot(t, kinetic, label="kinetic K · 动能")
+    top.plot(t, potential, label="potential P · 势能")
+    top.plot(t, total, color="black", lw=2, label="total K + P · 总能量")
+    top.set_ylabel("energy (J) · 能量")
     top.legend(fontsize="small", ncols=3)
     bottom.plot(t, total - total[0], color="black")
-    bottom.set_ylabel("E(t) - E(0) (J)")
+    bottom.set_ylabel("E(t) - E(0) (J)\n能量漂移")
     bottom.set_xlabel("t (s)")
     fig.tight_layout()
     return fig
@@ -242,7 +268,7 @@ def plot_divergence(
     t: object,
     q_a: object,
     q_b: object,
-    labels: tuple[str, str] = ("run a", "run b"),
+    labels: tuple[str, str] = ("run a · 运行 a", "run b · 运行 b"),
     joint_names: Sequence[str] | None = None,
 ) -> Figure:
     """Compare two runs of the same system: their angles, and how far apart they drift.
@@ -284,7 +310,7 @@ def plot_divergence(
     axes[0].legend(fontsize="small", ncols=2)
     distance = np.linalg.norm(q_a - q_b, axis=1)
     axes[-1].semilogy(t, np.maximum(distance, 1e-16), color="C3")
-    axes[-1].set_ylabel("|q_a - q_b| (rad)")
+    axes[-1].set_ylabel("|q_a - q_b| (rad)\n两次运行之差")
     axes[-1].set_xlabel("t (s)")
     fig.tight_layout()
     return fig
@@ -335,13 +361,15 @@ class ArmMotionPlot:
         self.snapshots = [plane.plot([], [], "-o", color="0.75", lw=1.5, ms=3)[0] for _ in range(snapshots)]
         self.path = plane.plot([], [], color="C1", lw=1)[0]
         self.arm, self.tip = draw_arm(plane, np.zeros(n), np.ones(n), reach=reach)
-        self.title = plane.set_title("", fontsize="medium")
+        # A fixed y: Matplotlib places an automatic title when the axes are drawn, and the first
+        # render draws them with the (moving) title hidden, which sent it off the figure.
+        self.title = plane.set_title("", fontsize="medium", y=1.0)
         self.angles = [angles.plot([], [], label=name)[0] for name in names]
         angles.set_xlim(0.0, duration)
         angles.set_ylim(-3.3, 3.3)
         angles.set_yticks(np.pi * np.array([-1, -0.5, 0, 0.5, 1]), ["-π", "-π/2", "0", "π/2", "π"])
         angles.set_xlabel("t (s)")
-        angles.set_ylabel("angle (rad, wrapped)")
+        angles.set_ylabel("angle (rad), wrapped\n角度（折回 [-π, π)）")
         angles.legend(fontsize="small", loc="upper right")
         moving = [*self.snapshots, self.path, self.arm, self.tip, self.title, *self.angles]
         self._picture = BlittedFigure(self.figure, moving)
@@ -357,7 +385,7 @@ class ArmMotionPlot:
         self.path.set_data(points[:, -1, 0], points[:, -1, 1])
         self.arm.set_data(points[-1, :, 0], points[-1, :, 1])
         self.tip.set_data(points[-1, -1:, 0], points[-1, -1:, 1])
-        self.title.set_text(f"pose at t = {t[-1]:.1f} s")
+        self.title.set_text(f"pose at t = {t[-1]:.1f} s · 位姿")
         wrapped = (q + np.pi) % (2 * np.pi) - np.pi
         wrapped[1:][np.abs(np.diff(wrapped, axis=0)) > np.pi] = np.nan
         for j, line in enumerate(self.angles):

@@ -9,6 +9,12 @@ temporary folder, so no ``build/`` folder is left in the checkout.
 >>> wheel = build_wheel(getfixture("tmp_path"))
 >>> wheel.name.startswith("robot_dynamics_executable-"), wheel.suffix
 (True, '.whl')
+
+The figures' Chinese font travels in it, with its licence (``dynlib.notebook.CJK_FONT``):
+
+>>> import zipfile
+>>> sorted(name for name in zipfile.ZipFile(wheel).namelist() if name.startswith("dynlib/fonts/"))
+['dynlib/fonts/NotoSansCJKsc-dynlib.otf', 'dynlib/fonts/OFL.txt']
 """
 
 import shutil

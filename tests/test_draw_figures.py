@@ -152,3 +152,129 @@ def test_spring_and_damper_join_the_support_to_the_body_and_the_coordinates_reac
         tip = by_gid(fig, gid).xy[1]
         assert block.get_y() <= tip <= block.get_y() + block.get_height(), gid
     plt.close(fig)
+
+
+# ---------------------------------------------------------------------------------------------
+# Every figure-making function of dynlib draws Chinese without missing glyphs ("tofu").
+
+from pathlib import Path  # noqa: E402
+
+from matplotlib import font_manager  # noqa: E402
+
+from dynlib import animate, notebook, plots  # noqa: E402
+
+LOOK = Path(__file__).resolve().parents[1] / "_build" / "figures"  # the PNGs, for a person to look at
+T = np.linspace(0.0, 2.0, 41)
+Q = np.column_stack([np.sin(T), 0.5 * np.cos(T)])
+JOINT_NAMES = ["θ₁ 肩关节 shoulder", "θ₂ 肘关节 elbow"]
+
+
+def _arm_axes():
+    fig, ax = plt.subplots(figsize=(3.4, 3.4))
+    animate.draw_arm(ax, np.radians([30, 45]), [1.0, 0.8])
+    ax.set_title("二连杆机械手 · two-link arm", fontsize="medium")
+    return fig
+
+
+# One call of each figure-making function, with Chinese in every text it takes.
+FIGURES = {
+    "disc_figure": lambda: draw.disc_figure(),
+    "rod_figure": lambda: draw.rod_figure(axis_at=0.5),
+    "box_figure": lambda: draw.box_figure(0.3, 0.5, 0.2, principal=np.eye(3), caption="绕质心 about C"),
+    "draw_box": lambda: draw.box_figure(0.3, 0.5, 0.2, title="绕角点的惯性主轴\n$e_1$, $e_2$, $e_3$"),
+    "spring_mass_damper_figure": draw.spring_mass_damper_figure,
+    "chain_figure": lambda: draw.chain_figure(chain(), POSE, point=(3, (0.1, 0, 0))),
+    "planar_chain_figure": lambda: draw.planar_chain_figure(
+        chain(rows=[(0, 0, 1, 0), (0, 0, 0.8, 0)], joints="RR", gravity=(0, -9.81, 0)), [0.3, 0.5], title="平面二连杆"
+    ),
+    "BoxFramePlot": lambda: draw.BoxFramePlot(),
+    "box_explorer": lambda: draw.box_explorer().drawn,
+    "plot_torque_split": lambda: plots.plot_torque_split(T, Q, 0.1 * Q, 1 + Q, JOINT_NAMES, units=["N m", "N"]),
+    "plot_phase_portrait": lambda: plots.plot_phase_portrait(Q, np.cos(Q), JOINT_NAMES, title="相轨迹 · phase"),
+    "plot_energy": lambda: plots.plot_energy(T, T**2, 4 - T**2),
+    "plot_divergence": lambda: plots.plot_divergence(T, Q, Q + 1e-3, ("起点 a", "起点 b"), JOINT_NAMES),
+    "ArmMotionPlot": lambda: _updated(plots.ArmMotionPlot(2, 1.8, 2.0, joint_names=JOINT_NAMES)),
+    "plot_arm_motion": lambda: plots.plot_arm_motion(T, Q, [1.0, 0.8], joint_names=JOINT_NAMES),
+    "draw_arm": _arm_axes,
+}
+
+
+def _updated(view):
+    view.update(T, Q, [1.0, 0.8])
+    return view
+
+
+def _figure_makers():
+    """Names of dynlib's public functions and classes that make a figure."""
+    names = {name for name in dir(draw) + dir(plots) if name.endswith(("_figure", "Plot")) or name.startswith("plot_")}
+    return names | {"draw_box", "box_explorer", "draw_arm"}
+
+
+def png_of(picture):
+    """Render a Figure or an object with ``_repr_png_``; return the PNG bytes."""
+    if hasattr(picture, "_repr_png_"):
+        return picture._repr_png_()
+    import io
+
+    buffer = io.BytesIO()
+    picture.savefig(buffer, format="png", bbox_inches="tight")
+    plt.close(picture)
+    return buffer.getvalue()
+
+
+def missing_glyphs(make, caplog):
+    """The warnings of Matplotlib about characters it could not draw, while ``make()`` is rendered."""
+    import warnings
+
+    caplog.clear()
+    with warnings.catch_warnings(record=True) as caught, caplog.at_level("WARNING", logger="matplotlib"):
+        warnings.simplefilter("always")
+        png = png_of(make())
+    found = [str(w.message) for w in caught if "missing from font" in str(w.message)]
+    found += [r.getMessage() for r in caplog.records if "does not have a glyph" in r.getMessage()]
+    return png, found
+
+
+@pytest.fixture
+def chinese_font():
+    with matplotlib.rc_context():
+        notebook.use_cjk_font()
+        yield
+
+
+def test_every_figure_maker_has_a_case():
+    assert _figure_makers() <= set(FIGURES), f"no Chinese rendering case for {_figure_makers() - set(FIGURES)}"
+
+
+def test_the_font_is_dynlibs_own_file_not_the_machines():
+    with matplotlib.rc_context():
+        notebook.use_cjk_font()
+        wanted = font_manager.FontProperties(family=notebook.CJK_FAMILY)
+        found = font_manager.findfont(wanted, fallback_to_default=False)
+    assert Path(found) == notebook.CJK_FONT and notebook.CJK_FONT.stat().st_size < 4_000_000
+    assert (notebook.CJK_FONT.parent / "OFL.txt").read_text().count("SIL OPEN FONT LICENSE Version 1.1") == 1
+
+
+@pytest.mark.parametrize("name", sorted(FIGURES))
+def test_figure_draws_its_chinese_without_missing_glyphs(name, chinese_font, caplog):
+    png, missing = missing_glyphs(FIGURES[name], caplog)
+    assert not missing, f"{name}: {missing[:3]}"
+    LOOK.mkdir(parents=True, exist_ok=True)
+    (LOOK / f"{name}.png").write_bytes(png)
+
+
+def test_the_check_sees_tofu_without_the_font_and_in_math(caplog):
+    """Without dynlib's font Matplotlib's DejaVu Sans has no Chinese; and mathtext has no fallback."""
+    with matplotlib.rc_context({"font.family": ["sans-serif"]}):
+        _, missing = missing_glyphs(draw.disc_figure, caplog)
+    assert any("missing from font" in m for m in missing)
+    with matplotlib.rc_context():
+        notebook.use_cjk_font()
+
+        def math_and_chinese():
+            fig, ax = plt.subplots()
+            ax.set_xlabel(r"$\theta$ 角度")
+            return fig
+
+        _, missing = missing_glyphs(math_and_chinese, caplog)
+    assert any("does not have a glyph" in m for m in missing)

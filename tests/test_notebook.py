@@ -77,20 +77,68 @@ def test_live_figure_takes_objects_that_draw_their_own_png():
     assert bytes(live.image.value) == Picture(4)._repr_png_()
 
 
-def test_show_interactive_carries_the_widget_view_and_its_current_picture(monkeypatch):
+ALT = {"alt": "A bar five units high.", "alt_zh": "一根高五个单位的柱。"}
+
+
+def test_show_interactive_carries_the_widget_view_its_current_picture_and_its_alt(monkeypatch):
     shown = []
-    monkeypatch.setattr("IPython.display.display", lambda bundle, raw: shown.append((bundle, raw)))
+    monkeypatch.setattr("IPython.display.display", lambda bundle, metadata, raw: shown.append((bundle, metadata, raw)))
     live = notebook.live_figure(bar, {"height": ipywidgets.FloatSlider(value=5.0, max=10)})
-    notebook.show_interactive(live)
-    ((bundle, raw),) = shown
+    notebook.show_interactive(live, **ALT)
+    ((bundle, metadata, raw),) = shown
     assert raw is True
     assert bundle[WIDGET]["model_id"] == live.model_id
     assert base64.b64decode(bundle["image/png"]) == bytes(live.image.value)
+    assert metadata == {"image/png": {"alt": ALT["alt"], "alt_zh_CN": ALT["alt_zh"]}}
 
 
 def test_show_interactive_refuses_what_is_not_a_live_figure():
     with pytest.raises(ValueError, match="made by dynlib.notebook.live_figure, got interactive"):
-        notebook.show_interactive(ipywidgets.interactive(lambda x=1: None))
+        notebook.show_interactive(ipywidgets.interactive(lambda x=1: None), **ALT)
+
+
+@pytest.mark.parametrize(
+    "alt, alt_zh, message",
+    [
+        ("", "一根柱。", "alt: expected a sentence"),
+        ("../_images/3f2a.png", "一根柱。", "alt: .* a file name"),
+        ("A bar.", "_build/jupyter_execute/3f2a.png", "alt_zh: .* a file name"),
+        ("A bar, 一根柱.", "一根柱。", "alt: expected English"),
+        ("A bar.", "A bar five units high.", "alt_zh: expected Chinese"),
+        ("A bar.", "柱: a bar five units high", "alt_zh: expected Chinese"),
+        ("A bar.", None, "alt_zh: expected a sentence"),
+    ],
+)
+def test_alt_texts_that_say_nothing_or_are_in_the_wrong_language_are_refused(alt, alt_zh, message):
+    with pytest.raises(ValueError, match=message):
+        notebook.alt_metadata(alt, alt_zh)
+    with pytest.raises(ValueError, match=message):
+        notebook.show_figure(bar(5.0), alt=alt, alt_zh=alt_zh)
+
+
+def test_show_figure_in_a_kernel_shows_the_picture_once_with_both_alt_texts():
+    """In a real kernel with the inline backend, as in a chapter: one PNG output, the figure's own
+    picture, carrying both texts, and no second copy from pyplot at the end of the cell."""
+    import nbformat
+    from nbclient import NotebookClient
+
+    source = (
+        "import matplotlib.pyplot as plt\n"
+        "import dynlib.notebook\n"
+        "dynlib.notebook.setup()\n"
+        "fig, ax = plt.subplots(figsize=(2, 1))\n"
+        "ax.set_title('角度 · angle')\n"
+        f"dynlib.notebook.show_figure(fig, alt={ALT['alt']!r}, alt_zh={ALT['alt_zh']!r})"
+    )
+    book = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(source)])
+    NotebookClient(book, timeout=120, kernel_name="python3").execute()
+    outputs = book.cells[0].outputs
+    pictures = [o for o in outputs if "image/png" in o.get("data", {})]
+    assert len(pictures) == 1, [o.get("output_type") for o in outputs]
+    assert pictures[0].metadata["image/png"] == {"alt": ALT["alt"], "alt_zh_CN": ALT["alt_zh"]}
+    image = Image.open(io.BytesIO(base64.b64decode(pictures[0].data["image/png"])))
+    assert 150 < image.size[0] < 260 and 100 < image.size[1] < 200  # 2 x 1 in at 100 dpi, with the ticks and title
+    assert not [o for o in outputs if o.output_type == "stream" and o.name == "stderr"]  # no missing glyph
 
 
 @pytest.mark.parametrize(
