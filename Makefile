@@ -51,7 +51,7 @@ lint: $(STAMP)
 	$(VENV)/bin/ruff format --check .
 
 # Tests that need the built book (test-book builds it) are left to the later targets.
-AFTER_BOOK := tests/test_book_pages.py tests/test_search.py tests/test_lab.py tests/test_run_elsewhere.py
+AFTER_BOOK := tests/test_book_pages.py tests/test_search.py tests/test_figure_alt.py tests/test_lab.py tests/test_run_elsewhere.py
 
 test-lib: $(STAMP) $(NODE_STAMP) bwrap
 	$(PY) -m pytest -n $(JOBS) -q tests dynlib $(addprefix --ignore=,$(AFTER_BOOK))
@@ -66,6 +66,7 @@ test-notebooks: $(STAMP)
 test-book: $(STAMP) $(NODE_STAMP)
 	rm -rf _build/html _build/.doctrees _build/.doctrees-zh
 	$(MAKE) --no-print-directory -j2 book-english-strict book-chinese-strict book-instructor
+	$(PY) -m pytest -q -p no:xdist tests/test_figure_alt.py
 
 book-english-strict: $(STAMP) $(NODE_STAMP)
 	$(JB) build --quiet --warningiserror --keep-going .

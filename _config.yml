@@ -34,6 +34,7 @@ sphinx:
     editions: book/_ext
     chinese_search: book/_ext
     instructor_links: book/_ext
+    figure_alt: book/_ext
   config:
     # MathJax 4, served from the book itself (copied from node_modules at build time, see
     # book/_ext/offline_book.py), so pages typeset with no network; relative to _static.

@@ -52,7 +52,7 @@ class Drawn:
         return self.png""",
     """slider = ipywidgets.FloatSlider(value=0.0, min=0.0, max=1.0, step=0.01, description="x")
 live = dynlib.notebook.live_figure(lambda x: Drawn(pictures[round(100 * x) % 2]), {"x": slider})
-dynlib.notebook.show_interactive(live)""",
+dynlib.notebook.show_interactive(live, alt="Two pictures in turn.", alt_zh="两幅图轮流显示。")""",
 )
 WARM_UP, MOVES = 2, 15
 # Resolves, for the next keydown, to the ms until the figure's new src is decoded.
