@@ -35,7 +35,15 @@ POSTSCRIPT = "NotoSansCJKscdynlib-Regular"
 
 
 def characters() -> list[str]:
-    """The characters kept: every two-byte code of GB 2312 that decodes, and printable ASCII."""
+    """The characters kept: every two-byte code of GB 2312 that decodes, and printable ASCII.
+
+    GB 2312 has 6,763 hanzi and 682 other characters (punctuation, full-width forms, kana,
+    Greek, Cyrillic, box drawing); ASCII adds 95:
+
+    >>> chars = characters()
+    >>> len(chars), "惯" in chars, "θ" in chars, "A" in chars
+    (7540, True, True, True)
+    """
     chars = {chr(code) for code in range(0x20, 0x7F)}
     for high in range(0xA1, 0xF8):
         for low in range(0xA1, 0xFF):
