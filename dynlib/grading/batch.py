@@ -29,6 +29,7 @@ import threading
 import time
 
 from . import GRADER_VERSION
+from .budget import Limits
 from .keyed import batch_salt, probe_indices, student_seed
 from .limits import judge_submission
 from .results import gradebook_csv, gradescope, load_results, read_json, versions, write_atomic, write_json
@@ -36,6 +37,7 @@ from .runner import DEFAULTS as RUN_DEFAULTS
 from .runner import sweep_state
 from .sandbox import check_kernel_dynlib
 from .spec import public_spec
+from .status import Status
 
 PROBES = 8
 
@@ -91,7 +93,7 @@ class Batch:
         self.submissions = os.path.abspath(submissions)
         self.out = os.path.abspath(out)
         self.jobs = max(1, jobs)
-        self.limits = limits or {}
+        self.limits = Limits.of(limits).overrides()  # a limit of a name that does not exist is an error
         self.seed = batch_salt(self.key, seed)  # refuses a key without a secret
         self.log = log
         self.spec = self.key["spec"]
@@ -144,7 +146,7 @@ class Batch:
         old = self.previous(student)
         return (
             isinstance(old, dict)
-            and old.get("status") == "graded"
+            and old.get("status") == Status.GRADED
             and old.get("sha256") == files_hash(paths)
             and old.get("key_sha256") == self.key_sha
             and old.get("versions", {}).get("dynlib-grade") == GRADER_VERSION
@@ -161,7 +163,7 @@ class Batch:
         self.sweep()
         found = find_submissions(self.submissions)
         todo = [(s, p) for s, p in found if not self.done(s, p)]
-        retried = sum(1 for s, _ in todo if (self.previous(s) or {}).get("status", "graded") != "graded")
+        retried = sum(1 for s, _ in todo if (self.previous(s) or {}).get("status", Status.GRADED) != Status.GRADED)
         self.log(
             f"{len(todo)} submissions to grade ({self.jobs} at a time): {retried} retried "
             f"(their earlier status was not 'graded'), {len(found) - len(todo)} kept from earlier runs"
@@ -221,13 +223,13 @@ class Batch:
         """The result of a student who handed in no notebook, or several: 0, with a status naming them."""
         names = [os.path.relpath(p, self.submissions) for p in paths]
         if names:
-            status = "several notebooks"
+            status = Status.SEVERAL_NOTEBOOKS
             message = (
                 f"{len(names)} notebooks were handed in for {student}: {', '.join(names)}; "
                 "hand in exactly one (the grader does not choose)"
             )
         else:
-            status = "no notebook"
+            status = Status.NO_NOTEBOOK
             message = f"the folder {student}/ holds no notebook (.ipynb)"
         run = {
             "status": status,
@@ -242,7 +244,7 @@ class Batch:
     def finish(self, student, path, job, probes, run=None):
         if run is None:
             run = read_json(job["out"]) or {
-                "status": "runner failed",
+                "status": Status.RUNNER_FAILED,
                 "message": "the runner stopped unexpectedly",
                 "payload": None,
                 "cells": [],
@@ -252,11 +254,11 @@ class Batch:
         began = time.monotonic()
         questions = self.spec["questions"]
         params = {}
-        if run["status"] == "ok":
+        if run["status"] == Status.OK:
             verdicts, params = judge_submission(
                 self.key, run["payload"], student, student_seed(self.key, student, self.seed), probes, self.limits
             )
-            status = "graded"
+            status = Status.GRADED
         else:
             verdicts = [
                 {
@@ -318,11 +320,13 @@ class Batch:
 
 def _explain_unanswered(verdict, cells):
     """Say so when an unanswered question's cell failed: the student did answer, the cell broke."""
-    failed = [c for c in cells if c.get("status") != "ok" and verdict.get("question") in c.get("sets", ())]
-    if verdict.get("status") != "unanswered" or not failed:
+    failed = [c for c in cells if c.get("status") != Status.OK and verdict.get("question") in c.get("sets", ())]
+    if verdict.get("status") != Status.UNANSWERED or not failed:
         return verdict
     cell = failed[0]
-    what = f"{cell.get('error', '')}: {cell.get('message', '')}" if cell["status"] == "error" else "ran out of time"
+    what = (
+        f"{cell.get('error', '')}: {cell.get('message', '')}" if cell["status"] == Status.ERROR else "ran out of time"
+    )
     return {
         **verdict,
         "feedback": [

@@ -28,9 +28,11 @@ import nbformat
 import yaml
 
 from . import GRADER_VERSION
+from .domain import Domain
 from .keyed import new_secret, pool_rng
 from .runner import run
 from .spec import parse_spec, public_path, public_spec
+from .status import Status
 
 BEGIN, END = "# BEGIN SOLUTION", "# END SOLUTION"
 POOL = 256
@@ -127,11 +129,11 @@ def build_key(spec, source_path, limits=None, secret=None):
         "files": {f"{spec['id']}.yaml": spec_text},
     }
     result = run(job)
-    if result["status"] != "ok":
+    if result["status"] != Status.OK:
         raise ValueError(
             f"{source_path}: the solution notebook did not run ({result['status']}: {result.get('message')})"
         )
-    failed = [c for c in result["cells"] if c["status"] != "ok"]
+    failed = [c for c in result["cells"] if c["status"] != Status.OK]
     if failed:
         raise ValueError(f"{source_path}: solution cells failed: {failed}")
     answers, calls = result["payload"]["answers"], result["payload"]["calls"]
@@ -172,7 +174,8 @@ def _instructor_expr(text, question):
     import sympy as sp
 
     table = {
-        name: sp.Function(name) if dom == "function" else sp.Symbol(name) for name, dom in question["symbols"].items()
+        name: sp.Function(name) if Domain.of(dom).is_function else sp.Symbol(name)
+        for name, dom in question["symbols"].items()
     }
     try:
         return sp.sympify(text, locals=table)

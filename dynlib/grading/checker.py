@@ -20,9 +20,10 @@ import os
 import random
 
 from . import feedback as fb
+from .domain import Domain
 from .serialize import pack
 from .spec import parse_spec, public_path, public_spec, student_params
-from .trees import TreeError, derivative_name, evaluate, fit_shape, has_op, parse, symbol_names
+from .trees import TreeError, evaluate, fit_shape, has_op, parse, symbol_names
 
 PLACEHOLDER_ID = "your-id"
 
@@ -178,8 +179,8 @@ def _numerically_symmetric(node, question):
     rng = random.Random(1)
     env = {}
     for name, dom in question.get("symbols", {}).items():
-        for order in range(3 if dom == "function" else 1):
-            env[derivative_name(name, order)] = rng.uniform(0.5, 1.5)
+        for variable in Domain.of(dom).variables(name):
+            env[variable] = rng.uniform(0.5, 1.5)
     try:
         values = [evaluate(e, env) for e in node.args]
     except (ArithmeticError, ValueError):

@@ -17,6 +17,8 @@ import json
 import os
 import sys
 
+from .status import Status
+
 
 def _limits(args):
     limits = {}
@@ -115,10 +117,10 @@ def cmd_validate(args):
     check_kernel_dynlib()
     print(f"running {args.notebook} from top to bottom in a fresh kernel ...")
     result = run(job)
-    if result["status"] != "ok":
+    if result["status"] != Status.OK:
         print(f"✗ the notebook could not be run: {result['status']} {result.get('message') or ''}")
         return 1
-    failed = [c for c in result["cells"] if c["status"] != "ok"]
+    failed = [c for c in result["cells"] if c["status"] != Status.OK]
     for cell in failed:
         print(f"✗ the cell starting {cell.get('line', '')!r} {describe_failure(cell)}")
     bad = bool(failed)
@@ -149,7 +151,7 @@ def cmd_validate(args):
 
 def describe_failure(cell):
     """``raised NameError: name 'x' is not defined`` or ``ran out of time``, for one cell record."""
-    if cell["status"] == "timeout":
+    if cell["status"] == Status.TIMEOUT:
         return "ran out of time"
     return f"raised {cell.get('error', 'an error')}: {cell.get('message', '')}".rstrip(": ")
 

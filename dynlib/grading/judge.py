@@ -49,7 +49,9 @@ import random
 
 from . import feedback as fb
 from . import sampling, symbolic
-from .trees import TreeError, derivative_name, evaluate, fit_shape, has_op, parse, symbol_names, to_sympy, walk
+from .domain import Domain, derivative_name
+from .status import Status
+from .trees import TreeError, evaluate, fit_shape, has_op, parse, symbol_names, to_sympy, walk
 
 OSCILLATING = ("sin", "cos", "tan", "cot", "sec", "csc", "sinh", "cosh", "tanh", "exp")
 HIGH_FREQUENCY = 100  # a number this large inside sin(...) or exp(...) makes it vary too fast to sample
@@ -68,7 +70,7 @@ def judge_question(question, reference, answer, context):
     try:
         yield from judge.run(answer)
     except TreeError as err:
-        yield judge.verdict(0, "invalid", [f"could not read your answer: {fb.clean_text(err)}"])
+        yield judge.verdict(0, Status.INVALID, [f"could not read your answer: {fb.clean_text(err)}"])
 
 
 class _Judge:
@@ -118,22 +120,24 @@ class _Judge:
             node = fit_shape(node, ref_shape)
         entries, shape = self.entries(node)
         if entries is None:
-            yield self.verdict(0, "incorrect", [self.expected_text(ref_shape, node)])
+            yield self.verdict(0, Status.INCORRECT, [self.expected_text(ref_shape, node)])
             return
         if shape != ref_shape:
-            yield self.verdict(0, "incorrect", [f"expected {self.shape_text(ref_shape)}, got {self.shape_text(shape)}"])
+            yield self.verdict(
+                0, Status.INCORRECT, [f"expected {self.shape_text(ref_shape)}, got {self.shape_text(shape)}"]
+            )
             return
         unknown = self.unknown_symbols(entries)
         if unknown:
             used = set().union(*(symbol_names(e) for e in entries))
-            yield self.verdict(0, "incorrect", fb.symbol_feedback(unknown, self.allowed_names(), used))
+            yield self.verdict(0, Status.INCORRECT, fb.symbol_feedback(unknown, self.allowed_names(), used))
             return
         points = self.sample_points()
         if kind == "equation":
             verdict, confirm = self.compare_equations(entries, ref_entries, points)
         else:
             verdict, confirm = self.compare_entries(entries, ref_entries, shape, points)
-        if not (confirm and verdict["status"] == "correct"):
+        if not (confirm and verdict["status"] == Status.CORRECT):
             yield verdict
             return
         reasons = self.scrutiny(entries, ref_entries)
@@ -146,7 +150,7 @@ class _Judge:
             if self.policy["proof_required"]:
                 yield self.verdict(
                     0,
-                    "unproven",
+                    Status.UNPROVEN,
                     [
                         "your answer agrees at every sample point but could not be "
                         "proved equal symbolically; simplify it"
@@ -160,7 +164,7 @@ class _Judge:
         why = "; ".join(reasons)
         return self.verdict(
             0,
-            "needs review",
+            Status.NEEDS_REVIEW,
             [
                 f"your answer agrees with the expected one at every sample point, but {why}, and the grader could "
                 "not prove it equal; your instructor will review it (simplify it to avoid this)"
@@ -207,13 +211,13 @@ class _Judge:
 
     def screen(self, node):
         if node.op == "Unanswered":
-            return self.verdict(0, "unanswered", [f"no answer: {self.q['name']} is not set"])
+            return self.verdict(0, Status.UNANSWERED, [f"no answer: {self.q['name']} is not set"])
         if node.op == "Err":
-            return self.verdict(0, "invalid", [f"could not read your answer: {fb.clean_text(node.value)}"])
+            return self.verdict(0, Status.INVALID, [f"could not read your answer: {fb.clean_text(node.value)}"])
         if self.policy["floats"] == "deny" and has_op(node, "Flt"):
             return self.verdict(
                 0,
-                "incorrect",
+                Status.INCORRECT,
                 [
                     "your answer contains floating-point numbers; write exact "
                     "numbers (e.g. sp.Rational(1, 2) instead of 0.5)"
@@ -227,7 +231,9 @@ class _Judge:
             return node
         what = "integral" if pending[0].op == "Integral" else "derivative"
         if self.policy["unevaluated"] == "deny":
-            return self.verdict(0, "incorrect", [f"your answer contains an unevaluated {what}; call .doit() on it"])
+            return self.verdict(
+                0, Status.INCORRECT, [f"your answer contains an unevaluated {what}; call .doit() on it"]
+            )
         from .serialize import to_tree
 
         done = to_sympy(node, self.sympy_symbols()).doit()
@@ -273,17 +279,8 @@ class _Judge:
         return used - self.allowed_names()
 
     def sympy_symbols(self):
-        import sympy as sp
-
-        table = {}
-        for name, dom in self.q["symbols"].items():
-            if dom == "positive":
-                table[name] = sp.Symbol(name, positive=True)
-            elif dom in ("real", "angle"):
-                table[name] = sp.Symbol(name, real=True)
-            elif dom != "function":
-                table[name] = sp.Symbol(name, real=True)
-        return table
+        symbols = {name: Domain.of(dom).sympy_symbol(name) for name, dom in self.q["symbols"].items()}
+        return {name: symbol for name, symbol in symbols.items() if symbol is not None}
 
     # -- sampling ---------------------------------------------------------------
 
@@ -312,7 +309,7 @@ class _Judge:
         keep = [i for i in range(len(points)) if all(v[i] is not None for v in ref_vals)]
         if len(keep) < 3:
             return self.verdict(
-                0, "error", ["the grader could not evaluate the reference (tell your instructor)"]
+                0, Status.ERROR, ["the grader could not evaluate the reference (tell your instructor)"]
             ), False
         points = [points[i] for i in keep]
         ref_vals = [[v[i] for i in keep] for v in ref_vals]
@@ -321,7 +318,7 @@ class _Judge:
         ok = [all(self.close(a[i], r[i], scales[i]) for i in range(len(points))) for a, r in zip(ans_vals, ref_vals)]
         evidence = f"numeric ({len(points)} points)"
         if all(ok):
-            return self.verdict(self.q["points"], "correct", [], evidence), True
+            return self.verdict(self.q["points"], Status.CORRECT, [], evidence), True
         mistake = self.match_mistake(ans_vals, points, scales)
         if mistake:
             return mistake, False
@@ -329,7 +326,7 @@ class _Judge:
         nonzero = [any(abs(v) > self.tol["atol"] for v in r) for r in ref_vals]
         fraction = self.entry_fraction(ok, nonzero) if self.policy["partial"] == "entries" else 0
         points_awarded = round(self.q["points"] * fraction, 4)
-        status = "partial" if points_awarded > 0 else "incorrect"
+        status = Status.PARTIAL if points_awarded > 0 else Status.INCORRECT
         return self.verdict(points_awarded, status, messages, evidence), False
 
     @staticmethod
@@ -452,7 +449,7 @@ class _Judge:
                 awarded = min(mistake.get("points", 0), self.q["points"])
                 return self.verdict(
                     awarded,
-                    "partial" if awarded else "incorrect",
+                    Status.PARTIAL if awarded else Status.INCORRECT,
                     [mistake["feedback"]],
                     f"numeric ({len(points)} points), authored mistake",
                 )
@@ -499,7 +496,7 @@ class _Judge:
         ans_vals = [self.values(e, points) for e in ans]
         ok = [self.group_ratio_ok(a, r, points) for a, r in zip(ans_vals, ref_vals)]
         if all(ok):
-            return self.verdict(self.q["points"], "correct", [], evidence), True
+            return self.verdict(self.q["points"], Status.CORRECT, [], evidence), True
         for mistake in self.ref.get("mistakes", []):
             m_entries, _ = self.entries(parse(mistake["tree"]))
             m_vals = [self.values(e, points) for e in self.residuals(m_entries)]
@@ -508,7 +505,7 @@ class _Judge:
             ):
                 awarded = min(mistake.get("points", 0), self.q["points"])
                 return self.verdict(
-                    awarded, "partial" if awarded else "incorrect", [mistake["feedback"]], evidence
+                    awarded, Status.PARTIAL if awarded else Status.INCORRECT, [mistake["feedback"]], evidence
                 ), False
         messages = []
         for index, (a, good) in enumerate(zip(ans_vals, ok)):
@@ -519,7 +516,7 @@ class _Judge:
             messages.append(where + (reason or "not equivalent to the expected equation (even up to a factor)"))
         fraction = sum(ok) / len(ok) if self.policy["partial"] == "rows" else 0
         awarded = round(self.q["points"] * fraction, 4)
-        return self.verdict(awarded, "partial" if awarded else "incorrect", messages, evidence), False
+        return self.verdict(awarded, Status.PARTIAL if awarded else Status.INCORRECT, messages, evidence), False
 
     # -- symbolic confirmation ------------------------------------------------------------
 
@@ -549,7 +546,7 @@ class _Judge:
         if self.policy["proof_required"]:
             return self.verdict(
                 0,
-                "unproven",
+                Status.UNPROVEN,
                 ["your answer agrees at every sample point but could not be proved equal symbolically; simplify it"],
                 evidence + "; not proved",
             )
@@ -576,7 +573,7 @@ class _Judge:
         awarded = round(self.q["points"] * fraction, 4)
         return self.verdict(
             awarded,
-            "partial" if awarded else "incorrect",
+            Status.PARTIAL if awarded else Status.INCORRECT,
             [text],
             evidence + "; symbolic: the difference does not vanish",
         )
@@ -648,26 +645,26 @@ class _Judge:
             return early
         got = self.as_array(node)
         if got is None:
-            return self.verdict(0, "incorrect", ["expected numbers (a NumPy array), got something else"])
+            return self.verdict(0, Status.INCORRECT, ["expected numbers (a NumPy array), got something else"])
         expected = parse(self.ref["tree"]).value
         fraction, message = self.compare_arrays(got, expected)
         if fraction == 1.0:
-            return self.verdict(self.q["points"], "correct", [], f"numeric ({len(expected[1])} values)")
+            return self.verdict(self.q["points"], Status.CORRECT, [], f"numeric ({len(expected[1])} values)")
         awarded = round(self.q["points"] * fraction, 4) if self.policy["partial"] == "entries" else 0
-        return self.verdict(awarded, "partial" if awarded else "incorrect", [message], "numeric")
+        return self.verdict(awarded, Status.PARTIAL if awarded else Status.INCORRECT, [message], "numeric")
 
     def judge_function(self, raw):
         if not isinstance(raw, list) or not raw:
-            return self.verdict(0, "unanswered", [f"no function {self.q['name']} to call"])
+            return self.verdict(0, Status.UNANSWERED, [f"no function {self.q['name']} to call"])
         probes = self.ctx.get("probes", [])
         if len(raw) != len(probes):
-            return self.verdict(0, "invalid", ["the grader did not receive one result per test input"])
+            return self.verdict(0, Status.INVALID, ["the grader did not receive one result per test input"])
         passed, messages = 0, []
         for index, result in zip(probes, raw):
             pool = self.ref["probes"][index]
             node = parse(result)
             if node.op == "Unanswered":
-                return self.verdict(0, "unanswered", [f"{self.q['name']} is not defined as a function"])
+                return self.verdict(0, Status.UNANSWERED, [f"{self.q['name']} is not defined as a function"])
             if node.op == "Err":
                 message = f"your function raised {fb.clean_text(node.value)}"
             else:
@@ -688,11 +685,13 @@ class _Judge:
             messages.append(message)
         total = len(probes)
         if passed == total:
-            return self.verdict(self.q["points"], "correct", [], f"{total} hidden test inputs")
+            return self.verdict(self.q["points"], Status.CORRECT, [], f"{total} hidden test inputs")
         fraction = passed / total if self.policy["partial"] == "probes" else 0
         awarded = round(self.q["points"] * fraction, 4)
         summary = f"{passed} of {total} hidden test inputs correct"
-        return self.verdict(awarded, "partial" if awarded else "incorrect", [summary, *messages[:2]], "numeric")
+        return self.verdict(
+            awarded, Status.PARTIAL if awarded else Status.INCORRECT, [summary, *messages[:2]], "numeric"
+        )
 
 
 def _size(number_node):

@@ -23,10 +23,12 @@ import select
 import signal
 import time
 
+from .budget import JUDGE, Limits
 from .judge import judge_question
 from .spec import student_params
+from .status import Status
 
-DEFAULTS = {"judge_seconds": 20.0, "confirm_seconds": 5.0, "judge_memory_mb": 4096}
+DEFAULTS = Limits().part(JUDGE)
 
 
 def run_limited(generator, args, first_seconds, then_seconds, memory_mb=4096):
@@ -123,11 +125,11 @@ def _final(question, items, timed_out):
     if good:
         verdict = good[-1]
         symbolic = question["kind"] in ("expr", "matrix", "equation")
-        if verdict["status"] == "correct" and symbolic and "symbolic" not in verdict["evidence"]:
+        if verdict["status"] == Status.CORRECT and symbolic and "symbolic" not in verdict["evidence"]:
             if question["policy"]["proof_required"]:
                 return {
                     **base,
-                    "status": "unproven",
+                    "status": Status.UNPROVEN,
                     "feedback": [
                         "your answer agrees at every sample point but could not be proved equal in time; simplify it"
                     ],
@@ -137,11 +139,11 @@ def _final(question, items, timed_out):
     if timed_out:
         return {
             **base,
-            "status": "timeout",
+            "status": Status.TIMEOUT,
             "feedback": ["checking your answer took longer than the grader allows (is it very large? simplify it)"],
         }
     return {
         **base,
-        "status": "error",
+        "status": Status.ERROR,
         "feedback": ["the grader could not process your answer (is it very large or unusual? simplify it)"],
     }

@@ -19,6 +19,7 @@ import tempfile
 from importlib import metadata
 
 from . import GRADER_VERSION
+from .status import Status
 
 LIBRARIES = ("sympy", "numpy", "nbclient", "jupyter_client", "ipykernel")
 
@@ -82,7 +83,7 @@ def gradebook_row(result):
         row[verdict["question"]] = verdict["points"]
     row["total"] = result["score"]
     row["max"] = result["max_score"]
-    review = [v["question"] for v in result.get("questions", []) if v.get("status") == "needs review"]
+    review = [v["question"] for v in result.get("questions", []) if v.get("status") == Status.NEEDS_REVIEW]
     row["status"] = result["status"] + (f"; needs review: {' '.join(review)}" if review else "")
     return row
 

@@ -33,19 +33,12 @@ import time
 # URI formats we never validate. Marking it absent makes jsonschema skip it.
 sys.modules.setdefault("rfc3987_syntax", None)
 
+from .budget import RUN, Limits  # noqa: E402
 from .results import read_json  # noqa: E402
+from .status import Status  # noqa: E402
 from .zygote import WarmStart, Zygote, ZygoteError, holder_command  # noqa: E402
 
-DEFAULTS = {
-    "cell_seconds": 60,
-    "total_seconds": 180,
-    "harvest_seconds": 60,
-    "output_kb": 512,
-    "harvest_kb": 8192,
-    "notebook_kb": 4096,
-    "max_cells": 400,
-    "runner_memory_mb": 3072,
-}
+DEFAULTS = Limits().part(RUN)
 
 
 class NotebookError(ValueError):
@@ -119,13 +112,13 @@ def _stream(text):
 def run(job):
     """Run the job; return the result dict (never raises for anything a submission does)."""
     limits = {**DEFAULTS, **job.get("limits", {})}
-    result = {"status": "ok", "payload": None, "cells": [], "sha256": None, "timings": {}}
+    result = {"status": Status.OK, "payload": None, "cells": [], "sha256": None, "timings": {}}
     try:
         result["sha256"], sources = read_code_cells(job["notebook"], limits)
     except NotebookError as err:
-        return {**result, "status": "malformed", "message": str(err)}
+        return {**result, "status": Status.MALFORMED, "message": str(err)}
     except OSError as err:
-        return {**result, "status": "unreadable", "message": f"cannot read the file ({err.strerror})"}
+        return {**result, "status": Status.UNREADABLE, "message": f"cannot read the file ({err.strerror})"}
     return _execute(job, limits, sources, result)
 
 
@@ -135,7 +128,7 @@ def _execute(job, limits, sources, result):
     from nbclient.exceptions import CellTimeoutError, DeadKernelError
 
     from . import sandbox
-    from .serialize import ANSWER_MIME
+    from .wire import ANSWER_MIME
 
     sandbox.precompile_dynlib()
     uid = sandbox.pick_uid()
@@ -197,7 +190,7 @@ def _execute(job, limits, sources, result):
 
     def watchdog():
         if not stop.wait(limits["total_seconds"]):
-            result["status"] = "timeout"
+            result["status"] = Status.TIMEOUT
             sandbox.end_all(uid, _ACTIVE.get("pgid"))
 
     guard = threading.Thread(target=watchdog, daemon=True)
@@ -231,7 +224,7 @@ def _execute(job, limits, sources, result):
                     result["cells"].append(
                         {
                             "cell": index,
-                            "status": "timeout",
+                            "status": Status.TIMEOUT,
                             "line": first_line(cell.source),
                             "sets": assigned_names(cell.source, answer_names),
                         }
@@ -241,11 +234,11 @@ def _execute(job, limits, sources, result):
                     result["cells"].append(cell_record(index, cell, answer_names))
             result["timings"]["execute"] = round(time.monotonic() - started - result["timings"]["start"], 3)
     except DeadKernelError:
-        if result["status"] == "ok":
-            result["status"] = "kernel died"
+        if result["status"] == Status.OK:
+            result["status"] = Status.KERNEL_DIED
     except Exception as err:  # the kernel failed to start or the protocol broke: fail closed
-        if result["status"] == "ok":
-            result["status"] = "kernel failed"
+        if result["status"] == Status.OK:
+            result["status"] = Status.KERNEL_FAILED
             result["message"] = f"{type(err).__name__}: {str(err)[:200]}"
     finally:
         _close(box_fd)
@@ -255,10 +248,10 @@ def _execute(job, limits, sources, result):
         _end_active()
         context.destroy(linger=0)
         _write_state(None, remove=job.get("state"))
-    if result["status"] == "ok":
+    if result["status"] == Status.OK:
         result["payload"], problem = _read_payload(nb.cells[-1], ANSWER_MIME, limits)
         if problem:
-            result["status"], result["message"] = "no answers", problem
+            result["status"], result["message"] = Status.NO_ANSWERS, problem
     result["timings"]["total"] = round(time.monotonic() - started, 3)
     return result
 
@@ -298,10 +291,10 @@ def cell_record(index, cell, names=()):
     cell's first line and the answer names it sets."""
     errors = [o for o in cell.outputs if o.get("output_type") == "error"]
     if not errors:
-        return {"cell": index, "status": "ok"}
+        return {"cell": index, "status": Status.OK}
     return {
         "cell": index,
-        "status": "error",
+        "status": Status.ERROR,
         "error": str(errors[0].get("ename", ""))[:80],
         "message": str(errors[0].get("evalue", ""))[:200],
         "line": first_line(cell.source),

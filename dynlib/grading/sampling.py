@@ -26,49 +26,31 @@ points is looked for in high precision.
 True
 """
 
-import math
-
-from .trees import derivative_name
+from .domain import Domain
 
 GROUPS = 8
 STATES = 4
 MODERATE = 2
-WIDE = (1e-3, 1e3)
-NEAR = (0.2, 5.0)
-FAR = (1e-6, 1e6)
-DERIVATIVES = 3  # a function symbol q(t) stands for q, q', q''
-
-
-def _log_uniform(rng, lo, hi):
-    return math.exp(rng.uniform(math.log(lo), math.log(hi)))
 
 
 def draw(rng, dom, wide):
-    """One value of a symbol with declared domain ``dom``."""
-    if isinstance(dom, list):
-        lo, hi = float(dom[0]), float(dom[1])
-        if lo > 0 and hi / lo >= 100:
-            return _log_uniform(rng, lo, hi)
-        return rng.uniform(lo, hi)
-    if dom == "positive":
-        return _log_uniform(rng, *(WIDE if wide else NEAR))
-    if dom == "angle":
-        if wide and rng.random() < 0.25:
-            return rng.uniform(-40.0, 40.0)
-        return rng.uniform(-math.pi, math.pi)
-    if not wide:
-        return rng.uniform(-2.0, 2.0)
-    return rng.choice((-1.0, 1.0)) * _log_uniform(rng, *WIDE)
+    """One value of a symbol with declared domain ``dom`` (see :meth:`Domain.draw`)."""
+    return Domain.of(dom).draw(rng, wide)
 
 
 def _state(symbols, rng, wide, env):
     for name, dom in symbols.items():
-        if dom == "function":
-            for order in range(DERIVATIVES):
-                env[derivative_name(name, order)] = draw(rng, dom, wide)
-        elif dom != "positive":
-            env[name] = draw(rng, dom, wide)
+        domain = Domain.of(dom)
+        if domain.is_function:
+            for variable in domain.variables(name):
+                env[variable] = domain.draw(rng, wide)
+        elif not domain.is_constant:
+            env[name] = domain.draw(rng, wide)
     return env
+
+
+def _constants(symbols, rng, wide):
+    return {n: Domain.of(d).draw(rng, wide) for n, d in symbols.items() if Domain.of(d).is_constant}
 
 
 def sample_points(symbols, params, rng, groups=GROUPS, states=STATES):
@@ -76,7 +58,7 @@ def sample_points(symbols, params, rng, groups=GROUPS, states=STATES):
     points = []
     for group in range(groups):
         wide = group >= MODERATE
-        constants = {n: draw(rng, d, wide) for n, d in symbols.items() if d == "positive"}
+        constants = _constants(symbols, rng, wide)
         for _ in range(states):
             points.append({**_state(symbols, rng, wide, dict(constants)), **params})
     return points
@@ -86,16 +68,10 @@ def far_points(symbols, params, rng, count=16):
     """Environments with some symbols pushed far out (1e-6 or 1e6, angles up to 1e3 rad)."""
     points = []
     for _ in range(count):
-        env = _state(symbols, rng, True, {n: draw(rng, d, True) for n, d in symbols.items() if d == "positive"})
+        env = _state(symbols, rng, True, _constants(symbols, rng, True))
         for name in list(env):
             if rng.random() < 0.5:
                 continue
-            dom = symbols.get(name.rstrip("'"), "real")
-            if dom == "positive":
-                env[name] = rng.choice(FAR)
-            elif dom == "angle":
-                env[name] = rng.uniform(-1e3, 1e3)
-            elif not isinstance(dom, list):
-                env[name] = rng.choice((-1.0, 1.0)) * rng.choice(FAR)
+            env[name] = Domain.of(symbols.get(name.rstrip("'"), "real")).far(rng, env[name])
         points.append({**env, **params})
     return points

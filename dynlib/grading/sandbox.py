@@ -31,13 +31,9 @@ import subprocess
 import sys
 import tempfile
 
-DEFAULTS = {
-    "memory_mb": 2048,  # address space of the kernel
-    "cpu_seconds": 300,  # CPU time of the kernel, all cells together
-    "file_mb": 16,  # largest file the kernel may write
-    "processes": 64,  # processes and threads of the sandbox user (root only)
-    "open_files": 256,
-}
+from .budget import BOX, Limits
+
+DEFAULTS = Limits().part(BOX)
 UID_BASE = 61000
 SCRATCH_MB = 16  # size of each private tmpfs: /tmp, /dev/shm, /var/tmp, /run
 FOLDER_PREFIX = "dynlib-grade-"

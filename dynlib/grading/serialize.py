@@ -6,18 +6,7 @@ reference answers for the key. Only the second use is trusted. Whatever the stud
 kernel emits is treated by the judge as untrusted data and validated node by node
 (see :mod:`dynlib.grading.trees`), so this code aims to be faithful, not secure.
 
-Tree format (nested lists, first item the node tag)::
-
-    ["Sym", name]            ["Int", "12"]          ["Rat", "1", "2"]
-    ["Flt", "0.25"]          ["Const", "pi" | "E" | "I"]
-    ["Add", a, b, ...]       ["Mul", a, b, ...]     ["Pow", base, exp]
-    ["Fn", "sin", a, ...]    ["Undef", "theta", a, ...]   (an undefined function, theta(t))
-    ["Piecewise", [expr, cond], ...]    cond: ["Rel", "<" | "<=" | ">" | ">=" | "==" | "!=", a, b],
-                             ["And" | "Or", cond, ...], ["Not", cond], ["Bool", "true" | "false"]
-    ["Der", expr, [var, n], ...]        ["Integral", expr, [var] | [var, lo, hi], ...]
-    ["Eq", lhs, rhs]         ["Mat", rows, cols, e11, e12, ...]
-    ["Arr", [shape...], [x, ...]]        (floats; None stands for NaN or infinity)
-    ["List", a, ...]         ["Unanswered"]         ["Err", message]
+The tree format and the payload are defined in :mod:`dynlib.grading.wire`.
 
 >>> import sympy as sp
 >>> M, R = sp.symbols("M R")
@@ -28,43 +17,7 @@ Tree format (nested lists, first item the node tag)::
 import json
 import math
 
-MAX_NODES = 50_000
-ANSWER_MIME = "application/vnd.dynlib.answers+json"
-
-FUNCTIONS = (
-    "sin",
-    "cos",
-    "tan",
-    "cot",
-    "sec",
-    "csc",
-    "asin",
-    "acos",
-    "atan",
-    "atan2",
-    "sinh",
-    "cosh",
-    "tanh",
-    "exp",
-    "log",
-    "Abs",
-    "sign",
-    "re",
-    "im",
-    "conjugate",
-    "floor",
-    "ceiling",
-    "Heaviside",
-    "Mod",
-)
-RELATIONS = {
-    "StrictLessThan": "<",
-    "LessThan": "<=",
-    "StrictGreaterThan": ">",
-    "GreaterThan": ">=",
-    "Equality": "==",
-    "Unequality": "!=",
-}
+from .wire import ANSWER_MIME, CONSTANTS, FUNCTIONS, MAX_NODES, RELATIONS, UNANSWERED, error, payload
 
 
 class _Budget:
@@ -82,7 +35,7 @@ def to_tree(obj, _budget=None):
     budget = _budget or _Budget(MAX_NODES)
     budget.spend()
     if obj is Ellipsis or obj is None:
-        return ["Unanswered"]
+        return list(UNANSWERED)
     if isinstance(obj, bool):
         raise ValueError("a True/False value is not an answer here")
     if isinstance(obj, int):
@@ -145,8 +98,8 @@ def _sympy_tree(obj, budget):
         return ["Rat", str(obj.p), str(obj.q)]
     if isinstance(obj, sp.Float):
         return ["Flt", repr(float(obj))]
-    for name, const in (("pi", sp.pi), ("E", sp.E), ("I", sp.I)):
-        if obj == const:
+    for name in CONSTANTS:
+        if obj == getattr(sp, name):
             return ["Const", name]
     if isinstance(obj, (sp.Add, sp.Mul)):
         return [type(obj).__name__, *[to_tree(a, budget) for a in obj.args]]
@@ -190,7 +143,7 @@ def pack(value):
     try:
         return to_tree(value)
     except (ValueError, TypeError, RecursionError) as err:
-        return ["Err", str(err)[:200]]
+        return error(str(err))
 
 
 def harvest(namespace, names, calls=None, student_id_name="STUDENT_ID"):
@@ -207,22 +160,16 @@ def harvest(namespace, names, calls=None, student_id_name="STUDENT_ID"):
     for name, probes in (calls or {}).items():
         func = namespace.get(name)
         results[name] = [_call(func, args) for args in probes]
-    student_id = namespace.get(student_id_name)
-    data = {
-        "format": 1,
-        "answers": answers,
-        "calls": results,
-        "student_id": student_id if isinstance(student_id, str) else None,
-    }
+    data = payload(answers, results, namespace.get(student_id_name))
     display({ANSWER_MIME: json.dumps(data)}, raw=True)
 
 
 def _call(func, args):
     if func is None or func is Ellipsis or not callable(func):
-        return ["Unanswered"]
+        return list(UNANSWERED)
     try:
         import numpy as np
 
         return pack(np.asarray(func(*[np.array(a, dtype=float) for a in args]), dtype=float))
     except Exception as err:  # the student's function may raise anything
-        return ["Err", f"{type(err).__name__}: {str(err)[:150]}"]
+        return error(f"{type(err).__name__}: {str(err)[:150]}")

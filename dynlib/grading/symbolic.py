@@ -28,7 +28,8 @@ import sympy as sp
 import sympy.physics.units  # noqa: F401  (simplify imports it on first use, which takes seconds: paid
 from sympy.core.function import AppliedUndef  # here once, in the grading process, not in every judge fork)
 
-from .trees import SWITCHING, derivative_name
+from .domain import Domain, derivative_name
+from .trees import SWITCHING
 
 DIGITS = 40
 EXACT_ZERO = 1e-25  # relative size below which a 40-digit value of an exact difference counts as 0
@@ -106,9 +107,9 @@ def switch_points(exprs, domains, base_points):
     points = []
     for boundary in _boundaries(exprs):
         for symbol in sorted(boundary.free_symbols, key=lambda s: s.name):
-            dom = domains.get(symbol.name)
-            if dom is None or dom == "function":
+            if symbol.name not in domains or Domain.of(domains[symbol.name]).is_function:
                 continue
+            dom = Domain.of(domains[symbol.name])
             try:
                 roots = sp.solve(boundary, symbol)[:4]
             except (NotImplementedError, ValueError, TypeError):
@@ -120,7 +121,7 @@ def switch_points(exprs, domains, base_points):
                         continue
                     for side in SIDES:
                         for value in _beside(at.real, side):
-                            if _inside(value, dom):
+                            if dom.contains(value):
                                 points.append({**env, symbol.name: value})
                     if len(points) >= MAX_SWITCH_POINTS:
                         return points[:MAX_SWITCH_POINTS]
@@ -150,12 +151,6 @@ def _boundaries(exprs):
 def _beside(x, side):
     step = side * abs(x) if x != 0 else side
     return (x - step, x + step)
-
-
-def _inside(value, dom):
-    if isinstance(dom, list):
-        return float(dom[0]) <= value <= float(dom[1])
-    return value > 0 if dom == "positive" else True
 
 
 def _rationalize(expr, rtol):

@@ -1,7 +1,7 @@
 """Read untrusted answer trees: validate, evaluate numerically, rebuild as SymPy.
 
 The judge never calls ``eval``, ``sympify`` or ``pickle`` on anything from a student's
-kernel. A tree (format in :mod:`dynlib.grading.serialize`) is first checked node by
+kernel. A tree (format in :mod:`dynlib.grading.wire`) is first checked node by
 node against a whitelist with limits on size, depth, name length and digits
 (:func:`parse`); the resulting :class:`Node` objects are then either evaluated with
 plain complex arithmetic (:func:`evaluate`) or rebuilt into SymPy with
@@ -20,16 +20,27 @@ import math
 import re
 from dataclasses import dataclass
 
-MAX_NODES = 50_000
-MAX_DEPTH = 300
-MAX_NAME = 64
-MAX_DIGITS = 400
-MAX_MATRIX = 64
+from .domain import derivative_name
+from .wire import (
+    CONSTANTS,
+    FUNCTIONS,
+    MAX_DEPTH,
+    MAX_DIGITS,
+    MAX_ERROR,
+    MAX_FLOAT_TEXT,
+    MAX_MATRIX,
+    MAX_NAME,
+    MAX_NODES,
+    OPERATORS,
+    SEVERAL,
+    UNARY,
+)
 
 _INT = re.compile(rf"-?\d{{1,{MAX_DIGITS}}}\Z")
 _FLOAT = re.compile(r"-?(\d+\.?\d*([eE][-+]?\d+)?|inf|nan)\Z")
 
-UNARY = {
+# The value of each function of the wire format, in complex arithmetic.
+UNARY_VALUES = {
     "sin": cmath.sin,
     "cos": cmath.cos,
     "tan": cmath.tan,
@@ -73,17 +84,16 @@ def _mod(a, b):
     return complex(x - y * math.floor(x / y))  # SymPy's Mod: the sign of the divisor
 
 
-# Functions of more than one argument, or of a variable number: name -> (evaluate, fewest, most).
-SEVERAL = {
-    "atan2": (lambda y, x: complex(math.atan2(_real(y), _real(x))), 2, 2),
-    "Mod": (_mod, 2, 2),
-    "Heaviside": (_heaviside, 1, 2),
-    "Max": (lambda *zs: complex(max(_real(z) for z in zs)), 1, MAX_MATRIX),
-    "Min": (lambda *zs: complex(min(_real(z) for z in zs)), 1, MAX_MATRIX),
+SEVERAL_VALUES = {
+    "atan2": lambda y, x: complex(math.atan2(_real(y), _real(x))),
+    "Mod": _mod,
+    "Heaviside": _heaviside,
+    "Max": lambda *zs: complex(max(_real(z) for z in zs)),
+    "Min": lambda *zs: complex(min(_real(z) for z in zs)),
 }
 # The functions that switch or jump: an answer using them where the reference does not is under scrutiny.
 SWITCHING = ("floor", "ceiling", "Heaviside", "Max", "Min", "Mod", "sign", "Abs", "Piecewise")
-RELATIONS = {
+COMPARISONS = {
     "<": lambda x, y: x < y,
     "<=": lambda x, y: x <= y,
     ">": lambda x, y: x > y,
@@ -91,7 +101,14 @@ RELATIONS = {
     "==": lambda x, y: x == y,
     "!=": lambda x, y: x != y,
 }
-CONSTANTS = {"pi": complex(math.pi), "E": complex(math.e), "I": 1j}
+CONSTANT_VALUES = {"pi": complex(math.pi), "E": complex(math.e), "I": 1j}
+if (set(UNARY_VALUES), set(SEVERAL_VALUES), set(COMPARISONS), set(CONSTANT_VALUES)) != (
+    set(UNARY),
+    set(SEVERAL),
+    set(OPERATORS),
+    set(CONSTANTS),
+):
+    raise ImportError("dynlib.grading.trees has no value for a function, operator or constant of the wire format")
 
 
 class TreeError(ValueError):
@@ -124,7 +141,7 @@ def _parse(data, depth, counter):
     if op in ("Unanswered",) and not rest:
         return Node(op)
     if op == "Err" and len(rest) == 1 and isinstance(rest[0], str):
-        return Node(op, value=rest[0][:200])
+        return Node(op, value=rest[0][:MAX_ERROR])
     if op == "Sym" and len(rest) == 1:
         return Node(op, value=_name(rest[0]))
     if op == "Int" and len(rest) == 1 and isinstance(rest[0], str) and _INT.match(rest[0]):
@@ -133,7 +150,13 @@ def _parse(data, depth, counter):
         if rest[1].lstrip("-") == "0" * len(rest[1].lstrip("-")):
             raise TreeError("a rational with zero denominator")
         return Node(op, value=(rest[0], rest[1]))
-    if op == "Flt" and len(rest) == 1 and isinstance(rest[0], str) and len(rest[0]) <= 40 and _FLOAT.match(rest[0]):
+    if (
+        op == "Flt"
+        and len(rest) == 1
+        and isinstance(rest[0], str)
+        and len(rest[0]) <= MAX_FLOAT_TEXT
+        and _FLOAT.match(rest[0])
+    ):
         return Node(op, value=rest[0])
     if op == "Const" and len(rest) == 1 and rest[0] in CONSTANTS:
         return Node(op, value=rest[0])
@@ -143,8 +166,8 @@ def _parse(data, depth, counter):
         return Node(op, sub(rest))
     if op == "Fn" and len(rest) >= 2 and isinstance(rest[0], str):
         name = rest[0]
-        fewest, most = SEVERAL[name][1:] if name in SEVERAL else (1, 1)
-        if (name not in UNARY and name not in SEVERAL) or not fewest <= len(rest) - 1 <= most:
+        fewest, most = SEVERAL.get(name, (1, 1))
+        if name not in FUNCTIONS or not fewest <= len(rest) - 1 <= most:
             raise TreeError(f"function {name[:MAX_NAME]!r} is not allowed in an answer")
         return Node(op, sub(rest[1:]), value=name)
     if op == "Piecewise" and rest:
@@ -204,7 +227,7 @@ def _condition(data, depth, counter):
     if not isinstance(data, list) or not data:
         raise TreeError("malformed condition")
     op, rest = data[0], data[1:]
-    if op == "Rel" and len(rest) == 3 and rest[0] in RELATIONS:
+    if op == "Rel" and len(rest) == 3 and rest[0] in OPERATORS:
         return Node(op, (_parse(rest[1], depth + 1, counter), _parse(rest[2], depth + 1, counter)), value=rest[0])
     if op in ("And", "Or") and rest:
         return Node(op, tuple(_condition(c, depth + 1, counter) for c in rest))
@@ -324,11 +347,6 @@ def has_op(node, *ops):
     return any(n.op in ops for n in walk(node))
 
 
-def derivative_name(func_name, order):
-    """The sampling variable that stands for the ``order``-th time derivative of a function."""
-    return func_name + "'" * order
-
-
 def evaluate(node, env):
     """Evaluate a scalar tree at the point ``env`` (name -> number) as a complex number.
 
@@ -349,7 +367,7 @@ def evaluate(node, env):
     if op == "Flt":
         return complex(float(node.value))
     if op == "Const":
-        return CONSTANTS[node.value]
+        return CONSTANT_VALUES[node.value]
     if op == "Add":
         return _finite(sum(evaluate(a, env) for a in node.args))
     if op == "Mul":
@@ -364,9 +382,9 @@ def evaluate(node, env):
         return _finite(base**exp)
     if op == "Fn":
         values = [evaluate(a, env) for a in node.args]
-        if node.value in SEVERAL:
-            return _finite(SEVERAL[node.value][0](*values))
-        return _finite(UNARY[node.value](*values))
+        if node.value in SEVERAL_VALUES:
+            return _finite(SEVERAL_VALUES[node.value](*values))
+        return _finite(UNARY_VALUES[node.value](*values))
     if op == "Piecewise":
         for value, condition in zip(node.args[::2], node.args[1::2]):
             if holds(condition, env):
@@ -390,7 +408,7 @@ def holds(condition, env):
     op = condition.op
     if op == "Rel":
         a, b = (_real(evaluate(x, env)) for x in condition.args)
-        return RELATIONS[condition.value](a, b)
+        return COMPARISONS[condition.value](a, b)
     if op == "And":
         return all(holds(c, env) for c in condition.args)
     if op == "Or":
@@ -417,7 +435,7 @@ def to_sympy(node, symbols):
     """
     import sympy as sp
 
-    table = {name: getattr(sp, name) for name in (*UNARY, *SEVERAL)}
+    table = {name: getattr(sp, name) for name in FUNCTIONS}
     relations = {
         "<": sp.StrictLessThan,
         "<=": sp.LessThan,
@@ -426,7 +444,6 @@ def to_sympy(node, symbols):
         "==": sp.Eq,
         "!=": sp.Ne,
     }
-    constants = {"pi": sp.pi, "E": sp.E, "I": sp.I}
 
     def build(n):
         op = n.op
@@ -439,7 +456,7 @@ def to_sympy(node, symbols):
         if op == "Flt":
             return sp.Float(float(n.value))
         if op == "Const":
-            return constants[n.value]
+            return getattr(sp, n.value)
         if op == "Add":
             return sp.Add(*[build(a) for a in n.args], evaluate=False)
         if op == "Mul":
