@@ -25,13 +25,13 @@ import re
 import tempfile
 
 import nbformat
-import yaml
 
 from . import GRADER_VERSION
+from .budget import Limits
 from .domain import Domain
 from .keyed import new_secret, pool_rng
 from .runner import run
-from .spec import parse_spec, public_path, public_spec
+from .spec import load_spec_file, public_path, public_spec
 from .status import Status
 
 BEGIN, END = "# BEGIN SOLUTION", "# END SOLUTION"
@@ -115,6 +115,7 @@ def build_key(spec, source_path, limits=None, secret=None):
     from .serialize import to_tree
 
     secret = secret or new_secret()
+    limits = Limits.of(limits).overrides()  # a limit of a name that does not exist is an error
     names = [q["name"] for q in spec["questions"] if q["kind"] != "function"]
     names += [m["from"] for q in spec["questions"] for m in q["mistakes"] if "from" in m]
     pools = {q["name"]: probe_pool(spec, q, secret) for q in spec["questions"] if q["kind"] == "function"}
@@ -125,7 +126,7 @@ def build_key(spec, source_path, limits=None, secret=None):
         "notebook": source_path,
         "names": names,
         "calls": pools,
-        "limits": limits or {},
+        "limits": limits,
         "files": {f"{spec['id']}.yaml": spec_text},
     }
     result = run(job)
@@ -201,8 +202,7 @@ def build(source_dir, student_dir, key_dir, only=None, with_key=True, log=print)
     for name in sorted(os.listdir(source_dir)):
         if not name.endswith(".yaml"):
             continue
-        with open(os.path.join(source_dir, name), encoding="utf-8") as handle:
-            spec = parse_spec(yaml.safe_load(handle))
+        spec = load_spec_file(os.path.join(source_dir, name)).to_dict()
         if only and spec["id"] not in only:
             continue
         source = os.path.join(source_dir, f"{spec['id']}.ipynb")

@@ -22,7 +22,7 @@ import random
 from . import feedback as fb
 from .domain import Domain
 from .serialize import pack
-from .spec import parse_spec, public_path, public_spec, student_params
+from .spec import load_spec_file, public_path, public_spec, student_params
 from .trees import TreeError, evaluate, fit_shape, has_op, parse, symbol_names
 
 PLACEHOLDER_ID = "your-id"
@@ -48,10 +48,7 @@ class Checker:
         the package."""
         source = os.path.join(folder, f"{exercise_id}.yaml")
         if os.path.exists(source):
-            import yaml
-
-            with open(source, encoding="utf-8") as handle:
-                return cls(public_spec(parse_spec(yaml.safe_load(handle))))
+            return cls(public_spec(load_spec_file(source).to_dict()))
         for path in (os.path.join(folder, f"{exercise_id}.public.json"), public_path(exercise_id)):
             if os.path.exists(path):
                 with open(path, encoding="utf-8") as handle:
