@@ -18,8 +18,9 @@ import sympy as sp
 from dynlib.grading import sampling
 from dynlib.grading.batch import Batch
 from dynlib.grading.build import probe_pool
+from dynlib.grading.case import Case, sample_points
 from dynlib.grading.checker import public_checks
-from dynlib.grading.judge import _Judge, judge_question
+from dynlib.grading.judge import judge_question
 from dynlib.grading.keyed import probe_indices, student_seed
 from dynlib.grading.limits import _final, run_limited
 from dynlib.grading.results import gradebook_row, write_json
@@ -205,7 +206,7 @@ def test_random_rewrites_of_a_correct_answer_keep_full_marks():
 
 def judge_points(student, symbols=DISC[1]):
     qq = question(symbols)
-    return _Judge(qq, {"tree": to_tree(DISC[0])}, {"seed": student_seed(KEY, student, 0)}).sample_points()
+    return sample_points(Case.of(qq, {"tree": to_tree(DISC[0])}, {"seed": student_seed(KEY, student, 0)}))
 
 
 def test_sample_points_are_per_student_unrounded_and_cover_decades():
@@ -215,9 +216,9 @@ def test_sample_points_are_per_student_unrounded_and_cover_decades():
     assert max(masses) / min(masses) > 1e3, "a positive mass must span several decades"
     assert not any(abs(x * 1e4 - round(x * 1e4)) < 1e-9 for x in masses), "points must not be rounded"
     other_key = {"id": "ex", "secret": "77" * 32}
-    stranger = _Judge(
-        question(DISC[1]), {"tree": to_tree(DISC[0])}, {"seed": student_seed(other_key, "alice", 0)}
-    ).sample_points()
+    stranger = sample_points(
+        Case.of(question(DISC[1]), {"tree": to_tree(DISC[0])}, {"seed": student_seed(other_key, "alice", 0)})
+    )
     assert stranger != alice, "without the key's secret the points cannot be predicted"
 
 
