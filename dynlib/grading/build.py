@@ -23,6 +23,8 @@ import json
 import os
 import re
 import tempfile
+from collections.abc import Callable, Collection, Mapping
+from typing import Any
 
 import nbformat
 
@@ -39,7 +41,7 @@ POOL = 256
 KEY_FORMAT = 2  # 2: keys carry a secret; format 1 keys are refused by the batch
 
 
-def student_source(source, question_names, stubs):
+def student_source(source: str, question_names: list[str], stubs: Mapping[str, str]) -> str:
     """The student's version of a solution cell's source."""
     lines, out, inside, block = source.splitlines(), [], False, []
     for line in lines:
@@ -68,7 +70,7 @@ def _stub(block, names, stubs, indent):
     return stub
 
 
-def student_notebook(nb, spec):
+def student_notebook(nb: nbformat.NotebookNode, spec: Mapping) -> nbformat.NotebookNode:
     names = [q["name"] for q in spec["questions"]]
     stubs = {q["name"]: q["stub"] for q in spec["questions"] if "stub" in q}
     out = copy.deepcopy(nb)
@@ -92,7 +94,7 @@ def student_notebook(nb, spec):
     return out
 
 
-def probe_pool(spec, question, secret):
+def probe_pool(spec: Mapping, question: Mapping, secret: str) -> list[list[list[float]]]:
     """The hidden inputs for a function question: ``pool`` (default POOL) draws, uniform over
     each argument's [min, max], from a generator seeded by the key's secret.
 
@@ -108,7 +110,7 @@ def probe_pool(spec, question, secret):
     ]
 
 
-def build_key(spec, source_path, limits=None, secret=None):
+def build_key(spec: Mapping, source_path: str, limits: Mapping | None = None, secret: str | None = None) -> dict:
     """Run the solution notebook and return the key dict (raise ValueError if a reference fails).
 
     ``secret`` (hex text) is drawn fresh unless given (tests give one to compare builds)."""
@@ -184,7 +186,7 @@ def _instructor_expr(text, question):
         raise ValueError(f"question {question['name']}: cannot read the mistake {text[:60]!r}: {err}") from None
 
 
-def write_private(path, data):
+def write_private(path: str, data: Any) -> None:
     """Write JSON with mode 0600, atomically."""
     folder = os.path.dirname(os.path.abspath(path))
     os.makedirs(folder, mode=0o700, exist_ok=True)
@@ -196,7 +198,14 @@ def write_private(path, data):
     os.replace(tmp, path)
 
 
-def build(source_dir, student_dir, key_dir, only=None, with_key=True, log=print):
+def build(
+    source_dir: str,
+    student_dir: str,
+    key_dir: str,
+    only: Collection[str] | None = None,
+    with_key: bool = True,
+    log: Callable[[str], Any] = print,
+) -> list[str]:
     """Build every exercise in ``source_dir``; return the list of exercise ids built."""
     built = []
     for name in sorted(os.listdir(source_dir)):
@@ -221,7 +230,9 @@ def build(source_dir, student_dir, key_dir, only=None, with_key=True, log=print)
     return built
 
 
-def answer_notebook(student_nb, answers, student_id=None):
+def answer_notebook(
+    student_nb: nbformat.NotebookNode, answers: Mapping[str, str], student_id: str | None = None
+) -> nbformat.NotebookNode:
     """A filled-in copy of a student notebook, for testing a key: ``answers`` maps an answer
     name to the code that replaces its stub (``name = ...`` line, or the whole stub of a
     function question); ``student_id`` fills the ``STUDENT_ID`` cell.

@@ -16,7 +16,7 @@ floats where they are denied), an answer's entries and shape, its values at samp
 
 import hashlib
 import random
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -52,12 +52,12 @@ class Case:
         return {"rtol": self.question.tolerance.rtol, "atol": self.question.tolerance.atol}
 
 
-def verdict(case: Case, points: float, status: Status, messages, evidence: str = "") -> Verdict:
+def verdict(case: Case, points: float, status: Status, messages: Iterable[str], evidence: str = "") -> Verdict:
     """A verdict on the case's question."""
     return Verdict.of(case.question.name, points, case.question.points, status, messages, evidence)
 
 
-def awarded(case: Case, fraction: float, messages, evidence: str) -> Verdict:
+def awarded(case: Case, fraction: float, messages: Iterable[str], evidence: str) -> Verdict:
     """Partial credit, ``fraction`` of the points (rounded): ``partial`` when above 0, else ``incorrect``."""
     points = round(case.question.points * fraction, 4)
     return verdict(case, points, Status.PARTIAL if points else Status.INCORRECT, messages, evidence)

@@ -18,6 +18,8 @@ I_disc: ✓ a single expression in M, R (form only: correctness is decided when 
 import json
 import os
 import random
+from collections.abc import Mapping
+from typing import Any
 
 from . import feedback as fb
 from .domain import Domain
@@ -28,7 +30,7 @@ from .trees import TreeError, evaluate, fit_shape, has_op, parse, symbol_names
 PLACEHOLDER_ID = "your-id"
 
 
-def public_sample(args, seed=0):
+def public_sample(args: list[Mapping], seed: int = 0) -> list[list[float]]:
     """Inputs for trying a student's function: one per declared argument, public and fixed."""
     rng = random.Random(seed)
     return [[round(rng.uniform(a.get("min", -1), a.get("max", 1)), 3) for _ in range(a["shape"][0])] for a in args]
@@ -37,12 +39,12 @@ def public_sample(args, seed=0):
 class Checker:
     """The ``check`` object of one exercise notebook (``check = Checker.load("ex_3_1_inertia")``)."""
 
-    def __init__(self, public):
+    def __init__(self, public: Mapping):
         self.public = public
         self.questions = {q["name"]: q for q in public["questions"]}
 
     @classmethod
-    def load(cls, exercise_id, folder="."):
+    def load(cls, exercise_id: str, folder: str = ".") -> "Checker":
         """The checker of an exercise: from ``<id>.yaml`` beside the notebook (the instructor's
         source), else ``<id>.public.json`` beside it (as the grader places it), else the copy in
         the package."""
@@ -55,7 +57,7 @@ class Checker:
                     return cls(json.load(handle))
         raise ValueError(f"exercise_id: no exercise {exercise_id!r} (is dynlib up to date?)")
 
-    def params(self, student_id):
+    def params(self, student_id: str | None) -> dict:
         """This student's parameter values (exact Rationals); symbols when ``student_id`` is None."""
         import sympy as sp
 
@@ -71,7 +73,7 @@ class Checker:
             )
         return student_params(names, self.public["id"], student_id)
 
-    def __call__(self, name, value):
+    def __call__(self, name: str, value: Any) -> None:
         question = self.questions.get(name)
         if question is None:
             print(f"{name}: ✗ this exercise has no question called {name!r} (questions: {', '.join(self.questions)})")
@@ -84,7 +86,7 @@ class Checker:
             print(f"{name}: {'✓' if good else '✗'} {text}")
 
 
-def check_function(question, func):
+def check_function(question: Mapping, func: Any) -> list[tuple[bool, str]]:
     if func is Ellipsis or func is None:
         return [(False, "not answered yet")]
     if not callable(func):
@@ -98,7 +100,7 @@ def check_function(question, func):
     return public_checks(question, pack(out))
 
 
-def public_checks(question, tree):
+def public_checks(question: Mapping, tree: Any) -> list[tuple[bool, str]]:
     """(ok, message) pairs about the form of an answer tree; never about its correctness."""
     try:
         node = parse(tree)

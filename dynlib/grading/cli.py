@@ -16,6 +16,7 @@ import argparse
 import json
 import os
 import sys
+from collections.abc import Mapping
 
 from .status import Status
 
@@ -29,7 +30,7 @@ def _limits(args):
     return limits
 
 
-def cmd_build(args):
+def cmd_build(args: argparse.Namespace) -> int:
     from .build import build
     from .sandbox import check_kernel_dynlib
 
@@ -41,7 +42,7 @@ def cmd_build(args):
     return 0 if built else 1
 
 
-def cmd_grade(args):
+def cmd_grade(args: argparse.Namespace) -> int:
     from .batch import Batch
     from .results import gradescope
 
@@ -94,7 +95,7 @@ def cmd_grade(args):
     return 0
 
 
-def cmd_validate(args):
+def cmd_validate(args: argparse.Namespace) -> int:
     from .checker import PLACEHOLDER_ID, public_checks, public_sample
     from .runner import run
     from .sandbox import check_kernel_dynlib
@@ -149,14 +150,14 @@ def cmd_validate(args):
     return 1 if bad else 0
 
 
-def describe_failure(cell):
+def describe_failure(cell: Mapping) -> str:
     """``raised NameError: name 'x' is not defined`` or ``ran out of time``, for one cell record."""
     if cell["status"] == Status.TIMEOUT:
         return "ran out of time"
     return f"raised {cell.get('error', 'an error')}: {cell.get('message', '')}".rstrip(": ")
 
 
-def cmd_gradescope(args):
+def cmd_gradescope(args: argparse.Namespace) -> int:
     from .gradescope import build_autograder
 
     if not os.path.isfile(args.key):
@@ -184,7 +185,7 @@ def _find_public_spec(notebook):
     return None
 
 
-def cmd_instructor_book(args):
+def cmd_instructor_book(args: argparse.Namespace) -> int:
     from .book import instructor_files
 
     toc, config = instructor_files(args.toc, args.config, args.src, args.out)
@@ -196,7 +197,7 @@ def cmd_instructor_book(args):
     return 0
 
 
-def parser():
+def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="dynlib-grade", description="Build, grade and validate exercise notebooks.")
     sub = p.add_subparsers(dest="command", required=True)
 
@@ -238,7 +239,7 @@ def parser():
     return p
 
 
-def main(argv=None):
+def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
     try:
         return args.func(args)

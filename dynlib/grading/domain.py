@@ -25,6 +25,7 @@ ValueError: domain: expected one of angle, function, positive, real or [lo, hi],
 """
 
 import math
+import random
 from dataclasses import dataclass
 from typing import Any
 
@@ -83,7 +84,7 @@ class Domain:
             return tuple(derivative_name(name, order) for order in range(DERIVATIVES))
         return (name,)
 
-    def sympy_symbol(self, name: str):
+    def sympy_symbol(self, name: str) -> Any:
         """The SymPy symbol ``name`` with this domain's assumptions (None for a function)."""
         import sympy as sp
 
@@ -98,7 +99,7 @@ class Domain:
             return self.lo <= value <= self.hi
         return value > 0 if self.name == "positive" else True
 
-    def draw(self, rng, wide: bool) -> float:
+    def draw(self, rng: random.Random, wide: bool) -> float:
         """One unrounded value: over the whole domain when ``wide``, else in a moderate range."""
         if self.name == "interval":
             if self.lo > 0 and self.hi / self.lo >= 100:
@@ -114,7 +115,7 @@ class Domain:
             return rng.uniform(-2.0, 2.0)
         return rng.choice((-1.0, 1.0)) * _log_uniform(rng, *WIDE)
 
-    def far(self, rng, value: float) -> float:
+    def far(self, rng: random.Random, value: float) -> float:
         """A value pushed far out (1e-6 or 1e6, angles up to 1e3 rad); an interval keeps ``value``."""
         if self.name == "positive":
             return rng.choice(FAR)

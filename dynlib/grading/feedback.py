@@ -19,6 +19,7 @@ answer, only the student's own values, sample points and named differences.
 
 import difflib
 import unicodedata
+from collections.abc import Collection, Iterable, Mapping
 from fractions import Fraction
 
 MAX_MESSAGES = 5
@@ -28,7 +29,7 @@ MAX_NAMES = 3
 INVISIBLE = ("Cf", "Cc", "Co", "Cn", "Zs", "Zl", "Zp", "Mn", "Me")
 
 
-def nice_number(x, max_denominator=48):
+def nice_number(x: float, max_denominator: int = 48) -> str:
     """A short text for a real number: a small fraction when it is one, else 4 significant digits."""
     frac = Fraction(x).limit_denominator(max_denominator)
     if abs(float(frac) - x) <= 1e-7 * max(1.0, abs(x)):
@@ -36,13 +37,13 @@ def nice_number(x, max_denominator=48):
     return f"{x:.4g}"
 
 
-def is_simple(x, limit=12):
+def is_simple(x: float, limit: int = 12) -> bool:
     """True for a fraction p/q with small p and q (a typical slip: 2, 1/2, -1, 3/4)."""
     frac = Fraction(x).limit_denominator(limit)
     return abs(float(frac) - x) <= 1e-7 * max(1.0, abs(x)) and abs(frac.numerator) <= limit
 
 
-def describe_factor(c):
+def describe_factor(c: float) -> str:
     """Phrase 'answer = c * expected' for a real constant c."""
     if abs(c + 1) < 1e-6:
         return "a sign error: your answer is the negative of the expected one"
@@ -51,7 +52,7 @@ def describe_factor(c):
     return f"off by a factor of {nice_number(c)}"
 
 
-def suggest_symbol(name, expected):
+def suggest_symbol(name: str, expected: Iterable[str]) -> str | None:
     """The expected symbol a student probably meant by ``name`` (None if no good guess)."""
     for candidate in expected:
         if candidate.lower() == name.lower():
@@ -60,7 +61,7 @@ def suggest_symbol(name, expected):
     return close[0] if close else None
 
 
-def symbol_feedback(unknown, expected, used):
+def symbol_feedback(unknown: Iterable[str], expected: Collection[str], used: Collection[str]) -> list[str]:
     """Messages for symbols the question does not define (at most MAX_NAMES of them named)."""
     messages = []
     missing = [s for s in expected if s not in used]
@@ -82,7 +83,7 @@ def symbol_feedback(unknown, expected, used):
     return messages
 
 
-def character_problem(name, expected):
+def character_problem(name: str, expected: Collection[str]) -> str | None:
     """A message when ``name`` is an expected name spelt with invisible or look-alike characters.
 
     Invisible characters (zero-width spaces, joiners, control and combining characters) are
@@ -141,7 +142,7 @@ def _code_point(ch):
     return f"U+{ord(ch):04X} {unicodedata.name(ch, 'unnamed')}"
 
 
-def cap(messages):
+def cap(messages: list[str]) -> list[str]:
     """At most MAX_MESSAGES messages, each at most MAX_MESSAGE characters, MAX_TOTAL in all."""
     out, total = [], 0
     for message in messages[:MAX_MESSAGES]:
@@ -154,7 +155,7 @@ def cap(messages):
     return out
 
 
-def describe_name(name):
+def describe_name(name: str) -> str:
     """How to say a sampling variable: theta'' is 'the second derivative of theta'."""
     order = len(name) - len(name.rstrip("'"))
     base = name.rstrip("'")
@@ -163,16 +164,16 @@ def describe_name(name):
     return f"the {['', 'first', 'second', 'third'][min(order, 3)]} derivative of {base}"
 
 
-def format_point(env):
+def format_point(env: Mapping[str, float]) -> str:
     return ", ".join(f"{k} = {v:.4g}" if isinstance(v, float) else f"{k} = {v}" for k, v in env.items())
 
 
-def format_value(z):
+def format_value(z: complex) -> str:
     if abs(z.imag) <= 1e-12 * max(1.0, abs(z.real)):
         return f"{z.real:.6g}"
     return f"{z.real:.6g}{z.imag:+.6g}i"
 
 
-def clean_text(text, limit=200):
+def clean_text(text: object, limit: int = 200) -> str:
     """A student-controlled message, made safe to echo: printable, one line, short."""
     return "".join(ch if ch.isprintable() else " " for ch in str(text))[:limit]

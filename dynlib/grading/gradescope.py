@@ -20,7 +20,9 @@ import shutil
 import sys
 import tempfile
 import zipfile
+from collections.abc import Iterable, Mapping
 from importlib import metadata
+from typing import Any
 
 from ..wheel import build_wheel
 
@@ -29,7 +31,7 @@ from ..wheel import build_wheel
 DISTRIBUTION = "robot-dynamics-executable"  # dynlib's distribution name (pyproject.toml)
 
 
-def grader_requirements():
+def grader_requirements() -> tuple[str, ...]:
     """The names of what the grader needs: dynlib's dependencies with its ``grading`` extra, and
     the kernel that runs the notebooks."""
     from packaging.requirements import Requirement
@@ -77,7 +79,7 @@ exec "$ROOT/venv/bin/python" -m dynlib.grading.gradescope "$ROOT" "$ROOT/source/
 """
 
 
-def pinned_requirements(names=None):
+def pinned_requirements(names: Iterable[str] | None = None) -> list[str]:
     """``name==version`` lines for ``names`` and all they require, as installed here (sorted)."""
     from packaging.requirements import Requirement
 
@@ -99,7 +101,7 @@ def pinned_requirements(names=None):
     return sorted(pins.values(), key=str.lower)
 
 
-def build_autograder(key_path, out_zip):
+def build_autograder(key_path: str, out_zip: str) -> list[str]:
     """Write the autograder zip for the key at ``key_path``; return the names it holds."""
     with open(key_path, encoding="utf-8") as handle:
         key = json.load(handle)
@@ -127,7 +129,7 @@ def build_autograder(key_path, out_zip):
         return [*entries, "key.json", os.path.basename(wheel)]
 
 
-def student_id(meta):
+def student_id(meta: Any) -> str:
     """The student id of a Gradescope ``submission_metadata.json``: the first submitter's
     ``sid``, else their e-mail, else ``student``; made safe as a file name."""
     users = meta.get("users") if isinstance(meta, dict) else None
@@ -136,7 +138,7 @@ def student_id(meta):
     return re.sub(r"[^A-Za-z0-9_.-]", "_", raw).strip(".") or "student"
 
 
-def gradescope_results(result):
+def gradescope_results(result: Mapping) -> dict:
     """Gradescope's ``results.json`` for one graded submission (one test per question)."""
     from .results import gradescope
 
@@ -146,7 +148,7 @@ def gradescope_results(result):
     return data
 
 
-def run(root, key_path):
+def run(root: str, key_path: str) -> dict:
     """Grade ``root/submission`` with the key; write ``root/results/results.json``; return it."""
     from .batch import Batch
     from .results import write_json
@@ -185,7 +187,7 @@ def _unique(folder, name):
     return name
 
 
-def main(argv=None):
+def main(argv: list[str] | None = None) -> int:
     """``python -m dynlib.grading.gradescope ROOT KEY``: what ``run_autograder`` calls."""
     argv = sys.argv[1:] if argv is None else argv
     data = run(argv[0], argv[1])

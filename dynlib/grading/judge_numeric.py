@@ -35,7 +35,7 @@ def as_array(node: Node) -> tuple[tuple, tuple] | None:
     return None
 
 
-def compare_arrays(case: Case, got, expected) -> tuple[float, str | None]:
+def compare_arrays(case: Case, got: tuple[tuple, tuple], expected: tuple[tuple, tuple]) -> tuple[float, str | None]:
     """(fraction of matching elements, message or None) for two (shape, values) pairs."""
     shape, numbers = got
     ref_shape, ref_numbers = expected

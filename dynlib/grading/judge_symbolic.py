@@ -45,6 +45,9 @@ from .verdict import Verdict
 OSCILLATING = ("sin", "cos", "tan", "cot", "sec", "csc", "sinh", "cosh", "tanh", "exp")
 HIGH_FREQUENCY = 100  # a number this large inside sin(...) or exp(...) makes it vary too fast to sample
 HUGE_POWER = 12
+Shape = tuple  # () for a scalar, (rows, cols) for a matrix
+Env = dict[str, float]  # a sample point: sampling variable -> value
+Values = list[complex | None]  # an entry's values at the sample points (None: undefined there)
 UNPROVEN = "your answer agrees at every sample point but could not be proved equal symbolically; simplify it"
 
 
@@ -188,12 +191,12 @@ def _time_derivative(n):
     return n.args[0].op == "Undef" and len(n.value) == 1
 
 
-def expected_text(ref_shape, node: Node) -> str:
+def expected_text(ref_shape: Shape, node: Node) -> str:
     got = {"Arr": "a NumPy array", "List": "a list of lists"}.get(node.op, f"a {node.op}")
     return f"expected {shape_text(ref_shape)}, got {got}; build it with sp.Matrix(...)"
 
 
-def shape_text(shape) -> str:
+def shape_text(shape: Shape) -> str:
     if shape == ():
         return "a single expression"
     return f"a {shape[0]}x{shape[1]} matrix"
@@ -202,7 +205,9 @@ def shape_text(shape) -> str:
 # -- expressions and matrices ----------------------------------------------------------------
 
 
-def compare_entries(case: Case, answer, ref_entries, shape, points) -> tuple[Verdict, bool]:
+def compare_entries(
+    case: Case, answer: list[Node], ref_entries: list[Node], shape: Shape, points: list[Env]
+) -> tuple[Verdict, bool]:
     """(the numeric verdict, whether the answer passed it) for an expression or a matrix."""
     ref_vals = [values(e, points) for e in ref_entries]
     keep = [i for i in range(len(points)) if all(v[i] is not None for v in ref_vals)]
@@ -237,7 +242,16 @@ def entry_fraction(ok: list[bool], nonzero: list[bool]) -> float:
     return (sum(hits) / len(hits)) * (sum(zeros) / len(zeros) if zeros else 1.0)
 
 
-def diagnose(case: Case, ans_vals, ref_vals, ref_entries, shape, points, scales, ok) -> list[str]:
+def diagnose(
+    case: Case,
+    ans_vals: list[Values],
+    ref_vals: list[Values],
+    ref_entries: list[Node],
+    shape: Shape,
+    points: list[Env],
+    scales: list[float],
+    ok: list[bool],
+) -> list[str]:
     """What a student can act on in a wrong expression or matrix: a factor, a transpose, per entry."""
     messages = []
     factor = common_factor(case, ans_vals, ref_vals, scales)
@@ -258,14 +272,14 @@ def diagnose(case: Case, ans_vals, ref_vals, ref_entries, shape, points, scales,
     return messages
 
 
-def meaningful_factor(case: Case, factor: float, ref_entries) -> bool:
+def meaningful_factor(case: Case, factor: float, ref_entries: list[Node]) -> bool:
     """A factor tells something when the answer has symbols, or when it is a simple fraction."""
     if any(symbol_names(e) - set(case.params) for e in ref_entries):
         return True
     return fb.is_simple(factor)
 
 
-def entry_reason(case: Case, a, r, ref_entry, points, scales) -> str:
+def entry_reason(case: Case, a: Values, r: Values, ref_entry: Node, points: list[Env], scales: list[float]) -> str:
     factor = common_factor(case, [a], [r], scales)
     if factor is not None and meaningful_factor(case, factor, [ref_entry]):
         return fb.describe_factor(factor)
@@ -279,7 +293,7 @@ def entry_reason(case: Case, a, r, ref_entry, points, scales) -> str:
     return text
 
 
-def counterexample(env, value, ref_entry, answer_entry=None) -> str:
+def counterexample(env: Env, value: complex | None, ref_entry: Node, answer_entry: Node | None = None) -> str:
     """'; at M = 2.1, R = 0.3 your answer is 5' over the names the entry uses, nothing else."""
     names = symbol_names(ref_entry) | derivative_names(ref_entry)
     if answer_entry is not None:
@@ -291,7 +305,7 @@ def counterexample(env, value, ref_entry, answer_entry=None) -> str:
     return f"; {where}your answer is {text}, which differs from the expected value"
 
 
-def common_factor(case: Case, ans_vals, ref_vals, scales) -> float | None:
+def common_factor(case: Case, ans_vals: list[Values], ref_vals: list[Values], scales: list[float]) -> float | None:
     """A real constant c with answer = c * reference everywhere, or None."""
     ratios = []
     for a, r in zip(ans_vals, ref_vals):
@@ -310,7 +324,7 @@ def common_factor(case: Case, ans_vals, ref_vals, scales) -> float | None:
     return None
 
 
-def is_transpose(case: Case, ans_vals, ref_vals, shape, scales) -> bool:
+def is_transpose(case: Case, ans_vals: list[Values], ref_vals: list[Values], shape: Shape, scales: list[float]) -> bool:
     n = shape[0]
     for i in range(n):
         for j in range(n):
@@ -320,7 +334,9 @@ def is_transpose(case: Case, ans_vals, ref_vals, shape, scales) -> bool:
     return True
 
 
-def missing_term(case: Case, a, ref_entry, points, scales, proportional: bool) -> str | None:
+def missing_term(
+    case: Case, a: Values, ref_entry: Node, points: list[Env], scales: list[float] | None, proportional: bool
+) -> str | None:
     """'missing the terms that contain g' when the answer is the reference with g = 0."""
     for name in sorted(symbol_names(ref_entry) | derivative_names(ref_entry)):
         zeroed = [{**env, name: 0.0} for env in points]
@@ -344,7 +360,7 @@ def derivative_names(node: Node) -> set[str]:
     return names
 
 
-def match_mistake(case: Case, ans_vals, points, scales) -> Verdict | None:
+def match_mistake(case: Case, ans_vals: list[Values], points: list[Env], scales: list[float]) -> Verdict | None:
     for m_entries, mistake in reference_mistakes(case):
         m_vals = [values(e, points) for e in m_entries]
         if len(m_vals) != len(ans_vals) or any(None in v for v in m_vals):
@@ -365,7 +381,7 @@ def residual(node: Node) -> Node:
     return node
 
 
-def group_ratio_ok(a, r, points) -> bool:
+def group_ratio_ok(a: Values, r: Values, points: list[Env]) -> bool:
     """answer = c * reference with c non-zero and constant inside each group of points."""
     size = sampling.STATES
     for start in range(0, len(points), size):
@@ -385,7 +401,9 @@ def group_ratio_ok(a, r, points) -> bool:
     return True
 
 
-def compare_equations(case: Case, answer, ref_entries, points) -> tuple[Verdict, bool]:
+def compare_equations(
+    case: Case, answer: list[Node], ref_entries: list[Node], points: list[Env]
+) -> tuple[Verdict, bool]:
     """(the numeric verdict, whether the answer passed it) for an equation or a column of them."""
     ans = [residual(e) for e in answer]
     ref = [residual(e) for e in ref_entries]
@@ -413,7 +431,9 @@ def compare_equations(case: Case, answer, ref_entries, points) -> tuple[Verdict,
 # -- the symbolic stage ----------------------------------------------------------------------
 
 
-def confirm(case: Case, node: Node, ref: Node, numeric: Verdict, reasons, points, shape) -> Verdict:
+def confirm(
+    case: Case, node: Node, ref: Node, numeric: Verdict, reasons: list[str], points: list[Env], shape: Shape
+) -> Verdict:
     """The verdict after the symbolic stage, for an answer that passed the numeric one."""
     import sympy as sp
 
@@ -447,7 +467,7 @@ def confirm(case: Case, node: Node, ref: Node, numeric: Verdict, reasons, points
     return numeric.with_evidence("; symbolic check inconclusive" + extra)
 
 
-def differs(case: Case, found, node, ref, shape, evidence) -> Verdict:
+def differs(case: Case, found: dict, node: Node, ref: Node, shape: Shape, evidence: str) -> Verdict:
     """An answer equal at the sample points whose difference does not vanish somewhere else."""
     index = found["entry"]
     answer, _ = entries(node)

@@ -26,6 +26,10 @@ points is looked for in high precision.
 True
 """
 
+import random
+from collections.abc import Mapping
+from typing import Any
+
 from .domain import Domain
 
 GROUPS = 8
@@ -33,7 +37,7 @@ STATES = 4
 MODERATE = 2
 
 
-def draw(rng, dom, wide):
+def draw(rng: random.Random, dom: Any, wide: bool) -> float:
     """One value of a symbol with declared domain ``dom`` (see :meth:`Domain.draw`)."""
     return Domain.of(dom).draw(rng, wide)
 
@@ -53,7 +57,13 @@ def _constants(symbols, rng, wide):
     return {n: Domain.of(d).draw(rng, wide) for n, d in symbols.items() if Domain.of(d).is_constant}
 
 
-def sample_points(symbols, params, rng, groups=GROUPS, states=STATES):
+def sample_points(
+    symbols: Mapping[str, Any],
+    params: Mapping[str, float],
+    rng: random.Random,
+    groups: int = GROUPS,
+    states: int = STATES,
+) -> list[dict[str, float]]:
     """``groups * states`` environments (name -> float); ``params`` (name -> value) are fixed."""
     points = []
     for group in range(groups):
@@ -64,7 +74,9 @@ def sample_points(symbols, params, rng, groups=GROUPS, states=STATES):
     return points
 
 
-def far_points(symbols, params, rng, count=16):
+def far_points(
+    symbols: Mapping[str, Any], params: Mapping[str, float], rng: random.Random, count: int = 16
+) -> list[dict[str, float]]:
     """Environments with some symbols pushed far out (1e-6 or 1e6, angles up to 1e3 rad)."""
     points = []
     for _ in range(count):

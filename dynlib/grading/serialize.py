@@ -16,6 +16,8 @@ The tree format and the payload are defined in :mod:`dynlib.grading.wire`.
 
 import json
 import math
+from collections.abc import Iterable, Mapping
+from typing import Any
 
 from .wire import ANSWER_MIME, CONSTANTS, FUNCTIONS, MAX_NODES, RELATIONS, UNANSWERED, error, payload
 
@@ -30,7 +32,7 @@ class _Budget:
             raise ValueError(f"answer too large (more than {MAX_NODES} nodes)")
 
 
-def to_tree(obj, _budget=None):
+def to_tree(obj: Any, _budget: "_Budget | None" = None) -> list:
     """Return the tree of ``obj``; raise ValueError for objects with no tree form."""
     budget = _budget or _Budget(MAX_NODES)
     budget.spend()
@@ -138,7 +140,7 @@ def _condition_tree(cond, budget):
     raise ValueError(f"cannot read the condition {type(cond).__name__} in a Piecewise")
 
 
-def pack(value):
+def pack(value: Any) -> list:
     """``to_tree`` that never raises: a failure becomes an ``["Err", message]`` node."""
     try:
         return to_tree(value)
@@ -146,7 +148,12 @@ def pack(value):
         return error(str(err))
 
 
-def harvest(namespace, names, calls=None, student_id_name="STUDENT_ID"):
+def harvest(
+    namespace: Mapping[str, Any],
+    names: Iterable[str],
+    calls: Mapping[str, list] | None = None,
+    student_id_name: str = "STUDENT_ID",
+) -> None:
     """Display the named answers (and the results of probe calls) as one JSON output.
 
     Called by the grader in a last cell it appends to the notebook; ``calls`` maps a

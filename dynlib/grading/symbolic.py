@@ -24,6 +24,8 @@ by entry, the difference ``answer - reference`` is simplified:
 ('differs', 0, {'M': 1000000.0, 'R': 1.0})
 """
 
+from collections.abc import Mapping
+
 import sympy as sp
 import sympy.physics.units  # noqa: F401  (simplify imports it on first use, which takes seconds: paid
 from sympy.core.function import AppliedUndef  # here once, in the grading process, not in every judge fork)
@@ -35,7 +37,7 @@ DIGITS = 40
 EXACT_ZERO = 1e-25  # relative size below which a 40-digit value of an exact difference counts as 0
 
 
-def compare(answers, references, tol, points):
+def compare(answers: list, references: list, tol: Mapping[str, float], points: list[dict]) -> dict:
     """Outcome for lists of SymPy scalars: {"outcome", "entry", "point", "value", "outcomes"}.
 
     ``outcome`` is "proved", "within tolerance", "differs" or "undecided" (the weakest over
@@ -88,7 +90,7 @@ SIDES = (1e-9, 1e-6, 1e-3, 1e-1)  # relative distances from a switching point, o
 MAX_SWITCH_POINTS = 240
 
 
-def switch_points(exprs, domains, base_points):
+def switch_points(exprs: list, domains: Mapping, base_points: list[dict]) -> list[dict[str, float]]:
     """Points on both sides of where the expressions switch branch or jump.
 
     For every place an expression may switch (a Piecewise condition's comparison, two

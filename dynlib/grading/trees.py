@@ -18,7 +18,9 @@ until the time-limited symbolic step.
 import cmath
 import math
 import re
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
+from typing import Any
 
 from .domain import derivative_name
 from .wire import (
@@ -122,7 +124,7 @@ class Node:
     value: object = None  # name, number text, shape or list of floats, per op
 
 
-def parse(data):
+def parse(data: Any) -> Node:
     """Validate raw JSON data and return the root :class:`Node`; raise TreeError."""
     counter = [0]
     return _parse(data, 0, counter)
@@ -265,7 +267,7 @@ def _parse_array(shape, values):
     return Node("Arr", value=(tuple(shape), tuple(clean)))
 
 
-def fit_shape(node, shape):
+def fit_shape(node: Node, shape: tuple) -> Node:
     """The answer in the form of a reference of ``shape``, when it is the same thing written another way.
 
     For a scalar (``shape == ()``): a 1x1 Matrix, a one-element list or a one-element
@@ -308,7 +310,7 @@ def _is_container(node):
     return node.op in ("Mat", "List", "Arr")
 
 
-def walk(node):
+def walk(node: Node) -> Iterator[Node]:
     """Yield every node of the tree, root first."""
     stack = [node]
     while stack:
@@ -321,7 +323,7 @@ def walk(node):
             stack.extend(x for limit in item.value for x in limit)
 
 
-def symbol_names(node):
+def symbol_names(node: Node) -> set[str]:
     """Names of the free symbols and undefined functions a tree uses.
 
     The variable of a definite integral is bound, not free: ``Integral(r**3, (r, 0, R))``
@@ -343,11 +345,11 @@ def symbol_names(node):
     return names
 
 
-def has_op(node, *ops):
+def has_op(node: Node, *ops: str) -> bool:
     return any(n.op in ops for n in walk(node))
 
 
-def evaluate(node, env):
+def evaluate(node: Node, env: Mapping[str, float]) -> complex:
     """Evaluate a scalar tree at the point ``env`` (name -> number) as a complex number.
 
     Undefined functions such as ``theta(t)`` take the value ``env["theta"]``; their time
@@ -403,7 +405,7 @@ def evaluate(node, env):
     raise TreeError(f"a {op} where a single value was expected")
 
 
-def holds(condition, env):
+def holds(condition: Node, env: Mapping[str, float]) -> bool:
     """Whether a Piecewise condition holds at ``env`` (a comparison of non-real values raises ValueError)."""
     op = condition.op
     if op == "Rel":
@@ -426,7 +428,7 @@ def _finite(z):
     return z
 
 
-def to_sympy(node, symbols):
+def to_sympy(node: Node, symbols: Mapping[str, Any]) -> Any:
     """Rebuild a tree as a SymPy object, unevaluated; ``symbols`` maps name -> Symbol.
 
     Names missing from ``symbols`` become plain Symbols. Undefined functions are made

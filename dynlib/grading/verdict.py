@@ -31,7 +31,13 @@ class Verdict:
 
     @classmethod
     def of(
-        cls, question: str, points: float, max_points: float, status: Status, messages: Iterable[str], evidence=""
+        cls,
+        question: str,
+        points: float,
+        max_points: float,
+        status: Status,
+        messages: Iterable[str],
+        evidence: str = "",
     ) -> "Verdict":
         """The verdict, its feedback capped in count and length."""
         return cls(question, points, max_points, Status(status), tuple(fb.cap(list(messages))), evidence)
