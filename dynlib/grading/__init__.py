@@ -1,11 +1,27 @@
 """The exercise grader: formative checks in the notebook, equivalence judging outside it.
 
+What students run (dynlib's base dependencies only):
+
 - :mod:`~dynlib.grading.checker`   ``check(...)`` in a student's notebook (public information only)
-- :mod:`~dynlib.grading.spec`      question specs and per-student parameters
+- :mod:`~dynlib.grading.wire`      the wire format both sides agree on: answer trees, the payload
+- :mod:`~dynlib.grading.serialize` answers -> trees, in the kernel; :mod:`~dynlib.grading.trees`
+  validates, evaluates and rebuilds that untrusted data
+- :mod:`~dynlib.grading.spec`      the spec's schema as frozen dataclasses; per-student parameters;
+  :mod:`~dynlib.grading.domain` what a symbol's domain means, in one place
+
+The judging side (typed values, pure functions):
+
+- :mod:`~dynlib.grading.judge`     the registry of judging functions, one per question kind
+  (:mod:`~dynlib.grading.judge_symbolic`, :mod:`~dynlib.grading.judge_numeric`), over a
+  :mod:`~dynlib.grading.case`; each yields a :mod:`~dynlib.grading.verdict`
+- :mod:`~dynlib.grading.status`    the one ``Status`` enum of verdicts, runs, cells and submissions
+- :mod:`~dynlib.grading.budget`    every limit of a batch, typed, with its default
+
+The instructor's side (the ``grading`` extra):
+
 - :mod:`~dynlib.grading.build`     sources -> student notebooks + grading key
 - :mod:`~dynlib.grading.runner`    runs a submission in a sandboxed kernel, collects answers as data
-- :mod:`~dynlib.grading.trees`     validates and evaluates that untrusted data
-- :mod:`~dynlib.grading.judge`     the equivalence engine; :mod:`~dynlib.grading.limits` runs it killably
+- :mod:`~dynlib.grading.limits`    runs the judge killably, one forked process per question
 - :mod:`~dynlib.grading.batch`     grades a folder; :mod:`~dynlib.grading.results` writes what it found
 - :mod:`~dynlib.grading.cli`       the ``dynlib-grade`` command
 

@@ -25,8 +25,9 @@ import time
 
 from .budget import JUDGE, Limits
 from .judge import judge_question
-from .spec import student_params
+from .spec import SYMBOLIC, student_params
 from .status import Status
+from .verdict import Verdict
 
 DEFAULTS = Limits().part(JUDGE)
 
@@ -120,30 +121,23 @@ def _fraction(text):
 
 
 def _final(question, items, timed_out):
-    base = {"question": question["name"], "points": 0, "max_points": question["points"], "evidence": ""}
+    def failed(status, message):
+        return Verdict.of(question["name"], 0, question["points"], status, [message]).to_dict()
+
     good = [item for item in items if "__error__" not in item]
     if good:
         verdict = good[-1]
-        symbolic = question["kind"] in ("expr", "matrix", "equation")
+        symbolic = question["kind"] in SYMBOLIC
         if verdict["status"] == Status.CORRECT and symbolic and "symbolic" not in verdict["evidence"]:
             if question["policy"]["proof_required"]:
-                return {
-                    **base,
-                    "status": Status.UNPROVEN,
-                    "feedback": [
-                        "your answer agrees at every sample point but could not be proved equal in time; simplify it"
-                    ],
-                }
+                return failed(
+                    Status.UNPROVEN,
+                    "your answer agrees at every sample point but could not be proved equal in time; simplify it",
+                )
             verdict = {**verdict, "evidence": verdict["evidence"] + "; symbolic check did not finish"}
         return verdict
     if timed_out:
-        return {
-            **base,
-            "status": Status.TIMEOUT,
-            "feedback": ["checking your answer took longer than the grader allows (is it very large? simplify it)"],
-        }
-    return {
-        **base,
-        "status": Status.ERROR,
-        "feedback": ["the grader could not process your answer (is it very large or unusual? simplify it)"],
-    }
+        return failed(
+            Status.TIMEOUT, "checking your answer took longer than the grader allows (is it very large? simplify it)"
+        )
+    return failed(Status.ERROR, "the grader could not process your answer (is it very large or unusual? simplify it)")
