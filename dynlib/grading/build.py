@@ -33,7 +33,7 @@ from .budget import Limits
 from .domain import Domain
 from .keyed import new_secret, pool_rng
 from .runner import run
-from .spec import load_spec_file, public_path, public_spec
+from .spec import Arg, load_spec_file, public_path, public_spec
 from .status import Status
 
 BEGIN, END = "# BEGIN SOLUTION", "# END SOLUTION"
@@ -105,7 +105,7 @@ def probe_pool(spec: Mapping, question: Mapping, secret: str) -> list[list[list[
     """
     rng = pool_rng(secret, spec["id"], question["name"])
     return [
-        [[rng.uniform(a.get("min", -1), a.get("max", 1)) for _ in range(a["shape"][0])] for a in question["args"]]
+        [[rng.uniform(a.low, a.high) for _ in range(a.shape[0])] for a in map(Arg.of, question["args"])]
         for _ in range(question.get("pool", POOL))
     ]
 

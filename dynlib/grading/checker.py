@@ -24,7 +24,7 @@ from typing import Any
 from . import feedback as fb
 from .domain import Domain
 from .serialize import pack
-from .spec import load_spec_file, public_path, public_spec, student_params
+from .spec import Arg, load_spec_file, public_path, public_spec, student_params
 from .trees import TreeError, evaluate, fit_shape, has_op, parse, symbol_names
 
 PLACEHOLDER_ID = "your-id"
@@ -33,7 +33,7 @@ PLACEHOLDER_ID = "your-id"
 def public_sample(args: list[Mapping], seed: int = 0) -> list[list[float]]:
     """Inputs for trying a student's function: one per declared argument, public and fixed."""
     rng = random.Random(seed)
-    return [[round(rng.uniform(a.get("min", -1), a.get("max", 1)), 3) for _ in range(a["shape"][0])] for a in args]
+    return [[round(rng.uniform(a.low, a.high), 3) for _ in range(a.shape[0])] for a in map(Arg.of, args)]
 
 
 class Checker:

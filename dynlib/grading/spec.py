@@ -170,6 +170,11 @@ class Arg:
     min: float | None = None
     max: float | None = None
 
+    @classmethod
+    def of(cls, raw: Mapping) -> "Arg":
+        """The argument a spec's ``args`` entry describes (checked against the schema)."""
+        return _arg(_Where("argument"), 0, raw)
+
     @property
     def low(self) -> float:
         return -1 if self.min is None else self.min
