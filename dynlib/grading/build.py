@@ -23,21 +23,25 @@ import json
 import os
 import re
 import tempfile
+from collections.abc import Callable, Collection, Mapping
+from typing import Any
 
 import nbformat
-import yaml
 
 from . import GRADER_VERSION
+from .budget import Limits
+from .domain import Domain
 from .keyed import new_secret, pool_rng
 from .runner import run
-from .spec import parse_spec, public_path, public_spec
+from .spec import Arg, load_spec_file, public_path, public_spec
+from .status import Status
 
 BEGIN, END = "# BEGIN SOLUTION", "# END SOLUTION"
 POOL = 256
 KEY_FORMAT = 2  # 2: keys carry a secret; format 1 keys are refused by the batch
 
 
-def student_source(source, question_names, stubs):
+def student_source(source: str, question_names: list[str], stubs: Mapping[str, str]) -> str:
     """The student's version of a solution cell's source."""
     lines, out, inside, block = source.splitlines(), [], False, []
     for line in lines:
@@ -66,7 +70,7 @@ def _stub(block, names, stubs, indent):
     return stub
 
 
-def student_notebook(nb, spec):
+def student_notebook(nb: nbformat.NotebookNode, spec: Mapping) -> nbformat.NotebookNode:
     names = [q["name"] for q in spec["questions"]]
     stubs = {q["name"]: q["stub"] for q in spec["questions"] if "stub" in q}
     out = copy.deepcopy(nb)
@@ -90,7 +94,7 @@ def student_notebook(nb, spec):
     return out
 
 
-def probe_pool(spec, question, secret):
+def probe_pool(spec: Mapping, question: Mapping, secret: str) -> list[list[list[float]]]:
     """The hidden inputs for a function question: ``pool`` (default POOL) draws, uniform over
     each argument's [min, max], from a generator seeded by the key's secret.
 
@@ -101,18 +105,19 @@ def probe_pool(spec, question, secret):
     """
     rng = pool_rng(secret, spec["id"], question["name"])
     return [
-        [[rng.uniform(a.get("min", -1), a.get("max", 1)) for _ in range(a["shape"][0])] for a in question["args"]]
+        [[rng.uniform(a.low, a.high) for _ in range(a.shape[0])] for a in map(Arg.of, question["args"])]
         for _ in range(question.get("pool", POOL))
     ]
 
 
-def build_key(spec, source_path, limits=None, secret=None):
+def build_key(spec: Mapping, source_path: str, limits: Mapping | None = None, secret: str | None = None) -> dict:
     """Run the solution notebook and return the key dict (raise ValueError if a reference fails).
 
     ``secret`` (hex text) is drawn fresh unless given (tests give one to compare builds)."""
     from .serialize import to_tree
 
     secret = secret or new_secret()
+    limits = Limits.of(limits).overrides()  # a limit of a name that does not exist is an error
     names = [q["name"] for q in spec["questions"] if q["kind"] != "function"]
     names += [m["from"] for q in spec["questions"] for m in q["mistakes"] if "from" in m]
     pools = {q["name"]: probe_pool(spec, q, secret) for q in spec["questions"] if q["kind"] == "function"}
@@ -123,15 +128,15 @@ def build_key(spec, source_path, limits=None, secret=None):
         "notebook": source_path,
         "names": names,
         "calls": pools,
-        "limits": limits or {},
+        "limits": limits,
         "files": {f"{spec['id']}.yaml": spec_text},
     }
     result = run(job)
-    if result["status"] != "ok":
+    if result["status"] != Status.OK:
         raise ValueError(
             f"{source_path}: the solution notebook did not run ({result['status']}: {result.get('message')})"
         )
-    failed = [c for c in result["cells"] if c["status"] != "ok"]
+    failed = [c for c in result["cells"] if c["status"] != Status.OK]
     if failed:
         raise ValueError(f"{source_path}: solution cells failed: {failed}")
     answers, calls = result["payload"]["answers"], result["payload"]["calls"]
@@ -172,7 +177,8 @@ def _instructor_expr(text, question):
     import sympy as sp
 
     table = {
-        name: sp.Function(name) if dom == "function" else sp.Symbol(name) for name, dom in question["symbols"].items()
+        name: sp.Function(name) if Domain.of(dom).is_function else sp.Symbol(name)
+        for name, dom in question["symbols"].items()
     }
     try:
         return sp.sympify(text, locals=table)
@@ -180,7 +186,7 @@ def _instructor_expr(text, question):
         raise ValueError(f"question {question['name']}: cannot read the mistake {text[:60]!r}: {err}") from None
 
 
-def write_private(path, data):
+def write_private(path: str, data: Any) -> None:
     """Write JSON with mode 0600, atomically."""
     folder = os.path.dirname(os.path.abspath(path))
     os.makedirs(folder, mode=0o700, exist_ok=True)
@@ -192,14 +198,20 @@ def write_private(path, data):
     os.replace(tmp, path)
 
 
-def build(source_dir, student_dir, key_dir, only=None, with_key=True, log=print):
+def build(
+    source_dir: str,
+    student_dir: str,
+    key_dir: str,
+    only: Collection[str] | None = None,
+    with_key: bool = True,
+    log: Callable[[str], Any] = print,
+) -> list[str]:
     """Build every exercise in ``source_dir``; return the list of exercise ids built."""
     built = []
     for name in sorted(os.listdir(source_dir)):
         if not name.endswith(".yaml"):
             continue
-        with open(os.path.join(source_dir, name), encoding="utf-8") as handle:
-            spec = parse_spec(yaml.safe_load(handle))
+        spec = load_spec_file(os.path.join(source_dir, name)).to_dict()
         if only and spec["id"] not in only:
             continue
         source = os.path.join(source_dir, f"{spec['id']}.ipynb")
@@ -218,7 +230,9 @@ def build(source_dir, student_dir, key_dir, only=None, with_key=True, log=print)
     return built
 
 
-def answer_notebook(student_nb, answers, student_id=None):
+def answer_notebook(
+    student_nb: nbformat.NotebookNode, answers: Mapping[str, str], student_id: str | None = None
+) -> nbformat.NotebookNode:
     """A filled-in copy of a student notebook, for testing a key: ``answers`` maps an answer
     name to the code that replaces its stub (``name = ...`` line, or the whole stub of a
     function question); ``student_id`` fills the ``STUDENT_ID`` cell.

@@ -18,46 +18,46 @@ I_disc: ✓ a single expression in M, R (form only: correctness is decided when 
 import json
 import os
 import random
+from collections.abc import Mapping
+from typing import Any
 
 from . import feedback as fb
+from .domain import Domain
 from .serialize import pack
-from .spec import parse_spec, public_path, public_spec, student_params
-from .trees import TreeError, derivative_name, evaluate, fit_shape, has_op, parse, symbol_names
+from .spec import Arg, load_spec_file, public_path, public_spec, student_params
+from .trees import TreeError, evaluate, fit_shape, has_op, parse, symbol_names
 
 PLACEHOLDER_ID = "your-id"
 
 
-def public_sample(args, seed=0):
+def public_sample(args: list[Mapping], seed: int = 0) -> list[list[float]]:
     """Inputs for trying a student's function: one per declared argument, public and fixed."""
     rng = random.Random(seed)
-    return [[round(rng.uniform(a.get("min", -1), a.get("max", 1)), 3) for _ in range(a["shape"][0])] for a in args]
+    return [[round(rng.uniform(a.low, a.high), 3) for _ in range(a.shape[0])] for a in map(Arg.of, args)]
 
 
 class Checker:
     """The ``check`` object of one exercise notebook (``check = Checker.load("ex_3_1_inertia")``)."""
 
-    def __init__(self, public):
+    def __init__(self, public: Mapping):
         self.public = public
         self.questions = {q["name"]: q for q in public["questions"]}
 
     @classmethod
-    def load(cls, exercise_id, folder="."):
+    def load(cls, exercise_id: str, folder: str = ".") -> "Checker":
         """The checker of an exercise: from ``<id>.yaml`` beside the notebook (the instructor's
         source), else ``<id>.public.json`` beside it (as the grader places it), else the copy in
         the package."""
         source = os.path.join(folder, f"{exercise_id}.yaml")
         if os.path.exists(source):
-            import yaml
-
-            with open(source, encoding="utf-8") as handle:
-                return cls(public_spec(parse_spec(yaml.safe_load(handle))))
+            return cls(public_spec(load_spec_file(source).to_dict()))
         for path in (os.path.join(folder, f"{exercise_id}.public.json"), public_path(exercise_id)):
             if os.path.exists(path):
                 with open(path, encoding="utf-8") as handle:
                     return cls(json.load(handle))
         raise ValueError(f"exercise_id: no exercise {exercise_id!r} (is dynlib up to date?)")
 
-    def params(self, student_id):
+    def params(self, student_id: str | None) -> dict:
         """This student's parameter values (exact Rationals); symbols when ``student_id`` is None."""
         import sympy as sp
 
@@ -73,7 +73,7 @@ class Checker:
             )
         return student_params(names, self.public["id"], student_id)
 
-    def __call__(self, name, value):
+    def __call__(self, name: str, value: Any) -> None:
         question = self.questions.get(name)
         if question is None:
             print(f"{name}: ✗ this exercise has no question called {name!r} (questions: {', '.join(self.questions)})")
@@ -86,7 +86,7 @@ class Checker:
             print(f"{name}: {'✓' if good else '✗'} {text}")
 
 
-def check_function(question, func):
+def check_function(question: Mapping, func: Any) -> list[tuple[bool, str]]:
     if func is Ellipsis or func is None:
         return [(False, "not answered yet")]
     if not callable(func):
@@ -100,7 +100,7 @@ def check_function(question, func):
     return public_checks(question, pack(out))
 
 
-def public_checks(question, tree):
+def public_checks(question: Mapping, tree: Any) -> list[tuple[bool, str]]:
     """(ok, message) pairs about the form of an answer tree; never about its correctness."""
     try:
         node = parse(tree)
@@ -178,8 +178,8 @@ def _numerically_symmetric(node, question):
     rng = random.Random(1)
     env = {}
     for name, dom in question.get("symbols", {}).items():
-        for order in range(3 if dom == "function" else 1):
-            env[derivative_name(name, order)] = rng.uniform(0.5, 1.5)
+        for variable in Domain.of(dom).variables(name):
+            env[variable] = rng.uniform(0.5, 1.5)
     try:
         values = [evaluate(e, env) for e in node.args]
     except (ArithmeticError, ValueError):
