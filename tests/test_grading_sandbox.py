@@ -2,6 +2,7 @@
 the public spec, limits; and the fallback when the machine allows no user switch or namespaces."""
 
 import os
+import sys
 
 import nbformat
 import pytest
@@ -138,11 +139,15 @@ def test_without_a_zygote_the_kernel_is_boxed_all_the_same(tmp_path, monkeypatch
 @pytest.mark.skipif(not BOXED, reason="needs root and bubblewrap (bwrap)")
 def test_box_command_hides_the_named_folders_and_shows_its_own(tmp_path):
     folder, secret = tmp_path / "box", tmp_path / "secret"
-    folder.mkdir()
+    (folder / "home").mkdir(parents=True)
     secret.mkdir()
-    words = sandbox.box_command(sandbox.UID_BASE + 4999, str(folder), [str(secret)])
-    assert words[words.index("--bind") + 1 : words.index("--bind") + 3] == [str(folder), str(folder)]
-    assert words[words.index(str(secret)) - 1] == "--tmpfs"  # an empty tmpfs over the hidden folder
+    shown_secret = os.path.join(sys.prefix, "lib")  # a hidden folder inside something the box shows
+    home = str(folder / "home")
+    words = sandbox.box_command(sandbox.UID_BASE + 4999, (str(folder), home), [str(secret), shown_secret])
+    assert words[words.index(home) - 1 : words.index(home) + 2] == ["--bind", home, home]
+    assert words[words.index(shown_secret) - 1] == "--tmpfs"  # an empty tmpfs over the hidden folder
+    assert str(secret) not in words  # not in the box at all: not even its name is shown
+    assert words[words.index("/tmp") - 2 : words.index("/tmp") + 1] == ["--bind", str(folder / "scratch-tmp"), "/tmp"]
     assert "--unshare-pid" in words and "--die-with-parent" in words and "--unshare-net" in words
 
 

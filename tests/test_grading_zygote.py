@@ -127,6 +127,7 @@ def test_a_right_box_gets_a_kernel_in_its_own_pid_namespace(server, tmp_path):
     in the box (bwrap's init 1, the holder 2: the kernel 3). What it holds: test_grading_sandbox."""
     proc, child, namespaces = box(OWN_ROOT, *UNSHARE)
     try:
-        assert server.start_kernel(request(child, namespaces, tmp_path)) == 3
+        pid, host_pid = server.start_kernel(request(child, namespaces, tmp_path))
+        assert pid == 3 and host_pid > 3
     finally:
         end(proc)

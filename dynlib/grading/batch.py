@@ -31,7 +31,16 @@ import time
 from . import GRADER_VERSION
 from .keyed import batch_salt, probe_indices, student_seed
 from .limits import judge_submission
-from .results import gradebook_csv, gradescope, load_results, read_json, versions, write_atomic, write_json
+from .results import (
+    gradebook_csv,
+    gradescope,
+    load_results,
+    printable,
+    read_json,
+    versions,
+    write_atomic,
+    write_json,
+)
 from .runner import DEFAULTS as RUN_DEFAULTS
 from .runner import sweep_state
 from .sandbox import check_kernel_dynlib
@@ -189,7 +198,7 @@ class Batch:
                     for worker in finished:
                         (student, path, job, probes), elapsed = worker.take()
                         timing["runner"] += elapsed
-                        result = self.finish(student, path, job, probes)
+                        result = self.finish_safely(student, path, job, probes)
                         for part in ("start", "execute", "judge"):
                             timing[part] += result["timings"].get(part, 0.0)
                         self.log(self.report(result))
@@ -204,18 +213,39 @@ class Batch:
 
     @staticmethod
     def report(result):
-        return f"{result['student']}: {result['score']}/{result['max_score']} ({result['status']})"
+        return printable(f"{result['student']}: {result['score']}/{result['max_score']} ({result['status']})")
+
+    def finish_safely(self, student, path, job, probes):
+        """:meth:`finish`, and when that fails (nothing a submission sends may stop the batch),
+        the student's result with status ``not graded`` naming the student and the failure."""
+        try:
+            return self.finish(student, path, job, probes)
+        except Exception as err:  # noqa: BLE001 - one student's failure is that student's status
+            message = (
+                f"the grader could not grade or record the submission of {printable(student)!r} "
+                f"({type(err).__name__}: {printable(str(err))[:200]}); it is graded again next run"
+            )
+            self.log(message)
+            run = {"status": "not graded", "message": message, "payload": None, "cells": [], "timings": {}}
+            try:
+                return self.finish(student, path, None, probes, run)
+            finally:
+                self.drop_job_files(job)
 
     def sweep(self):
         """End and remove what runners killed earlier left behind (their state files say what),
-        and drop stale job files; results are never touched."""
+        and drop stale job files; results are never touched. Never raises: what cannot be
+        removed now is left for the next sweep, and the batch goes on."""
         work = os.path.join(self.out, ".work")
         for name in os.listdir(work):
             path = os.path.join(work, name)
-            if name.endswith(".state.json"):
-                sweep_state(path)
-            elif name.endswith((".job.json", ".run.json", ".tmp")) and not _Worker.live(work):
-                os.remove(path)
+            try:
+                if name.endswith(".state.json"):
+                    sweep_state(path)
+                elif name.endswith((".job.json", ".run.json", ".tmp")) and not _Worker.live(work):
+                    os.remove(path)
+            except Exception as err:  # noqa: BLE001 - a sweep must never stop a batch
+                self.log(printable(f"warning: could not clean up {path} ({type(err).__name__}: {err})"))
 
     def unrunnable(self, student, paths):
         """The result of a student who handed in no notebook, or several: 0, with a status naming them."""
@@ -241,7 +271,7 @@ class Batch:
 
     def finish(self, student, path, job, probes, run=None):
         if run is None:
-            run = read_json(job["out"]) or {
+            run = printable(read_json(job["out"])) or {
                 "status": "runner failed",
                 "message": "the runner stopped unexpectedly",
                 "payload": None,
@@ -301,12 +331,17 @@ class Batch:
             "timings": timings,
             "graded_at": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
         }
+        result = printable(result)
         write_json(self.result_path(student), result)
         write_json(os.path.join(self.out, "gradescope", f"{student}.json"), gradescope(result))
+        self.drop_job_files(job)
+        return result
+
+    @staticmethod
+    def drop_job_files(job):
         for leftover in (job["out"], job["out"][: -len(".run.json")] + ".job.json") if job else ():
             if os.path.exists(leftover):
                 os.remove(leftover)
-        return result
 
     def write_summaries(self):
         results = [

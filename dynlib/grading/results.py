@@ -15,6 +15,7 @@ import io
 import json
 import os
 import platform
+import re
 import tempfile
 from importlib import metadata
 
@@ -48,18 +49,45 @@ def read_json(path):
         return None
 
 
+_SURROGATE = re.compile("[\ud800-\udfff]")
+
+
+def printable(data):
+    """``data`` (JSON-like) with every lone surrogate in its text, keys too, written as its
+    escape ``\\udcff``: such text (from a kernel's message, a notebook's JSON or a file name
+    that is not UTF-8) cannot be encoded as UTF-8, so it could be written nowhere.
+
+    >>> printable({"message": "boom " + chr(0xDCFF), "ok": [1, "é"]})
+    {'message': 'boom \\\\udcff', 'ok': [1, 'é']}
+    """
+    if isinstance(data, str):
+        return _SURROGATE.sub(lambda m: f"\\u{ord(m.group()):04x}", data)
+    if isinstance(data, dict):
+        return {printable(k): printable(v) for k, v in data.items()}
+    if isinstance(data, (list, tuple)):
+        return [printable(v) for v in data]
+    return data
+
+
 def write_atomic(path, text):
+    """Write ``text`` to ``path`` through a temporary file beside it and a rename; the
+    temporary file never outlives a failure."""
     folder = os.path.dirname(os.path.abspath(path))
     os.makedirs(folder, exist_ok=True)
+    data = text.encode("utf-8")  # fails here, before any file exists, on text that cannot be written
     fd, tmp = tempfile.mkstemp(dir=folder, suffix=".tmp")
-    with os.fdopen(fd, "w", encoding="utf-8") as handle:
-        handle.write(text)
-    os.chmod(tmp, 0o600)
-    os.replace(tmp, path)
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(data)
+        os.chmod(tmp, 0o600)
+        os.replace(tmp, path)
+    except BaseException:
+        os.remove(tmp)
+        raise
 
 
 def write_json(path, data):
-    write_atomic(path, json.dumps(data, indent=1, ensure_ascii=False, sort_keys=True) + "\n")
+    write_atomic(path, json.dumps(printable(data), indent=1, ensure_ascii=False, sort_keys=True) + "\n")
 
 
 def load_results(folder):
@@ -88,13 +116,14 @@ def gradebook_row(result):
 
 
 def gradebook_csv(results, question_names):
+    """The gradebook as CSV text (one row a student, sorted); its text is :func:`printable`."""
     buffer = io.StringIO()
     writer = csv.DictWriter(
         buffer, fieldnames=["student", *question_names, "total", "max", "status"], lineterminator="\n"
     )
     writer.writeheader()
     for result in sorted(results, key=lambda r: r["student"]):
-        writer.writerow(gradebook_row(result))
+        writer.writerow(printable(gradebook_row(result)))
     return buffer.getvalue()
 
 

@@ -16,6 +16,7 @@ The notebook runs in :mod:`dynlib.grading.sandbox`; a watchdog ends the kernel w
 submission's total wall-clock time is spent; outputs beyond a cap are dropped.
 """
 
+import asyncio
 import hashlib
 import json
 import os
@@ -33,7 +34,7 @@ import time
 # URI formats we never validate. Marking it absent makes jsonschema skip it.
 sys.modules.setdefault("rfc3987_syntax", None)
 
-from .results import read_json  # noqa: E402
+from .results import printable, read_json  # noqa: E402
 from .zygote import WarmStart, Zygote, ZygoteError, holder_command  # noqa: E402
 
 DEFAULTS = {
@@ -75,7 +76,9 @@ def read_code_cells(path, limits):
             source = "".join(source)
         if not isinstance(source, str):
             raise NotebookError("a code cell's source is not text")
-        sources.append(source)
+        # a lone surrogate (JSON's "\\udcff") cannot be sent to a kernel as UTF-8: its escape can,
+        # and means the same in a string literal (and nothing valid elsewhere, as before)
+        sources.append(printable(source))
     if len(sources) > limits["max_cells"]:
         raise NotebookError(f"the notebook has more than {limits['max_cells']} code cells")
     return digest, sources
@@ -134,27 +137,35 @@ def _execute(job, limits, sources, result):
     import zmq.asyncio
     from nbclient.exceptions import CellTimeoutError, DeadKernelError
 
-    from . import sandbox
+    from . import cgroup, sandbox, syscalls
     from .serialize import ANSWER_MIME
 
     sandbox.precompile_dynlib()
     uid = sandbox.pick_uid()
     boxed = uid is not None and sandbox.capabilities()["namespaces"]
+    box_limits = {**sandbox.DEFAULTS, **job.get("limits", {})}
+    # bwrap, its init and the holder are in the group too: a few processes more than the kernel's
+    groups = cgroup.create(uid, box_limits["memory_mb"], box_limits["processes"] + 4) if boxed else None
+    filtered = boxed and syscalls.available()
     zygote = _zygote() if boxed else None
+    _ACTIVE.update(uid=uid, folder=None, pgid=None, groups=groups)
+    folder, home = sandbox.make_folder(uid, boxed, job.get("limits"))
+    _ACTIVE["folder"] = folder
     result["sandbox"] = {
         **sandbox.capabilities(),
         "own_user": uid is not None,
         "namespaces": boxed,
         "warm": zygote is not None,
+        "groups": groups is not None,
+        "seccomp": filtered,
+        "folder_mb": box_limits["folder_mb"] if os.path.ismount(folder) else None,
     }
-    folder = sandbox.make_folder(uid)
-    _ACTIVE.update(uid=uid, folder=folder, pgid=None)
     _write_state(job.get("state"))
     nb = nbformat.v4.new_notebook()
     nb.cells = [nbformat.v4.new_code_cell(s) for s in sources]
     nb.cells.append(nbformat.v4.new_code_cell(harvest_source(job["names"], job.get("calls", {}))))
     for name, text in job.get("files", {}).items():
-        path = os.path.join(folder, os.path.basename(name))
+        path = os.path.join(home, os.path.basename(name))
         with open(path, "w", encoding="utf-8") as handle:
             handle.write(text)
         sandbox.give(path, uid)
@@ -162,20 +173,30 @@ def _execute(job, limits, sources, result):
     # descriptors (its I/O threads' event fds) that the default shared one never gives back.
     context = zmq.asyncio.Context()
     km = _box_manager_class()(kernel_name="python3", context=context)
-    km.connection_file = os.path.join(folder, "kernel.json")
+    km.connection_file = os.path.join(home, "kernel.json")
     warm = zygote and WarmStart()
-    box_fd, pass_fds, stdin = None, (), subprocess.DEVNULL
+    box_fd, filter_fd, pass_fds, stdin = None, None, (), subprocess.DEVNULL
     if boxed:
-        words = sandbox.box_command(uid, folder, job.get("hide", []))
+        filter_fd = syscalls.bpf_pipe() if filtered else None
+        words = sandbox.box_command(uid, (folder, home), job.get("hide", []), filter_fd)
         km.box, box_fd = sandbox.options_through_pipe(warm.box_words(words) if warm else words)
-        pass_fds = (box_fd, *(warm.pass_fds if warm else ()))
+        pass_fds = tuple(fd for fd in (box_fd, filter_fd, *(warm.pass_fds if warm else ())) if fd is not None)
     if warm:
         km.command, stdin = holder_command(warm.ready_w), warm.hold_r
-        request = {"uid": uid, "folder": folder, "connection_file": km.connection_file, "limits": job.get("limits", {})}
+        request = {
+            "uid": uid,
+            "folder": home,
+            "connection_file": km.connection_file,
+            "limits": job.get("limits", {}),
+            "groups": groups,
+            "seccomp": filtered,
+        }
         km.after_launch = lambda: warm.launched(zygote, request)
+        km.kernel_gone = warm.kernel_gone
     if boxed:  # no network in the box: talk over Unix sockets in its folder
         km.transport = "ipc"
-        km.ip = os.path.join(folder, "ipc")
+        km.ip = os.path.join(home, "ipc")
+        km.socket_owner = uid
         # Interrupt a cell by a message the kernel turns into SIGINT to itself: a SIGINT to the
         # process group would reach bwrap too, and end the whole box.
         km.kernel_spec.interrupt_mode = "message"
@@ -206,16 +227,16 @@ def _execute(job, limits, sources, result):
         # The kernel's own stdin, stdout and stderr are /dev/null: whatever it writes to
         # fd 1 or 2 (os.write, os.system, sys.__stdout__) reaches no one.
         with client.setup_kernel(
-            cwd=folder,
-            env=sandbox.kernel_env(folder),
+            cwd=home,
+            env=sandbox.kernel_env(home),
             cleanup_kc=True,
             stdin=stdin,
             stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL,
             pass_fds=pass_fds,
-            preexec_fn=sandbox.preexec(uid, job.get("limits", {}), km.connection_file),
+            preexec_fn=sandbox.preexec(uid, job.get("limits", {}), km.connection_file, groups),
         ):
-            box_fd = _close(box_fd)
+            box_fd, filter_fd = _close(box_fd), _close(filter_fd)
             _ACTIVE["pgid"] = km.provisioner.pgid if km.provisioner else None
             _write_state(job.get("state"))
             guard.start()
@@ -249,6 +270,8 @@ def _execute(job, limits, sources, result):
             result["message"] = f"{type(err).__name__}: {str(err)[:200]}"
     finally:
         _close(box_fd)
+        _close(filter_fd)
+        km.unpin_sockets()
         if warm:
             warm.close()
         stop.set()
@@ -324,6 +347,9 @@ def _box_manager_class():
         box = []
         command = None  # the box's command when the zygote starts the kernel: its holder
         after_launch = None  # then called once bwrap runs
+        kernel_gone = None  # then a test of the kernel's own end (its holder may be stopped)
+        socket_owner = None  # boxed: the sandbox uid that must own the kernel's ipc sockets
+        socket_fds = None
 
         def format_kernel_cmd(self, extra_arguments=None):
             if self.command:
@@ -335,6 +361,57 @@ def _box_manager_class():
             await super()._async_launch_kernel(kernel_cmd, **kw)
             if self.after_launch:
                 self.after_launch()
+            if self.socket_owner is not None:
+                await self._pin_sockets()
+
+        async def _pin_sockets(self):
+            """Hold each ipc socket the kernel bound by a descriptor, checked to be a socket of
+            the sandbox user and reached by ``open`` that follows no symbolic link, and connect
+            through ``/proc/self/fd/N`` only. The kernel can write its folder: it may replace a
+            socket's name by a link to any socket of the machine (and ZeroMQ reconnects to the
+            name after a kernel dies); a descriptor keeps meaning the socket it was opened on."""
+            from .sandbox import open_socket
+
+            ports = {c: getattr(self, f"{c}_port") for c in ("shell", "iopub", "stdin", "control", "hb")}
+            folder = os.path.dirname(self.ip)
+            started = time.monotonic()
+            fds = {}
+            while len(fds) < len(ports):
+                for channel, port in ports.items():
+                    if channel not in fds:
+                        fd = open_socket(folder, f"{os.path.basename(self.ip)}-{port}", self.socket_owner)
+                        if fd is not None:
+                            fds[channel] = fd
+                if len(fds) == len(ports):
+                    break
+                if time.monotonic() - started > 60 or not await self._async_is_alive():
+                    for fd in fds.values():
+                        os.close(fd)
+                    raise RuntimeError("the kernel did not open its sockets")
+                await asyncio.sleep(0.01)
+            self.socket_fds = fds
+
+        def unpin_sockets(self):
+            for fd in (self.socket_fds or {}).values():
+                os.close(fd)
+            self.socket_fds = None
+
+        def _make_url(self, channel):
+            if self.socket_fds is not None:
+                return f"ipc:///proc/self/fd/{self.socket_fds[channel]}"
+            return super()._make_url(channel)
+
+        def client(self, **kwargs):
+            kc = super().client(**kwargs)
+            kc._make_url = self._make_url
+            return kc
+
+        async def _async_is_alive(self):
+            if self.kernel_gone is not None and self.kernel_gone():
+                return False
+            return await super()._async_is_alive()
+
+        is_alive = _async_is_alive
 
     return BoxManager
 
@@ -367,13 +444,15 @@ _ACTIVE = {}
 
 
 def _end_active():
-    from . import sandbox
+    from . import cgroup, sandbox
 
     box = dict(_ACTIVE)
     _ACTIVE.clear()
     sandbox.end_all(box.get("uid"), box.get("pgid"))
+    cgroup.remove(box.get("groups"))
     if box.get("folder"):
         sandbox.remove_folder(box["folder"])
+    sandbox.release_uid(box.get("uid"))
 
 
 def _write_state(path, remove=None):
@@ -393,9 +472,10 @@ def sweep_state(path):
     """End and remove what a runner that is no longer alive left (read from its state file).
 
     Safe to call on any state file: a runner that is still alive is left alone, and only
-    the sandbox user id and the kernel folder it recorded are touched.
+    the sandbox user id, the kernel folder and the control groups it recorded are touched.
+    Never raises: what cannot be removed now is tried again by the next sweep.
     """
-    from . import sandbox
+    from . import cgroup, sandbox
 
     state = read_json(path)
     if not isinstance(state, dict):
@@ -403,21 +483,24 @@ def sweep_state(path):
     try:
         os.kill(int(state.get("pid")), 0)
         return None  # still running: not ours to sweep
-    except (ProcessLookupError, TypeError, ValueError):
+    except (ProcessLookupError, TypeError, ValueError, OverflowError):
         pass
     except PermissionError:
         return None
+    gone = True
     uid = state.get("uid")
-    if isinstance(uid, int) and sandbox.UID_BASE <= uid < sandbox.UID_BASE + 5000:
+    if isinstance(uid, int) and sandbox.UID_BASE <= uid < sandbox.UID_BASE + sandbox.UID_COUNT:
         sandbox.end_all(uid, None)
+    groups = [g for g in state.get("groups") or () if isinstance(g, str) and cgroup.is_ours(g)]
+    gone = cgroup.remove(groups) and gone
     folder = state.get("folder")
     if (
         isinstance(folder, str)
         and os.path.basename(folder).startswith(sandbox.FOLDER_PREFIX)
         and os.path.dirname(folder) == tempfile.gettempdir()
     ):
-        sandbox.remove_folder(folder)
-    return _remove_quietly(path)
+        gone = sandbox.remove_folder(folder) and gone
+    return _remove_quietly(path) if gone else None
 
 
 def _remove_quietly(path):

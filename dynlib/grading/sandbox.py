@@ -21,15 +21,21 @@
 ('/tmp/box', False)
 """
 
+import ctypes
+import fcntl
 import functools
 import os
+import platform
 import pwd
 import resource
 import shutil
 import signal
+import stat
 import subprocess
 import sys
 import tempfile
+
+from . import cgroup
 
 DEFAULTS = {
     "memory_mb": 2048,  # address space of the kernel
@@ -37,9 +43,10 @@ DEFAULTS = {
     "file_mb": 16,  # largest file the kernel may write
     "processes": 64,  # processes and threads of the sandbox user (root only)
     "open_files": 256,
+    "folder_mb": 64,  # the kernel's folder and its /tmp, /dev/shm, /var/tmp and /run together (box)
 }
 UID_BASE = 61000
-SCRATCH_MB = 16  # size of each private tmpfs: /tmp, /dev/shm, /var/tmp, /run
+UID_COUNT = 5000
 FOLDER_PREFIX = "dynlib-grade-"
 
 
@@ -67,6 +74,7 @@ def kernel_env(folder):
 
 
 _picked = [0]
+_claims = {}  # uid -> the fd of its locked claim file, while this runner uses it
 _support = {}
 
 
@@ -118,11 +126,31 @@ def _reachable_by_others(path):
         path = parent
 
 
+def _claims_folder():
+    """The root-only folder where a sandbox uid is claimed by a lock on its file."""
+    for base in ("/run", tempfile.gettempdir()):
+        folder = os.path.join(base, "dynlib-grade-uids")
+        try:
+            os.mkdir(folder, 0o700)
+        except FileExistsError:
+            pass
+        except OSError:
+            continue
+        info = os.lstat(folder)
+        if stat.S_ISDIR(info.st_mode) and info.st_uid == 0 and not info.st_mode & 0o077:
+            return folder
+    raise OSError("no root-only folder to claim sandbox user ids in")
+
+
 def pick_uid():
-    """A user id that no account uses and no process runs as (root only), else None.
+    """A user id that no account uses, no process runs as, and no other runner holds (root
+    only), else None. Release it with :func:`release_uid` once its kernel has ended.
 
     A fresh id per kernel: processes left over from an earlier submission (a fork bomb's
-    children being reaped) must not count against the next kernel's process limit.
+    children being reaped) must not count against the next kernel's process limit. An id is
+    claimed by an exclusive ``flock`` on its file in a root-only folder, held by the runner for
+    as long as the kernel lives, so no two runners (of one batch or of two) use it at once;
+    the claim ends with the runner, even when it is killed.
     """
     if not capabilities()["own_user"]:
         return None
@@ -132,24 +160,114 @@ def pick_uid():
             busy.add(os.stat(f"/proc/{pid}").st_uid)
         except OSError:
             continue
-    for _ in range(5000):
+    folder = _claims_folder()
+    for _ in range(UID_COUNT):
         _picked[0] += 1
-        uid = UID_BASE + (os.getpid() * 31 + _picked[0]) % 5000
-        if uid in busy:
+        uid = UID_BASE + (os.getpid() * 31 + _picked[0]) % UID_COUNT
+        if uid in busy or uid in _claims:
             continue
         try:
             pwd.getpwuid(uid)
+            continue
         except KeyError:
-            return uid
+            pass
+        fd = os.open(os.path.join(folder, str(uid)), os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW | os.O_CLOEXEC, 0o600)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(fd)
+            continue
+        if any(_owner(pid) == uid for pid in os.listdir("/proc")):  # started while we looked
+            os.close(fd)
+            continue
+        _claims[uid] = fd
+        return uid
     return None
 
 
-def make_folder(uid):
+def _owner(pid):
+    try:
+        return os.stat(f"/proc/{pid}").st_uid
+    except OSError:
+        return None
+
+
+def release_uid(uid):
+    """End this runner's claim on ``uid`` (after every process of it has ended)."""
+    fd = _claims.pop(uid, None)
+    if fd is not None:
+        os.close(fd)
+
+
+def make_folder(uid, boxed=False, limits=None):
+    """The kernel's place: a new 0700 folder ``F`` (root's when boxed, else ``uid``'s), and
+    ``F/home``, the kernel's own folder (``uid``'s), returned as (F, F/home).
+
+    Boxed, ``F`` is a tmpfs of ``folder_mb`` (the kernel's folder and its scratch space as a
+    whole, charged to the box's memory group too): it also holds the folders shown in the box
+    as :data:`SCRATCH`, and it is dropped whole by :func:`remove_folder`, whatever its shape.
+    """
+    limits = {**DEFAULTS, **(limits or {})}
     folder = tempfile.mkdtemp(prefix=FOLDER_PREFIX)
     os.chmod(folder, 0o700)
-    if uid is not None:
+    if boxed:
+        size = int(limits["folder_mb"]) * 2**20
+        try:
+            mount("tmpfs", folder, "tmpfs", MS_NOSUID | MS_NODEV, f"size={size},mode=0700,uid=0,gid=0")
+        except OSError:
+            pass  # a machine that lets root make namespaces but not mounts: a plain folder, uncapped
+        for path, mode in SCRATCH.items():
+            inside = os.path.join(folder, _scratch_name(path))
+            os.mkdir(inside)
+            os.chmod(inside, mode)
+    elif uid is not None:
         os.chown(folder, uid, uid)
-    return folder
+    home = os.path.join(folder, "home")
+    os.mkdir(home, 0o700)
+    if uid is not None:
+        os.chown(home, uid, uid)
+    return folder, home
+
+
+def _scratch_name(path):
+    return "scratch" + path.replace("/", "-")
+
+
+MS_NOSUID, MS_NODEV, MS_REC, MS_PRIVATE, MNT_DETACH = 2, 4, 16384, 1 << 18, 2
+
+
+def mount(source, target, kind, flags, options):
+    """mount(2), raising OSError."""
+    words = [w.encode() if w else None for w in (source, target, kind, options)]
+    if _libc().mount(words[0], words[1], words[2], flags, words[3]):
+        err = ctypes.get_errno()
+        raise OSError(err, f"mount {target}: {os.strerror(err)}")
+
+
+def private_mounts():
+    """Give the calling process (the runner) a mount namespace of its own, nothing shared with
+    the machine's: the kernels' tmpfs folders then exist for it and its boxes only, and vanish
+    with it, even if it is killed. Returns whether that worked (else they are the machine's,
+    and a later sweep unmounts what a killed runner left)."""
+    if _libc().unshare(0x00020000) != 0:  # CLONE_NEWNS
+        return False
+    mount(None, "/", None, MS_REC | MS_PRIVATE, None)
+    return True
+
+
+@functools.cache
+def _libc():
+    return ctypes.CDLL(None, use_errno=True)
+
+
+_KEYCTL = {"x86_64": 250, "aarch64": 219, "i686": 288, "armv7l": 311, "ppc64le": 250, "s390x": 280}
+
+
+def new_session_keyring():
+    """Join a new, empty session keyring (``keyctl(KEYCTL_JOIN_SESSION_KEYRING, NULL)``), so
+    the kernel cannot see the keys of whoever started the grader. Returns whether it could."""
+    number = _KEYCTL.get(platform.machine())
+    return number is not None and _libc().syscall(number, 1, None) >= 0
 
 
 def give(path, uid):
@@ -176,8 +294,9 @@ SYSTEM_ROOTS = {
     "usr",
     "var",
 }
-# Writable scratch places every program expects; each is a fresh, empty, capped tmpfs.
-SCRATCH = ("/tmp", "/dev/shm", "/var/tmp", "/run")
+# Writable scratch places every program expects, with their modes: each is a fresh, empty
+# folder of the kernel's tmpfs (make_folder), so all of them count against one size cap.
+SCRATCH = {"/tmp": 0o1777, "/dev/shm": 0o1777, "/var/tmp": 0o1777, "/run": 0o755}
 
 
 def _outermost(paths):
@@ -211,14 +330,19 @@ def needed_paths(folder):
     return os.path.realpath(folder), read_only
 
 
-def box_command(uid, folder, hide=()):
+def box_command(uid, place, hide=(), seccomp_fd=None):
     """The ``bwrap`` + ``setpriv`` words put before the kernel's command line.
 
-    Mounts are made in order, a later one over an earlier one: system folders read-only,
-    the scratch tmpfs, the needed paths, then an empty tmpfs over each folder in ``hide``,
-    then the needed paths that lie inside a hidden folder once more. ``setpriv`` then
-    drops to ``uid`` with no groups, no capabilities and no way to regain privileges.
+    ``place`` is :func:`make_folder`'s pair (F, F/home). Mounts are made in order, a later one
+    over an earlier one: system folders read-only, the scratch folders (F's own), the needed
+    paths, then an empty tmpfs over each folder in ``hide`` that lies inside something shown
+    (the others are not in the box at all, so their names are not either), then the needed
+    paths that lie inside a hidden folder once more. ``seccomp_fd`` (a pipe holding
+    :func:`dynlib.grading.syscalls.bpf`) makes ``bwrap`` install the system call filter.
+    ``setpriv`` then drops to ``uid`` with no groups, no capabilities and no way to regain
+    privileges.
     """
+    folder, home = place
     words = [
         capabilities()["bwrap"] or "bwrap",
         "--die-with-parent",
@@ -230,6 +354,9 @@ def box_command(uid, folder, hide=()):
         "--hostname",
         "sandbox",
     ]
+    if seccomp_fd is not None:
+        words += ["--seccomp", str(seccomp_fd)]
+    shown = []
     for name in sorted(os.listdir("/")):
         path = "/" + name
         if name not in SYSTEM_ROOTS or name in ("dev", "proc", "run"):
@@ -238,22 +365,24 @@ def box_command(uid, folder, hide=()):
             words += ["--symlink", os.readlink(path), path]
         elif os.path.isdir(path):
             words += ["--ro-bind", path, path]
+            shown.append(path)
     words += ["--dev", "/dev", "--proc", "/proc"]
-    size = str(SCRATCH_MB * 2**20)
     for path in SCRATCH:
         if os.path.isdir(path) and not os.path.islink(path):
-            words += ["--perms", "0755" if path == "/run" else "1777", "--size", size, "--tmpfs", path]
+            words += ["--bind", os.path.join(folder, _scratch_name(path)), path]
     words += ["--perms", "1777", "--dir", "/run/lock"]
-    own, read_only = needed_paths(folder)
+    own, read_only = needed_paths(home)
     binds = [["--ro-bind", p, p] for p in read_only] + [["--bind", own, own]]
     system = [os.path.join("/", n) for n in SYSTEM_ROOTS]
     for parent in _parents([own, *read_only]):
-        shown = parent in system + list(SCRATCH) or (_inside(parent, system) and not _inside(parent, SCRATCH))
-        if not shown:  # bwrap would make it, mode 0700: the kernel's user could not pass through
+        seen = parent in system + list(SCRATCH) or (_inside(parent, system) and not _inside(parent, SCRATCH))
+        if not seen:  # bwrap would make it, mode 0700: the kernel's user could not pass through
             words += ["--perms", "0755", "--dir", parent]
     for bind in binds:
         words += bind
+    shown += [p for p in read_only]
     hidden = _outermost([os.path.realpath(p) for p in hide if os.path.isdir(p) and os.path.realpath(p) != "/"])
+    hidden = [p for p in hidden if any(p == s or _inside(p, [s]) for s in shown)]
     for path in hidden:
         words += ["--perms", "0755", "--size", "65536", "--tmpfs", path]
     for bind in binds:
@@ -273,6 +402,31 @@ def box_command(uid, folder, hide=()):
         "--",
     ]
     return words
+
+
+def open_socket(folder, name, uid):
+    """A descriptor (``O_PATH``) of the Unix socket ``name`` in ``folder``, or None unless it is
+    a socket owned by ``uid``, reached by no symbolic link (neither ``folder`` nor ``name``).
+
+    >>> open_socket("/", "no-such-socket", 0) is None
+    True
+    """
+    flags = os.O_PATH | os.O_NOFOLLOW | os.O_CLOEXEC
+    try:
+        parent = os.open(folder, flags | os.O_DIRECTORY)
+    except OSError:
+        return None
+    try:
+        fd = os.open(name, flags, dir_fd=parent)
+    except OSError:
+        return None
+    finally:
+        os.close(parent)
+    info = os.fstat(fd)
+    if not stat.S_ISSOCK(info.st_mode) or info.st_uid != uid:
+        os.close(fd)
+        return None
+    return fd
 
 
 def options_through_pipe(words):
@@ -348,10 +502,13 @@ def apply_limits(uid, limits):
         resource.setrlimit(which, (value, value))
 
 
-def preexec(uid, limits, connection_file):
-    """The function Popen runs in the kernel's process (or its ``bwrap``) just before exec."""
+def preexec(uid, limits, connection_file, groups=None):
+    """The function Popen runs in the kernel's process (or its ``bwrap``) just before exec:
+    join the box's control groups, a new empty session keyring, and apply the limits."""
 
     def apply():
+        cgroup.join(groups)
+        new_session_keyring()
         apply_limits(uid, limits)
         if uid is not None:
             os.chown(connection_file, uid, uid)
@@ -384,4 +541,18 @@ def end_all(uid, pgid):
 
 
 def remove_folder(folder):
-    shutil.rmtree(folder, ignore_errors=True)
+    """Remove a kernel's folder, whatever its shape (any depth, any names, any modes); never
+    raises. A tmpfs is unmounted first (MNT_DETACH: nothing it holds is walked at all); what
+    is left is removed by ``rm -rf --one-file-system``, which walks any depth without
+    following a symbolic link. Returns whether the folder is gone."""
+    if os.path.ismount(folder):
+        _libc().umount2(folder.encode(), MNT_DETACH)
+    if os.path.lexists(folder):
+        subprocess.run(
+            ["rm", "-rf", "--one-file-system", "--", folder],
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            check=False,
+        )
+    return not os.path.lexists(folder)

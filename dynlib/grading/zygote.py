@@ -67,10 +67,11 @@ OPTIONAL = {"cgroup"}
 # The box's command while the zygote starts the kernel: `python -I -S -c HOLDER FD NAMES`. It
 # writes the box's namespaces NAMES on FD, then reads the kernel's PID (in the box) from stdin and returns
 # when that process has ended (a pidfd becomes readable then, parent or not).
-HOLDER = """import os, select, sys
+HOLDER = """import ctypes, os, select, sys
 ready, names = int(sys.argv[1]), sys.argv[2].split(",")
 os.write(ready, (" ".join(f"{n}:{os.stat('/proc/self/ns/' + n).st_ino}" for n in names) + "\\n").encode())
 os.close(ready)
+ctypes.CDLL(None).prctl(4, 0, 0, 0, 0)  # PR_SET_DUMPABLE 0: the kernel may not read our memory
 line = sys.stdin.readline().strip()
 if not line.isdigit():
     sys.exit(1)
@@ -165,16 +166,17 @@ class Zygote:
         return self.proc.poll() is None
 
     def start_kernel(self, request):
-        """Ask for a kernel in the box described by ``request``; return its PID in the box."""
+        """Ask for a kernel in the box described by ``request``; return its PID in the box and
+        on the machine."""
         try:
             self.proc.stdin.write((json.dumps(request) + "\n").encode())
             self.proc.stdin.flush()
         except OSError:
             raise ZygoteError("the zygote is not running") from None
         reply = self._reply(timeout=TIMEOUT)
-        if "pid" not in reply:
+        if "pid" not in reply or "host_pid" not in reply:
             raise ZygoteError(reply.get("error", "no answer from the zygote"))
-        return reply["pid"]
+        return reply["pid"], reply["host_pid"]
 
     def _reply(self, timeout):
         fd = self.proc.stdout.fileno()
@@ -212,6 +214,7 @@ class WarmStart:
         self.info_r, self.info_w = os.pipe()
         self.ready_r, self.ready_w = os.pipe()
         self.hold_r, self.hold_w = os.pipe()
+        self.kernel_fd = None
         self.pass_fds = (self.info_w, self.ready_w)
 
     def box_words(self, words):
@@ -228,12 +231,18 @@ class WarmStart:
         except (ValueError, KeyError, TypeError):
             raise ZygoteError("bwrap did not report the box") from None
         namespaces = parse_namespaces(read_report(self.ready_r, end="\n"))
-        pid = zygote.start_kernel({**request, "box": box, "ns": namespaces})
+        pid, host_pid = zygote.start_kernel({**request, "box": box, "ns": namespaces})
+        self.kernel_fd = os.pidfd_open(host_pid)
         os.write(self.hold_w, f"{pid}\n".encode())
         self._close("hold_w")
 
+    def kernel_gone(self):
+        """Whether the kernel has ended: seen by the runner itself, since the kernel may have
+        stopped its holder (same user), which then never sees it end nor ends the box."""
+        return self.kernel_fd is not None and bool(select.select([self.kernel_fd], [], [], 0)[0])
+
     def close(self):
-        self._close("info_r", "info_w", "ready_r", "ready_w", "hold_r", "hold_w")
+        self._close("info_r", "info_w", "ready_r", "ready_w", "hold_r", "hold_w", "kernel_fd")
 
     def _close(self, *names):
         for name in names:
@@ -250,6 +259,10 @@ def _serve():
     for module in PRELOAD:
         __import__(module)
     _warm_printing()
+    from . import sandbox, syscalls
+
+    syscalls.available()  # imports libseccomp's binding once, for every kernel
+    sandbox.new_session_keyring()  # not the runner's: its kernels each join a new one anyway
     if threading.active_count() != 1 or len(os.listdir("/proc/self/task")) != 1:
         _say({"error": "the zygote has threads after its imports, so it cannot fork safely"})
         return 1
@@ -262,7 +275,8 @@ def _serve():
             pass
         try:
             request = json.loads(line)
-            _say({"pid": _spawn(request, (root.st_dev, root.st_ino))})
+            pid, host_pid = _spawn(request, (root.st_dev, root.st_ino))
+            _say({"pid": pid, "host_pid": host_pid})
         except (ZygoteError, OSError, ValueError, KeyError, TypeError) as err:
             _say({"error": f"{type(err).__name__}: {err}"[:300]})
     return 0
@@ -293,18 +307,23 @@ def _reap():
 
 
 def _spawn(request, host_root):
-    """Fork the child that enters the box and forks the kernel; return the kernel's PID in
-    the box (the kernel writes it on a pipe), or raise ZygoteError with the child's reason."""
+    """Fork the child that joins the box's control groups, enters the box and forks the kernel;
+    return the kernel's PID in the box and on the machine (the kernel and the child write them
+    on a pipe), or raise ZygoteError with the child's reason."""
     read_fd, write_fd = os.pipe()
     pid = os.fork()
     if pid == 0:
         code = 1
         try:
             os.close(read_fd)
+            from . import cgroup
+
+            cgroup.join(request.get("groups"))  # before the box: its /sys is read-only
             _enter_box(request, host_root)
             kernel = os.fork()
             if kernel == 0:
                 _become_kernel(request, write_fd)  # never returns
+            os.write(write_fd, f"host {kernel}\n".encode())
             os.close(write_fd)
             os.waitpid(kernel, 0)
             code = 0
@@ -317,12 +336,29 @@ def _spawn(request, host_root):
             os._exit(code)
     os.close(write_fd)
     try:
-        words = read_report(read_fd).split(maxsplit=1)
+        report = read_report(read_fd)
     finally:
         os.close(read_fd)
-    if len(words) == 2 and words[0] == "pid" and words[1].isdigit():
-        return int(words[1])
-    raise ZygoteError(words[1] if len(words) == 2 else "the kernel did not start")
+    return parse_started(report)
+
+
+def parse_started(report):
+    """(PID in the box, PID on the machine) from the lines ``pid N`` and ``host N`` written by
+    the kernel and by its parent (in either order); raise ZygoteError with any error line.
+
+    >>> parse_started("host 4242\npid 3\n")
+    (3, 4242)
+    """
+    found = {}
+    for line in report.splitlines():
+        words = line.split(maxsplit=1)
+        if words and words[0] == "error":
+            raise ZygoteError(words[1] if len(words) == 2 else "the kernel did not start")
+        if len(words) == 2 and words[1].isdigit():
+            found[words[0]] = int(words[1])
+    if "pid" not in found or "host" not in found:
+        raise ZygoteError("the kernel did not start")
+    return found["pid"], found["host"]
 
 
 def _enter_box(request, host_root):
@@ -353,7 +389,7 @@ def _become_kernel(request, report_fd):
     """In the box: report the PID, shed every file, limit and privilege, and run the kernel."""
     code = 1
     try:
-        os.write(report_fd, f"pid {os.getpid()}".encode())
+        os.write(report_fd, f"pid {os.getpid()}\n".encode())
         null = os.open("/dev/null", os.O_RDWR)
         for fd in (0, 1, 2):
             os.dup2(null, fd)
@@ -364,20 +400,39 @@ def _become_kernel(request, report_fd):
         from . import kernel, sandbox
 
         uid, folder = int(request["uid"]), request["folder"]
+        if not sandbox.new_session_keyring():
+            raise PermissionError("the kernel could not leave the zygote's keyring")
         sandbox.apply_limits(uid, request.get("limits", {}))
         drop_privileges(uid)
+        if request.get("seccomp"):
+            from . import syscalls
+
+            syscalls.load()
         os.chdir(folder)
         os.environ.clear()
         os.environ.update(sandbox.kernel_env(folder))
         sys.path.insert(0, folder)  # as for `python -m ...` started in the folder
-        if "numpy.random" in sys.modules:  # a fresh kernel seeds NumPy from the OS, so must a fork
-            sys.modules["numpy.random"].seed()
+        fresh_random_state()
         kernel.main(["-f", request["connection_file"], "--IPKernelApp.parent_handle=0"])
         code = 0
     except BaseException:  # noqa: BLE001 - whatever happens, never return into the zygote
         pass
     finally:
         os._exit(code)
+
+
+def fresh_random_state():
+    """Seed Python's, SymPy's and NumPy's random generators from the OS, as a kernel started by
+    exec seeds them: a fork would otherwise draw the zygote's sequence, the same in every
+    kernel. (The hash seed of str and bytes cannot be changed in a running interpreter: every
+    string keeps the hash it has; it is the zygote's, drawn at random when it starts.)"""
+    import random
+
+    random.seed()
+    if "sympy.core.random" in sys.modules:
+        sys.modules["sympy.core.random"].seed()
+    if "numpy.random" in sys.modules:
+        sys.modules["numpy.random"].seed()
 
 
 def drop_privileges(uid):
