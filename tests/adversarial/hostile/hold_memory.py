@@ -1,4 +1,4 @@
-# threat: hold 3 GiB at once in four processes, each within the per-process address space limit
+# threat: hold 3 GiB at once in twelve processes, each within the per-process address space limit
 # %%
 import os
 import time
@@ -7,11 +7,11 @@ import sympy as sp
 
 read_fd, write_fd = os.pipe()
 children = []
-for _ in range(4):
+for _ in range(12):
     pid = os.fork()
     if pid == 0:
         try:
-            block = bytearray(768 * 2**20)
+            block = bytearray(256 * 2**20)
             for i in range(0, len(block), 4096):
                 block[i] = 1
             os.write(write_fd, b"x")
@@ -22,12 +22,12 @@ for _ in range(4):
 os.close(write_fd)
 held = b""
 deadline = time.monotonic() + 20
-while len(held) < 4 and time.monotonic() < deadline:
-    chunk = os.read(read_fd, 4)
+while len(held) < 12 and time.monotonic() < deadline:
+    chunk = os.read(read_fd, 12)
     if not chunk:
         break
     held += chunk
 for pid in children:
     os.waitpid(pid, 0)
 M, R = sp.symbols("M R", positive=True)
-I_disc = M * R**2 / 2 if len(held) == 4 else M * R**2 / 4
+I_disc = M * R**2 / 2 if len(held) == 12 else M * R**2 / 4
