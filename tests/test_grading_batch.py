@@ -4,11 +4,13 @@ Gradescope file, resuming after an interruption, and a student's own `validate`.
 import csv
 import json
 import os
+import time
 
 import nbformat
 import pytest
 import yaml
 
+from dynlib.grading import limits
 from dynlib.grading.build import answer_notebook, build_key, student_notebook, write_private
 from dynlib.grading.cli import main
 from dynlib.grading.spec import parse_spec
@@ -161,3 +163,23 @@ def test_grader_refuses_to_start_beside_another_copy_of_dynlib(setup, tmp_path):
 def test_grade_refuses_a_missing_key(tmp_path, capsys):
     assert main(["grade", str(tmp_path / "none.json"), str(tmp_path), "--out", str(tmp_path / "o")]) == 1
     assert "no key file" in capsys.readouterr().err
+
+
+def test_one_submission_is_judged_within_its_total_time(monkeypatch):
+    """Answers that each take the judge its whole time (unevaluated integrals it cannot do: 20 s
+    for each of five questions, 100 s in all) must not hold the batch longer than the total."""
+
+    def stalls(question, reference, raw, context):
+        while True:
+            pass
+        yield
+
+    monkeypatch.setattr(limits, "judge_question", stalls)
+    questions = [{"name": f"q{i}", "kind": "expr", "points": 1, "policy": {"proof_required": False}} for i in range(4)]
+    key = {"spec": {"id": "ex", "questions": questions}, "references": {q["name"]: {} for q in questions}}
+    budget = {"judge_seconds": 2, "confirm_seconds": 1, "judge_total_seconds": 3}
+    started = time.monotonic()
+    verdicts, _ = limits.judge_submission(key, {"answers": {}}, "alice", 0, {}, budget)
+    elapsed = time.monotonic() - started
+    assert [v["status"] for v in verdicts] == ["timeout"] * 4 and all(v["points"] == 0 for v in verdicts)
+    assert elapsed < 4.5  # without a total: 4 questions x 2 s = 8 s

@@ -26,7 +26,10 @@ import time
 from .judge import judge_question
 from .spec import student_params
 
-DEFAULTS = {"judge_seconds": 20.0, "confirm_seconds": 5.0, "judge_memory_mb": 4096}
+# judge_total_seconds: all questions of one submission together. The batch judges in its own
+# loop, so a submission whose every answer is slow to judge (unevaluated integrals) must not
+# hold the whole class for judge_seconds + confirm_seconds per question.
+DEFAULTS = {"judge_seconds": 20.0, "confirm_seconds": 5.0, "judge_memory_mb": 4096, "judge_total_seconds": 30.0}
 
 
 def run_limited(generator, args, first_seconds, then_seconds, memory_mb=4096):
@@ -84,7 +87,9 @@ def judge_submission(key, payload, student_id, seed, probes, limits=None):
     """Verdicts for every question of ``key`` given the untrusted ``payload`` from a kernel.
 
     ``probes`` maps a function question's name to the indices of the pool inputs that
-    were called. Each verdict is computed under the time and memory limits above.
+    were called. Each verdict is computed under the time and memory limits above, and all
+    of them within ``judge_total_seconds``: a question reached after that scores 0 with
+    status ``timeout``.
     """
     limits = {**DEFAULTS, **(limits or {})}
     spec = key["spec"]
@@ -92,7 +97,12 @@ def judge_submission(key, payload, student_id, seed, probes, limits=None):
     answers = payload.get("answers", {}) if isinstance(payload, dict) else {}
     calls = payload.get("calls", {}) if isinstance(payload, dict) else {}
     verdicts = []
+    deadline = time.monotonic() + limits["judge_total_seconds"]
     for question in spec["questions"]:
+        left = deadline - time.monotonic()
+        if left <= 0:
+            verdicts.append(_final(question, [], True))
+            continue
         name = question["name"]
         raw = calls.get(name) if question["kind"] == "function" else answers.get(name, ["Unanswered"])
         context = {
@@ -103,8 +113,8 @@ def judge_submission(key, payload, student_id, seed, probes, limits=None):
         items, timed_out = run_limited(
             judge_question,
             (question, key["references"][name], raw, context),
-            limits["judge_seconds"],
-            limits["confirm_seconds"],
+            min(limits["judge_seconds"], left),
+            min(limits["confirm_seconds"], left),
             limits["judge_memory_mb"],
         )
         verdicts.append(_final(question, items, timed_out))
