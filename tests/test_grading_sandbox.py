@@ -176,3 +176,21 @@ def test_fallback_without_own_user_still_grades(tmp_path, monkeypatch):
     result, seen = run_probe(tmp_path)
     assert result["sandbox"]["own_user"] is False
     assert seen["leak"] == 0 and seen["limits"] == [1536 * 2**20, 8 * 2**20]
+
+
+DRAW = """
+import random, numpy, sympy, sympy.core.random
+draws = sympy.Symbol(f"{random.random()} {sympy.core.random.rng.random()} {numpy.random.random()}")
+"""
+
+
+@pytest.mark.skipif(not BOXED, reason="needs root and bubblewrap (bwrap)")
+def test_each_kernel_forked_from_one_zygote_draws_its_own_random_numbers(tmp_path):
+    path = tmp_path / "draw.ipynb"
+    nbformat.write(nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(DRAW)]), str(path))
+    seen = []
+    for _ in range(2):
+        result = runner.run({"notebook": str(path), "names": ["draws"]})
+        assert result["status"] == "ok" and result["sandbox"]["warm"] is True, result
+        seen.append(result["payload"]["answers"]["draws"][1].split())
+    assert all(first != second for first, second in zip(*seen)), seen  # Python's, SymPy's, NumPy's

@@ -229,8 +229,14 @@ class Batch:
             run = {"status": "not graded", "message": message, "payload": None, "cells": [], "timings": {}}
             try:
                 return self.finish(student, path, None, probes, run)
+            except Exception as again:  # noqa: BLE001 - e.g. a full disk: said, and the batch goes on
+                self.log(printable(f"{student}: not even that could be written ({type(again).__name__}: {again})"))
+                return {"student": printable(student), "score": 0, "max_score": 0, "status": "not graded"}
             finally:
-                self.drop_job_files(job)
+                try:
+                    self.drop_job_files(job)
+                except OSError:
+                    pass
 
     def sweep(self):
         """End and remove what runners killed earlier left behind (their state files say what),

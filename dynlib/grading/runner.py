@@ -557,6 +557,10 @@ def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     cap = DEFAULTS["runner_memory_mb"] * 2**20
     resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
+    if os.geteuid() == 0:
+        from . import sandbox
+
+        sandbox.private_mounts()  # the kernels' tmpfs folders then end with this runner, even killed
     signal.signal(signal.SIGTERM, _on_sigterm)
     if argv[:1] != ["--serve"]:
         run_job_file(argv[0])

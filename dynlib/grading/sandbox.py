@@ -1,20 +1,24 @@
 """The box a submission's kernel runs in: its folder, environment, user and limits.
 
 - a fresh private folder holding only the submission's code and the public spec;
-- a scrubbed environment (no variables of the grader's, HOME inside the folder);
+- a scrubbed environment (no variables of the grader's, HOME inside the folder), and a new,
+  empty session keyring;
 - resource limits: address space, CPU seconds, file size, open files, processes;
-- when the grader runs as root (Linux): a user id of its own, unused by anyone else, so
-  the kernel cannot read root's 0600 files nor touch other kernels, and every process it
-  leaves behind can be found and ended by that id;
+- when the grader runs as root (Linux): a user id of its own, unused by anyone else and
+  claimed by a lock (:func:`pick_uid`), so the kernel cannot read root's 0600 files nor
+  touch other kernels, and every process it leaves behind can be found and ended by that id;
 - when the grader runs as root and Debian's ``bubblewrap`` (``bwrap``) is installed: the
   kernel starts inside ``bwrap`` (:func:`box_command`), in private mount, PID, network,
   IPC and UTS namespaces. It sees the system folders read-only, its own folder, the
   virtual environment, the Python installation and the ``dynlib`` package; nothing else
   (no /root, /home, /work, /srv, /opt, nor the key, sources, submissions and results
   folders named in ``hide``); empty private /tmp, /dev/shm, /var/tmp and /run (with
-  /run/lock) of capped size; no network (it talks to the runner over Unix sockets in
-  its folder); only its own processes (PID namespace). When the runner ends or dies,
-  ``bwrap`` ends every process of the namespace (``--die-with-parent``).
+  /run/lock) that are, with its own folder, one tmpfs of ``folder_mb`` (:func:`make_folder`);
+  no network (it talks to the runner over Unix sockets in its folder, reached by checked
+  descriptors: :func:`open_socket`); only its own processes (PID namespace); the system
+  call filter of :mod:`dynlib.grading.syscalls`; one memory and process cap for the whole
+  box (:mod:`dynlib.grading.cgroup`). When the runner ends or dies, ``bwrap`` ends every
+  process of the namespace (``--die-with-parent``).
 
 >>> env = kernel_env("/tmp/box")
 >>> env["HOME"], "PYTHONPATH" in env
