@@ -231,7 +231,13 @@ class Batch:
                 return self.finish(student, path, None, probes, run)
             except Exception as again:  # noqa: BLE001 - e.g. a full disk: said, and the batch goes on
                 self.log(printable(f"{student}: not even that could be written ({type(again).__name__}: {again})"))
-                return {"student": printable(student), "score": 0, "max_score": 0, "status": "not graded"}
+                return {
+                    "student": printable(student),
+                    "score": 0,
+                    "max_score": 0,
+                    "status": "not graded",
+                    "timings": {},
+                }
             finally:
                 try:
                     self.drop_job_files(job)
