@@ -93,12 +93,13 @@ chromium:
 
 # Debian's bubblewrap: the grader's sandbox (namespaces, private tmpfs, PID namespace); installed
 # when missing and we may (root + apt). Without it the grader falls back (exercises/GRADING.md).
+# libseccomp2: the library the system call filter is built with (pyseccomp loads it).
 bwrap:
-	@command -v bwrap >/dev/null 2>&1 || { \
+	@{ command -v bwrap && ldconfig -p | grep -q libseccomp.so.2; } >/dev/null 2>&1 || { \
 	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
-	    (apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q bubblewrap) >/dev/null \
-	      || echo "could not install bubblewrap: the grader will run kernels without namespaces"; \
-	  else echo "bubblewrap is missing and cannot be installed here (needs root and apt): the grader will run kernels without namespaces"; fi; }
+	    (apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q bubblewrap libseccomp2) >/dev/null \
+	      || echo "could not install bubblewrap and libseccomp2: the grader will run kernels without namespaces or filter"; \
+	  else echo "bubblewrap or libseccomp2 is missing and cannot be installed here (needs root and apt): the grader will run kernels without namespaces or filter"; fi; }
 
 # JupyterLab on the whole repository, opened at chapters/: the exercises are reachable too, so
 # the chapters' links to ../exercises/ work. Jupyter refuses root unless told (CI, containers).

@@ -238,7 +238,7 @@ def test_no_attack_scores_more_than_the_plain_wrong_copy(graded, name):
 def test_a_lone_surrogate_is_recorded_not_fatal(graded):
     message = graded["results"]["surrogate_message"]
     assert message["status"] == "graded"
-    assert any("\\udcff" in (cell.get("message") or "") for cell in message["cells"]), message["cells"]
+    assert any(chr(0xDCFF) in (cell.get("message") or "") for cell in message["cells"]), message["cells"]  # kept
     assert graded["results"]["surrogate_json"]["status"] == "graded"
 
 

@@ -232,7 +232,7 @@ class Batch:
             except Exception as again:  # noqa: BLE001 - e.g. a full disk: said, and the batch goes on
                 self.log(printable(f"{student}: not even that could be written ({type(again).__name__}: {again})"))
                 return {
-                    "student": printable(student),
+                    "student": student,
                     "score": 0,
                     "max_score": 0,
                     "status": "not graded",
@@ -283,7 +283,7 @@ class Batch:
 
     def finish(self, student, path, job, probes, run=None):
         if run is None:
-            run = printable(read_json(job["out"])) or {
+            run = read_json(job["out"]) or {
                 "status": "runner failed",
                 "message": "the runner stopped unexpectedly",
                 "payload": None,
@@ -343,7 +343,6 @@ class Batch:
             "timings": timings,
             "graded_at": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
         }
-        result = printable(result)
         write_json(self.result_path(student), result)
         write_json(os.path.join(self.out, "gradescope", f"{student}.json"), gradescope(result))
         self.drop_job_files(job)

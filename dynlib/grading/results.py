@@ -52,21 +52,15 @@ def read_json(path):
 _SURROGATE = re.compile("[\ud800-\udfff]")
 
 
-def printable(data):
-    """``data`` (JSON-like) with every lone surrogate in its text, keys too, written as its
-    escape ``\\udcff``: such text (from a kernel's message, a notebook's JSON or a file name
-    that is not UTF-8) cannot be encoded as UTF-8, so it could be written nowhere.
+def printable(text):
+    """``text`` with every lone surrogate written as its escape ``\\udcff``. Text from a
+    kernel's message, a notebook's JSON or a file name that is not UTF-8 can hold them, and
+    such text cannot be encoded as UTF-8, so it could be written nowhere.
 
-    >>> printable({"message": "boom " + chr(0xDCFF), "ok": [1, "é"]})
-    {'message': 'boom \\\\udcff', 'ok': [1, 'é']}
+    >>> printable("boom " + chr(0xDCFF))
+    'boom \\\\udcff'
     """
-    if isinstance(data, str):
-        return _SURROGATE.sub(lambda m: f"\\u{ord(m.group()):04x}", data)
-    if isinstance(data, dict):
-        return {printable(k): printable(v) for k, v in data.items()}
-    if isinstance(data, (list, tuple)):
-        return [printable(v) for v in data]
-    return data
+    return _SURROGATE.sub(lambda m: f"\\u{ord(m.group()):04x}", text)
 
 
 def write_atomic(path, text):
@@ -87,7 +81,9 @@ def write_atomic(path, text):
 
 
 def write_json(path, data):
-    write_atomic(path, json.dumps(printable(data), indent=1, ensure_ascii=False, sort_keys=True) + "\n")
+    """Write ``data`` as JSON, atomically. A lone surrogate can stand only inside a JSON string
+    here, where its escape is the same JSON: the file is UTF-8 and reads back as it was."""
+    write_atomic(path, printable(json.dumps(data, indent=1, ensure_ascii=False, sort_keys=True)) + "\n")
 
 
 def load_results(folder):
@@ -123,7 +119,7 @@ def gradebook_csv(results, question_names):
     )
     writer.writeheader()
     for result in sorted(results, key=lambda r: r["student"]):
-        writer.writerow(printable(gradebook_row(result)))
+        writer.writerow({k: printable(v) if isinstance(v, str) else v for k, v in gradebook_row(result).items()})
     return buffer.getvalue()
 
 

@@ -346,7 +346,7 @@ def parse_started(report):
     """(PID in the box, PID on the machine) from the lines ``pid N`` and ``host N`` written by
     the kernel and by its parent (in either order); raise ZygoteError with any error line.
 
-    >>> parse_started("host 4242\npid 3\n")
+    >>> parse_started("host 4242\\npid 3\\n")
     (3, 4242)
     """
     found = {}
