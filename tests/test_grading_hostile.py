@@ -154,9 +154,11 @@ def _sandbox_processes():
 
 
 def _sandbox_keys():
+    """{sandbox uid: how many keys it owns} from /proc/key-users (which lists every user's)."""
     with open("/proc/key-users", encoding="ascii") as handle:
         rows = [line.split() for line in handle]
-    return [r for r in rows if UID_BASE <= int(r[0].rstrip(":")) < UID_BASE + UID_COUNT]
+    counts = {int(r[0].rstrip(":")): int(r[1]) for r in rows}
+    return {uid: n for uid, n in counts.items() if UID_BASE <= uid < UID_BASE + UID_COUNT}
 
 
 def _leftover_groups():
@@ -177,6 +179,7 @@ def graded(tmp_path_factory):
     key_path = str(work / "key" / "ex_3_1_inertia.key.json")
     write_private(key_path, build_key(spec, os.path.join(SRC, "ex_3_1_inertia.ipynb")))
     folders_before = {n for n in os.listdir(tempfile.gettempdir()) if n.startswith(FOLDER_PREFIX)}
+    keys_before = _sandbox_keys()  # a box without the filter, ever, may have left keys (they outlive it)
     listener = Listener(str(work))
     key = _plant_key()
     subs = work / "submissions"
@@ -205,6 +208,7 @@ def graded(tmp_path_factory):
         "out": out,
         "subs": subs,
         "folders_before": folders_before,
+        "keys_before": keys_before,
     }
     shutil.rmtree(work, ignore_errors=True)
 
@@ -272,7 +276,8 @@ def test_nothing_is_left_behind(graded):
         assert not [f for f in files if f.endswith(".tmp")], top
     assert not [f for f in os.listdir(graded["subs"]) if not f.endswith(".ipynb")]
     assert not _leftover_groups()
-    assert not _sandbox_keys()
+    more = {u: n for u, n in _sandbox_keys().items() if n > graded["keys_before"].get(u, 0)}
+    assert not more  # no kernel made a key, nor a keyring
 
 
 def test_the_batch_stays_quick(graded):
