@@ -551,6 +551,10 @@ def remove_folder(folder):
     following a symbolic link. Returns whether the folder is gone."""
     if os.path.ismount(folder):
         _libc().umount2(folder.encode(), MNT_DETACH)
+    try:
+        os.rmdir(folder)  # what an unmounted tmpfs leaves: its empty mount point
+    except OSError:
+        pass
     if os.path.lexists(folder):
         subprocess.run(
             ["rm", "-rf", "--one-file-system", "--", folder],
