@@ -154,8 +154,7 @@ def pick_uid():
     children being reaped) must not count against the next kernel's process limit. An id is
     claimed by an exclusive ``flock`` on its file in a root-only folder, held by the runner for
     as long as the kernel lives, so no two runners (of one batch or of two) use it at once;
-    the claim ends with the runner, even when it is killed. (Processes a killed runner's kernel
-    left are seen by the scan of /proc: they were there before the claim ended.)
+    the claim ends with the runner, even when it is killed.
     """
     if not capabilities()["own_user"]:
         return None
@@ -182,9 +181,19 @@ def pick_uid():
         except BlockingIOError:
             os.close(fd)
             continue
+        if any(_owner(pid) == uid for pid in os.listdir("/proc")):  # started while we looked
+            os.close(fd)
+            continue
         _claims[uid] = fd
         return uid
     return None
+
+
+def _owner(pid):
+    try:
+        return os.stat(f"/proc/{pid}").st_uid
+    except OSError:
+        return None
 
 
 def release_uid(uid):
