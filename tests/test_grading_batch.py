@@ -10,7 +10,7 @@ import nbformat
 import pytest
 import yaml
 
-from dynlib.grading import limits
+from dynlib.grading import batch, limits
 from dynlib.grading.build import answer_notebook, build_key, student_notebook, write_private
 from dynlib.grading.cli import main
 from dynlib.grading.spec import parse_spec
@@ -183,3 +183,30 @@ def test_one_submission_is_judged_within_its_total_time(monkeypatch):
     elapsed = time.monotonic() - started
     assert [v["status"] for v in verdicts] == ["timeout"] * 4 and all(v["points"] == 0 for v in verdicts)
     assert elapsed < 4.5  # without a total: 4 questions x 2 s = 8 s
+
+
+def test_a_result_that_cannot_be_made_is_that_students_status_and_the_batch_goes_on(setup, tmp_path, monkeypatch):
+    subs, out = tmp_path / "subs", tmp_path / "out"
+    subs.mkdir()
+    notebook = answer_notebook(setup["blank"], {}, student_id="x")
+    for name in (b"carol", b"dave\xff"):  # the second file name is not UTF-8
+        nbformat.write(notebook, os.fsdecode(os.path.join(os.fsencode(subs), name + b".ipynb")))
+    judge = batch.judge_submission
+
+    def breaks_for_carol(key, payload, student, *rest):
+        if student == "carol":
+            raise RuntimeError("the judge broke " + chr(0xDCFF))
+        return judge(key, payload, student, *rest)
+
+    monkeypatch.setattr(batch, "judge_submission", breaks_for_carol)
+    said = []
+    batch.Batch(setup["key"], str(subs), str(out), jobs=1, log=said.append).run()
+    carol, dave = result({"out": out}, "carol"), result({"out": out}, "dave\\udcff")
+    assert carol["status"] == "not graded" and carol["score"] == 0
+    assert "'carol'" in carol["message"] and "RuntimeError" in carol["message"]
+    assert dave["status"] == "graded", dave["message"]
+    assert dave["student"] == "dave\\udcff"  # the id of a name that is not UTF-8: its escape
+    with open(out / "gradebook.csv", encoding="utf-8") as handle:
+        assert [row["student"] for row in csv.DictReader(handle)] == ["carol", "dave\\udcff"]
+    assert all(line.encode("utf-8") for line in said)  # every log line can be printed
+    assert not [name for _, _, files in os.walk(out) for name in files if name.endswith(".tmp")]

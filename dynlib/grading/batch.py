@@ -52,7 +52,9 @@ PROBES = 8
 def find_submissions(folder):
     """(student id, list of that student's notebook paths) pairs, sorted by student id.
 
-    Hidden names (``.ipynb_checkpoints``, ``.DS_Store``, ...) are skipped. A student
+    A file name that is not UTF-8 gives the student id its :func:`printable` form (``dave\\udcff``
+    for the bytes ``dave\\xff``), which can be hashed, written and shown; the paths stay as they
+    are. Hidden names (``.ipynb_checkpoints``, ``.DS_Store``, ...) are skipped. A student
     folder's notebooks are the ``*.ipynb`` files directly in it; the list may hold none
     (an empty folder) or several (a problem the batch reports, never resolves).
     """
@@ -62,10 +64,10 @@ def find_submissions(folder):
         if name.startswith("."):
             continue
         if name.endswith(".ipynb") and os.path.isfile(path):
-            found.setdefault(name[: -len(".ipynb")], []).append(path)
+            found.setdefault(printable(name[: -len(".ipynb")]), []).append(path)
         elif os.path.isdir(path):
             inside = sorted(n for n in os.listdir(path) if n.endswith(".ipynb") and not n.startswith("."))
-            found.setdefault(name, []).extend(
+            found.setdefault(printable(name), []).extend(
                 os.path.join(path, n) for n in inside if os.path.isfile(os.path.join(path, n))
             )
     return sorted((student, sorted(paths)) for student, paths in found.items())
@@ -137,8 +139,8 @@ class Batch:
             "files": {f"{self.spec['id']}.public.json": public},
             "limits": self.limits,
             "hide": hide,
-            "out": os.path.join(work, f"{student}.run.json"),
-            "state": os.path.join(work, f"{student}.state.json"),
+            "out": os.path.join(work, f"{_work_name(student)}.run.json"),
+            "state": os.path.join(work, f"{_work_name(student)}.state.json"),
         }, probes
 
     def result_path(self, student):
@@ -360,6 +362,17 @@ class Batch:
         ]
         names = [q["name"] for q in self.spec["questions"]]
         write_atomic(os.path.join(self.out, "gradebook.csv"), gradebook_csv(results, names))
+
+
+def _work_name(student):
+    """The name of a student's job files: ASCII whatever the student id is, and one of its own
+    for each student.
+
+    >>> _work_name("alice")
+    'alice-2bd806c9'
+    """
+    ascii_part = "".join(c if c.isascii() and (c.isalnum() or c in "-_.") else "_" for c in student)[:40]
+    return f"{ascii_part}-{hashlib.sha256(student.encode()).hexdigest()[:8]}"
 
 
 def _explain_unanswered(verdict, cells):
