@@ -21,7 +21,7 @@ ROOT = "/sys/fs/cgroup"
 PREFIX = "dynlib-grade-"
 
 
-def own_groups(text=None):
+def own_groups(text: str | None = None) -> dict[str, str]:
     """{controller ('' for cgroup v2): path} of the calling process, from /proc/self/cgroup."""
     if text is None:
         with open("/proc/self/cgroup", encoding="ascii") as handle:
@@ -53,7 +53,7 @@ def _places(name):
     return None
 
 
-def create(uid, memory_mb, processes):
+def create(uid: int, memory_mb: int, processes: int) -> list[str] | None:
     """Make the group of ``uid``'s box; return its folders (one per hierarchy), or None when
     this machine does not let us (every folder made so far is removed again)."""
     places = _places(f"{PREFIX}{uid}")
@@ -78,14 +78,14 @@ def create(uid, memory_mb, processes):
     return made
 
 
-def join(folders, pid=None):
+def join(folders: list[str] | None, pid: int | None = None) -> None:
     """Move process ``pid`` (default: the caller) into each of ``folders``; its children follow."""
     for folder in folders or ():
         with open(os.path.join(folder, "cgroup.procs"), "w", encoding="ascii") as handle:
             handle.write(str(pid or os.getpid()))
 
 
-def remove(folders, seconds=2.0):
+def remove(folders: list[str] | None, seconds: float = 2.0) -> bool:
     """Remove ``folders`` once their processes are gone (they may take a moment to exit after
     SIGKILL); return whether all are gone. Never raises."""
     deadline = time.monotonic() + seconds
@@ -105,7 +105,7 @@ def remove(folders, seconds=2.0):
     return not left
 
 
-def is_ours(folder):
+def is_ours(folder: str) -> bool:
     """Whether ``folder`` is a box's group this module made (a state file names it)."""
     real = os.path.realpath(folder)
     return real.startswith(ROOT + os.sep) and os.path.basename(real).startswith(PREFIX)

@@ -52,7 +52,7 @@ def read_json(path):
 _SURROGATE = re.compile("[\ud800-\udfff]")
 
 
-def printable(text):
+def printable(text: str) -> str:
     """``text`` with every lone surrogate written as its escape ``\\udcff``. Text from a
     kernel's message, a notebook's JSON or a file name that is not UTF-8 can hold them, and
     such text cannot be encoded as UTF-8, so it could be written nowhere.

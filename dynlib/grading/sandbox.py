@@ -146,7 +146,7 @@ def _claims_folder():
     raise OSError("no root-only folder to claim sandbox user ids in")
 
 
-def pick_uid():
+def pick_uid() -> int | None:
     """A user id that no account uses, no process runs as, and no other runner holds (root
     only), else None. Release it with :func:`release_uid` once its kernel has ended.
 
@@ -196,14 +196,14 @@ def _owner(pid):
         return None
 
 
-def release_uid(uid):
+def release_uid(uid: int | None) -> None:
     """End this runner's claim on ``uid`` (after every process of it has ended)."""
     fd = _claims.pop(uid, None)
     if fd is not None:
         os.close(fd)
 
 
-def make_folder(uid, boxed=False, limits=None):
+def make_folder(uid: int | None, boxed: bool = False, limits: dict | None = None) -> tuple[str, str]:
     """The kernel's place: a new 0700 folder ``F`` (root's when boxed, else ``uid``'s), and
     ``F/home``, the kernel's own folder (``uid``'s), returned as (F, F/home).
 
@@ -240,7 +240,7 @@ def _scratch_name(path):
 MS_NOSUID, MS_NODEV, MS_REC, MS_PRIVATE, MNT_DETACH = 2, 4, 16384, 1 << 18, 2
 
 
-def mount(source, target, kind, flags, options):
+def mount(source: str | None, target: str, kind: str | None, flags: int, options: str | None) -> None:
     """mount(2), raising OSError."""
     words = [w.encode() if w else None for w in (source, target, kind, options)]
     if _libc().mount(words[0], words[1], words[2], flags, words[3]):
@@ -248,7 +248,7 @@ def mount(source, target, kind, flags, options):
         raise OSError(err, f"mount {target}: {os.strerror(err)}")
 
 
-def private_mounts():
+def private_mounts() -> bool:
     """Give the calling process (the runner) a mount namespace of its own, nothing shared with
     the machine's: the kernels' tmpfs folders then exist for it and its boxes only, and vanish
     with it, even if it is killed. Returns whether that worked (else they are the machine's,
@@ -267,7 +267,7 @@ def _libc():
 _KEYCTL = {"x86_64": 250, "aarch64": 219, "i686": 288, "armv7l": 311, "ppc64le": 250, "s390x": 280}
 
 
-def new_session_keyring():
+def new_session_keyring() -> bool:
     """Join a new, empty session keyring (``keyctl(KEYCTL_JOIN_SESSION_KEYRING, NULL)``), so
     the kernel cannot see the keys of whoever started the grader. Returns whether it could."""
     number = _KEYCTL.get(platform.machine())
@@ -334,7 +334,7 @@ def needed_paths(folder):
     return os.path.realpath(folder), read_only
 
 
-def box_command(uid, place, hide=(), seccomp_fd=None):
+def box_command(uid: int, place: tuple[str, str], hide=(), seccomp_fd: int | None = None) -> list[str]:
     """The ``bwrap`` + ``setpriv`` words put before the kernel's command line.
 
     ``place`` is :func:`make_folder`'s pair (F, F/home). Mounts are made in order, a later one
@@ -408,7 +408,7 @@ def box_command(uid, place, hide=(), seccomp_fd=None):
     return words
 
 
-def open_socket(folder, name, uid):
+def open_socket(folder: str, name: str, uid: int) -> int | None:
     """A descriptor (``O_PATH``) of the Unix socket ``name`` in ``folder``, or None unless it is
     a socket owned by ``uid``, reached by no symbolic link (neither ``folder`` nor ``name``).
 
@@ -544,7 +544,7 @@ def end_all(uid, pgid):
     os.waitpid(pid, 0)
 
 
-def remove_folder(folder):
+def remove_folder(folder: str) -> bool:
     """Remove a kernel's folder, whatever its shape (any depth, any names, any modes); never
     raises. A tmpfs is unmounted first (MNT_DETACH: nothing it holds is walked at all); what
     is left is removed by ``rm -rf --one-file-system``, which walks any depth without

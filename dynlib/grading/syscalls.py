@@ -75,7 +75,7 @@ NAMESPACE_FLAGS = (
 )
 
 
-def available():
+def available() -> bool:
     """Whether libseccomp and its Python binding are installed (the filter can be built)."""
     try:
         import pyseccomp  # noqa: F401
@@ -100,7 +100,7 @@ def _build():
 
 
 @functools.cache
-def bpf():
+def bpf() -> bytes:
     """The compiled filter (classic BPF, as ``bwrap --seccomp`` reads it), built once."""
     with tempfile.TemporaryFile() as handle:
         _build().export_bpf(handle)
@@ -108,7 +108,7 @@ def bpf():
         return handle.read()
 
 
-def bpf_pipe():
+def bpf_pipe() -> int:
     """A pipe's read end holding :func:`bpf`, for ``bwrap --seccomp FD`` (the caller closes it)."""
     program = bpf()
     read_fd, write_fd = os.pipe()
@@ -119,6 +119,6 @@ def bpf_pipe():
     return read_fd
 
 
-def load():
+def load() -> None:
     """Install the filter in the calling process (needs ``no_new_privs`` or root); for good."""
     _build().load()

@@ -342,7 +342,7 @@ def _spawn(request, host_root):
     return parse_started(report)
 
 
-def parse_started(report):
+def parse_started(report: str) -> tuple[int, int]:
     """(PID in the box, PID on the machine) from the lines ``pid N`` and ``host N`` written by
     the kernel and by its parent (in either order); raise ZygoteError with any error line.
 
@@ -421,7 +421,7 @@ def _become_kernel(request, report_fd):
         os._exit(code)
 
 
-def fresh_random_state():
+def fresh_random_state() -> None:
     """Seed Python's, SymPy's and NumPy's random generators from the OS, as a kernel started by
     exec seeds them: a fork would otherwise draw the zygote's sequence, the same in every
     kernel. (The hash seed of str and bytes cannot be changed in a running interpreter: every
