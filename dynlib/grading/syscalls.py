@@ -79,7 +79,7 @@ def available() -> bool:
     """Whether libseccomp and its Python binding are installed (the filter can be built)."""
     try:
         import pyseccomp  # noqa: F401
-    except (ImportError, OSError):
+    except (ImportError, OSError, RuntimeError):  # RuntimeError: the binding found no libseccomp
         return False
     return True
 
