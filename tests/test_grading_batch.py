@@ -4,11 +4,13 @@ Gradescope file, resuming after an interruption, and a student's own `validate`.
 import csv
 import json
 import os
+import time
 
 import nbformat
 import pytest
 import yaml
 
+from dynlib.grading import batch, limits
 from dynlib.grading.build import answer_notebook, build_key, student_notebook, write_private
 from dynlib.grading.cli import main
 from dynlib.grading.spec import parse_spec
@@ -161,3 +163,50 @@ def test_grader_refuses_to_start_beside_another_copy_of_dynlib(setup, tmp_path):
 def test_grade_refuses_a_missing_key(tmp_path, capsys):
     assert main(["grade", str(tmp_path / "none.json"), str(tmp_path), "--out", str(tmp_path / "o")]) == 1
     assert "no key file" in capsys.readouterr().err
+
+
+def test_one_submission_is_judged_within_its_total_time(monkeypatch):
+    """Answers that each take the judge its whole time (unevaluated integrals it cannot do: 20 s
+    for each of five questions, 100 s in all) must not hold the batch longer than the total."""
+
+    def stalls(question, reference, raw, context):
+        while True:
+            pass
+        yield
+
+    monkeypatch.setattr(limits, "judge_question", stalls)
+    questions = [{"name": f"q{i}", "kind": "expr", "points": 1, "policy": {"proof_required": False}} for i in range(4)]
+    key = {"spec": {"id": "ex", "questions": questions}, "references": {q["name"]: {} for q in questions}}
+    budget = {"judge_seconds": 2, "confirm_seconds": 1, "judge_total_seconds": 3}
+    started = time.monotonic()
+    verdicts, _ = limits.judge_submission(key, {"answers": {}}, "alice", 0, {}, budget)
+    elapsed = time.monotonic() - started
+    assert [v["status"] for v in verdicts] == ["timeout"] * 4 and all(v["points"] == 0 for v in verdicts)
+    assert elapsed < 4.5  # without a total: 4 questions x 2 s = 8 s
+
+
+def test_a_result_that_cannot_be_made_is_that_students_status_and_the_batch_goes_on(setup, tmp_path, monkeypatch):
+    subs, out = tmp_path / "subs", tmp_path / "out"
+    subs.mkdir()
+    notebook = answer_notebook(setup["blank"], {}, student_id="x")
+    for name in (b"carol", b"dave\xff"):  # the second file name is not UTF-8
+        nbformat.write(notebook, os.fsdecode(os.path.join(os.fsencode(subs), name + b".ipynb")))
+    judge = batch.judge_submission
+
+    def breaks_for_carol(key, payload, student, *rest):
+        if student == "carol":
+            raise RuntimeError("the judge broke " + chr(0xDCFF))
+        return judge(key, payload, student, *rest)
+
+    monkeypatch.setattr(batch, "judge_submission", breaks_for_carol)
+    said = []
+    batch.Batch(setup["key"], str(subs), str(out), jobs=1, log=said.append).run()
+    carol, dave = result({"out": out}, "carol"), result({"out": out}, "dave\\udcff")
+    assert carol["status"] == "not graded" and carol["score"] == 0
+    assert "'carol'" in carol["message"] and "RuntimeError" in carol["message"]
+    assert dave["status"] == "graded", dave["message"]
+    assert dave["student"] == "dave\\udcff"  # the id of a name that is not UTF-8: its escape
+    with open(out / "gradebook.csv", encoding="utf-8") as handle:
+        assert [row["student"] for row in csv.DictReader(handle)] == ["carol", "dave\\udcff"]
+    assert all(line.encode("utf-8") for line in said)  # every log line can be printed
+    assert not [name for _, _, files in os.walk(out) for name in files if name.endswith(".tmp")]

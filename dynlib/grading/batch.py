@@ -32,7 +32,16 @@ from . import GRADER_VERSION
 from .budget import Limits
 from .keyed import batch_salt, probe_indices, student_seed
 from .limits import judge_submission
-from .results import gradebook_csv, gradescope, load_results, read_json, versions, write_atomic, write_json
+from .results import (
+    gradebook_csv,
+    gradescope,
+    load_results,
+    printable,
+    read_json,
+    versions,
+    write_atomic,
+    write_json,
+)
 from .runner import DEFAULTS as RUN_DEFAULTS
 from .runner import sweep_state
 from .sandbox import check_kernel_dynlib
@@ -45,7 +54,9 @@ PROBES = 8
 def find_submissions(folder):
     """(student id, list of that student's notebook paths) pairs, sorted by student id.
 
-    Hidden names (``.ipynb_checkpoints``, ``.DS_Store``, ...) are skipped. A student
+    A file name that is not UTF-8 gives the student id its :func:`printable` form (``dave\\udcff``
+    for the bytes ``dave\\xff``), which can be hashed, written and shown; the paths stay as they
+    are. Hidden names (``.ipynb_checkpoints``, ``.DS_Store``, ...) are skipped. A student
     folder's notebooks are the ``*.ipynb`` files directly in it; the list may hold none
     (an empty folder) or several (a problem the batch reports, never resolves).
     """
@@ -55,10 +66,10 @@ def find_submissions(folder):
         if name.startswith("."):
             continue
         if name.endswith(".ipynb") and os.path.isfile(path):
-            found.setdefault(name[: -len(".ipynb")], []).append(path)
+            found.setdefault(printable(name[: -len(".ipynb")]), []).append(path)
         elif os.path.isdir(path):
             inside = sorted(n for n in os.listdir(path) if n.endswith(".ipynb") and not n.startswith("."))
-            found.setdefault(name, []).extend(
+            found.setdefault(printable(name), []).extend(
                 os.path.join(path, n) for n in inside if os.path.isfile(os.path.join(path, n))
             )
     return sorted((student, sorted(paths)) for student, paths in found.items())
@@ -130,8 +141,8 @@ class Batch:
             "files": {f"{self.spec['id']}.public.json": public},
             "limits": self.limits,
             "hide": hide,
-            "out": os.path.join(work, f"{student}.run.json"),
-            "state": os.path.join(work, f"{student}.state.json"),
+            "out": os.path.join(work, f"{_work_name(student)}.run.json"),
+            "state": os.path.join(work, f"{_work_name(student)}.state.json"),
         }, probes
 
     def result_path(self, student):
@@ -191,7 +202,7 @@ class Batch:
                     for worker in finished:
                         (student, path, job, probes), elapsed = worker.take()
                         timing["runner"] += elapsed
-                        result = self.finish(student, path, job, probes)
+                        result = self.finish_safely(student, path, job, probes)
                         for part in ("start", "execute", "judge"):
                             timing[part] += result["timings"].get(part, 0.0)
                         self.log(self.report(result))
@@ -206,18 +217,51 @@ class Batch:
 
     @staticmethod
     def report(result):
-        return f"{result['student']}: {result['score']}/{result['max_score']} ({result['status']})"
+        return printable(f"{result['student']}: {result['score']}/{result['max_score']} ({result['status']})")
+
+    def finish_safely(self, student, path, job, probes):
+        """:meth:`finish`, and when that fails (nothing a submission sends may stop the batch),
+        the student's result with status ``not graded`` naming the student and the failure."""
+        try:
+            return self.finish(student, path, job, probes)
+        except Exception as err:  # noqa: BLE001 - one student's failure is that student's status
+            message = (
+                f"the grader could not grade or record the submission of {printable(student)!r} "
+                f"({type(err).__name__}: {printable(str(err))[:200]}); it is graded again next run"
+            )
+            self.log(message)
+            run = {"status": Status.NOT_GRADED, "message": message, "payload": None, "cells": [], "timings": {}}
+            try:
+                return self.finish(student, path, None, probes, run)
+            except Exception as again:  # noqa: BLE001 - e.g. a full disk: said, and the batch goes on
+                self.log(printable(f"{student}: not even that could be written ({type(again).__name__}: {again})"))
+                return {
+                    "student": student,
+                    "score": 0,
+                    "max_score": 0,
+                    "status": Status.NOT_GRADED,
+                    "timings": {},
+                }
+            finally:
+                try:
+                    self.drop_job_files(job)
+                except OSError:
+                    pass
 
     def sweep(self):
         """End and remove what runners killed earlier left behind (their state files say what),
-        and drop stale job files; results are never touched."""
+        and drop stale job files; results are never touched. Never raises: what cannot be
+        removed now is left for the next sweep, and the batch goes on."""
         work = os.path.join(self.out, ".work")
         for name in os.listdir(work):
             path = os.path.join(work, name)
-            if name.endswith(".state.json"):
-                sweep_state(path)
-            elif name.endswith((".job.json", ".run.json", ".tmp")) and not _Worker.live(work):
-                os.remove(path)
+            try:
+                if name.endswith(".state.json"):
+                    sweep_state(path)
+                elif name.endswith((".job.json", ".run.json", ".tmp")) and not _Worker.live(work):
+                    os.remove(path)
+            except Exception as err:  # noqa: BLE001 - a sweep must never stop a batch
+                self.log(printable(f"warning: could not clean up {path} ({type(err).__name__}: {err})"))
 
     def unrunnable(self, student, paths):
         """The result of a student who handed in no notebook, or several: 0, with a status naming them."""
@@ -305,10 +349,14 @@ class Batch:
         }
         write_json(self.result_path(student), result)
         write_json(os.path.join(self.out, "gradescope", f"{student}.json"), gradescope(result))
+        self.drop_job_files(job)
+        return result
+
+    @staticmethod
+    def drop_job_files(job):
         for leftover in (job["out"], job["out"][: -len(".run.json")] + ".job.json") if job else ():
             if os.path.exists(leftover):
                 os.remove(leftover)
-        return result
 
     def write_summaries(self):
         results = [
@@ -316,6 +364,17 @@ class Batch:
         ]
         names = [q["name"] for q in self.spec["questions"]]
         write_atomic(os.path.join(self.out, "gradebook.csv"), gradebook_csv(results, names))
+
+
+def _work_name(student):
+    """The name of a student's job files: ASCII whatever the student id is, and one of its own
+    for each student.
+
+    >>> _work_name("alice")
+    'alice-2bd806c9'
+    """
+    ascii_part = "".join(c if c.isascii() and (c.isalnum() or c in "-_.") else "_" for c in student)[:40]
+    return f"{ascii_part}-{hashlib.sha256(student.encode()).hexdigest()[:8]}"
 
 
 def _explain_unanswered(verdict, cells):

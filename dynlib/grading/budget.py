@@ -46,10 +46,14 @@ class Limits:
     file_mb: int = _limit(16, BOX)  # largest file the kernel may write
     processes: int = _limit(64, BOX)  # processes and threads of the sandbox user (root only)
     open_files: int = _limit(256, BOX)
+    folder_mb: int = _limit(64, BOX)  # the kernel's folder and its /tmp, /dev/shm, /var/tmp and /run together
     # judging one question (:mod:`~dynlib.grading.limits`)
     judge_seconds: float = _limit(20.0, JUDGE)  # until the numeric verdict
     confirm_seconds: float = _limit(5.0, JUDGE)  # then, for the symbolic one
     judge_memory_mb: int = _limit(4096, JUDGE)
+    # all questions of one submission together: the batch judges in its own loop, so a submission
+    # whose every answer is slow to judge (unevaluated integrals) must not hold the whole class
+    judge_total_seconds: float = _limit(30.0, JUDGE)
 
     @classmethod
     def of(cls, raw: "Mapping[str, float] | Limits | None") -> "Limits":

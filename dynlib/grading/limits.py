@@ -87,7 +87,9 @@ def judge_submission(key, payload, student_id, seed, probes, limits=None):
     """Verdicts for every question of ``key`` given the untrusted ``payload`` from a kernel.
 
     ``probes`` maps a function question's name to the indices of the pool inputs that
-    were called. Each verdict is computed under the time and memory limits above.
+    were called. Each verdict is computed under the time and memory limits above, and all
+    of them within ``judge_total_seconds``: a question reached after that scores 0 with
+    status ``timeout``.
     """
     limits = {**DEFAULTS, **(limits or {})}
     spec = key["spec"]
@@ -95,7 +97,12 @@ def judge_submission(key, payload, student_id, seed, probes, limits=None):
     answers = payload.get("answers", {}) if isinstance(payload, dict) else {}
     calls = payload.get("calls", {}) if isinstance(payload, dict) else {}
     verdicts = []
+    deadline = time.monotonic() + limits["judge_total_seconds"]
     for question in spec["questions"]:
+        left = deadline - time.monotonic()
+        if left <= 0:
+            verdicts.append(_final(question, [], True))
+            continue
         name = question["name"]
         raw = calls.get(name) if question["kind"] == "function" else answers.get(name, ["Unanswered"])
         context = {
@@ -106,8 +113,8 @@ def judge_submission(key, payload, student_id, seed, probes, limits=None):
         items, timed_out = run_limited(
             judge_question,
             (question, key["references"][name], raw, context),
-            limits["judge_seconds"],
-            limits["confirm_seconds"],
+            min(limits["judge_seconds"], left),
+            min(limits["confirm_seconds"], left),
             limits["judge_memory_mb"],
         )
         verdicts.append(_final(question, items, timed_out))

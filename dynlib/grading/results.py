@@ -15,6 +15,7 @@ import io
 import json
 import os
 import platform
+import re
 import tempfile
 from importlib import metadata
 
@@ -49,18 +50,41 @@ def read_json(path):
         return None
 
 
+_SURROGATE = re.compile("[\ud800-\udfff]")
+
+
+def printable(text: str) -> str:
+    """``text`` with every lone surrogate written as its escape ``\\udcff``. Text from a
+    kernel's message, a notebook's JSON or a file name that is not UTF-8 can hold them, and
+    such text cannot be encoded as UTF-8, so it could be written nowhere.
+
+    >>> printable("boom " + chr(0xDCFF))
+    'boom \\\\udcff'
+    """
+    return _SURROGATE.sub(lambda m: f"\\u{ord(m.group()):04x}", text)
+
+
 def write_atomic(path, text):
+    """Write ``text`` to ``path`` through a temporary file beside it and a rename; the
+    temporary file never outlives a failure."""
     folder = os.path.dirname(os.path.abspath(path))
     os.makedirs(folder, exist_ok=True)
+    data = text.encode("utf-8")  # fails here, before any file exists, on text that cannot be written
     fd, tmp = tempfile.mkstemp(dir=folder, suffix=".tmp")
-    with os.fdopen(fd, "w", encoding="utf-8") as handle:
-        handle.write(text)
-    os.chmod(tmp, 0o600)
-    os.replace(tmp, path)
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(data)
+        os.chmod(tmp, 0o600)
+        os.replace(tmp, path)
+    except BaseException:
+        os.remove(tmp)
+        raise
 
 
 def write_json(path, data):
-    write_atomic(path, json.dumps(data, indent=1, ensure_ascii=False, sort_keys=True) + "\n")
+    """Write ``data`` as JSON, atomically. A lone surrogate can stand only inside a JSON string
+    here, where its escape is the same JSON: the file is UTF-8 and reads back as it was."""
+    write_atomic(path, printable(json.dumps(data, indent=1, ensure_ascii=False, sort_keys=True)) + "\n")
 
 
 def load_results(folder):
@@ -89,13 +113,14 @@ def gradebook_row(result):
 
 
 def gradebook_csv(results, question_names):
+    """The gradebook as CSV text (one row a student, sorted); its text is :func:`printable`."""
     buffer = io.StringIO()
     writer = csv.DictWriter(
         buffer, fieldnames=["student", *question_names, "total", "max", "status"], lineterminator="\n"
     )
     writer.writeheader()
     for result in sorted(results, key=lambda r: r["student"]):
-        writer.writerow(gradebook_row(result))
+        writer.writerow({k: printable(v) if isinstance(v, str) else v for k, v in gradebook_row(result).items()})
     return buffer.getvalue()
 
 

@@ -44,6 +44,7 @@ class Status(StrEnum):
     GRADED = "graded"
     SEVERAL_NOTEBOOKS = "several notebooks"
     NO_NOTEBOOK = "no notebook"
+    NOT_GRADED = "not graded"  # grading or recording it failed; graded again next run
 
 
 VERDICT = frozenset(
