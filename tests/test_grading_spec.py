@@ -114,8 +114,14 @@ def test_the_three_parts_take_their_limits_from_the_one_table():
         "file_mb": 16,
         "processes": 64,
         "open_files": 256,
+        "folder_mb": 64,
     }
-    assert limits.DEFAULTS == {"judge_seconds": 20.0, "confirm_seconds": 5.0, "judge_memory_mb": 4096}
+    assert limits.DEFAULTS == {
+        "judge_seconds": 20.0,
+        "confirm_seconds": 5.0,
+        "judge_memory_mb": 4096,
+        "judge_total_seconds": 30.0,
+    }
     assert {**runner.DEFAULTS, **sandbox.DEFAULTS, **limits.DEFAULTS} == {
         name: getattr(table, name) for name in table.__dataclass_fields__
     }
