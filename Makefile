@@ -30,6 +30,8 @@ $(NODE_STAMP): package.json package-lock.json
 book: $(STAMP) $(NODE_STAMP)
 	$(JB) build --quiet .
 	$(PY) tools/zh_edition.py build
+	@if command -v chromium >/dev/null 2>&1; then $(MAKE) --no-print-directory pdf; \
+	  else echo "Chromium is missing: no PDF of the book (make chromium, then make pdf)"; fi
 	@echo "The book is in _build/html/index.html"
 
 # The Chinese edition alone, into _build/html/zh (after translating: see CONTRIBUTING.md).
@@ -51,7 +53,7 @@ lint: $(STAMP)
 	$(VENV)/bin/ruff format --check .
 
 # Tests that need the built book (test-book builds it) are left to the later targets.
-AFTER_BOOK := tests/test_book_pages.py tests/test_search.py tests/test_lab.py tests/test_run_elsewhere.py
+AFTER_BOOK := tests/test_book_pages.py tests/test_search.py tests/test_lab.py tests/test_run_elsewhere.py tests/test_pdf.py
 
 test-lib: $(STAMP) $(NODE_STAMP) bwrap
 	$(PY) -m pytest -n $(JOBS) -q tests dynlib $(addprefix --ignore=,$(AFTER_BOOK))
@@ -73,8 +75,8 @@ book-english-strict: $(STAMP) $(NODE_STAMP)
 book-chinese-strict: $(STAMP) $(NODE_STAMP)
 	$(PY) tools/zh_edition.py build --strict
 
-test-browser: $(STAMP) chromium
-	$(PY) -m pytest -q tests/test_book_pages.py tests/test_search.py
+test-browser: $(STAMP) chromium poppler pdf
+	$(PY) -m pytest -q tests/test_book_pages.py tests/test_search.py tests/test_pdf.py
 
 # The notebooks live: in JupyterLab (headless Chromium), and under nbval in a new virtual
 # environment made only from the book's wheel and requirements (the chapters' one nbval run).
@@ -90,6 +92,23 @@ chromium:
 	    (apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q chromium fonts-noto-cjk) >/dev/null \
 	      || echo "could not install chromium: the browser check will be skipped"; \
 	  else echo "chromium is missing and cannot be installed here (needs root and apt): the browser check will be skipped"; fi; }
+
+# The book on paper: each edition printed by Chromium from the built HTML, joined into one PDF
+# with bookmarks (tools/book_pdf.py), in _build/html/pdf/ and _build/html/zh/pdf/ where the front
+# page links them. Builds the book first when it is not built.
+.PHONY: pdf poppler
+pdf: $(STAMP) $(NODE_STAMP) chromium
+	@test -f _build/html/book/preface.html -a -f _build/html/zh/book/preface.html \
+	  || $(MAKE) --no-print-directory book-english-strict book-chinese-strict
+	$(PY) tools/book_pdf.py _build/html
+
+# Debian's poppler-utils: tests/test_pdf.py reads the PDFs' text and renders sheets to pictures.
+poppler:
+	@command -v pdftoppm >/dev/null 2>&1 || { \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+	    (apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q poppler-utils) >/dev/null \
+	      || echo "could not install poppler-utils: the PDF test will be skipped"; \
+	  else echo "poppler-utils is missing and cannot be installed here (needs root and apt): the PDF test will be skipped"; fi; }
 
 # Debian's bubblewrap: the grader's sandbox (namespaces, private tmpfs, PID namespace); installed
 # when missing and we may (root + apt). Without it the grader falls back (exercises/GRADING.md).
