@@ -113,23 +113,31 @@ def text(edition):
     return _text(_pdf(edition))
 
 
-def test_every_heading_of_every_page_is_printed(edition, text):
-    printed = _squeezed(text)
-    missing = [
-        f"{docname}: {' … '.join(parts)}"
-        for docname in PAGES
-        for parts in _article(edition, docname).headings
-        if not all(_squeezed(part) in printed for part in parts)
-    ]
-    headings = sum(len(_article(edition, docname).headings) for docname in PAGES)
+def test_every_heading_of_every_page_is_printed_in_order(edition, text):
+    printed, cursor, missing, headings = _squeezed(text), 0, [], 0
+    for docname in PAGES:
+        for parts in _article(edition, docname).headings:
+            headings += 1
+            for part in parts:
+                found = printed.find(_squeezed(part), cursor)
+                if found < 0:
+                    missing.append(f"{docname}: {' … '.join(parts)}")
+                    break
+                cursor = found
     assert headings > 100, f"only {headings} headings found in the built pages: is the book built?"
-    assert not missing, f"{len(missing)} headings not in the {edition} PDF, first: {missing[:5]}"
+    assert not missing, f"{len(missing)} headings not in the {edition} PDF in reading order, first: {missing[:5]}"
+
+
+def _captions(edition):
+    """The parts' captions the edition's navigation shows (translated in the Chinese one)."""
+    front = (HTML / book_pdf.EDITIONS[edition][1] / "book" / "preface.html").read_text(encoding="utf-8")
+    return re.findall(r'class="caption-text">([^<]*)<', front)
 
 
 def test_the_chinese_edition_is_printed_in_chinese():
     printed = _squeezed(_text(_pdf("zh")))
-    for title in ("惯性张量", "勘误", "术语对照", "目录", "动画：此处印出"):
-        assert title in printed
+    for title in ("惯性张量", "勘误", "术语对照", "目录", "动画：此处印出", *_captions("zh")):
+        assert _squeezed(title) in printed
     # An English heading that the Chinese edition translates is not in its PDF.
     assert "Energiesandthe" not in printed
 
@@ -223,6 +231,21 @@ def test_every_sheet_after_the_contents_is_numbered(edition, text):
     contents = next(sheet for sheet, line in enumerate(last_lines) if line == "1")
     assert 1 <= contents <= 3, f"{contents} sheets before the one numbered 1"
     assert last_lines[contents:] == [str(n) for n in range(1, len(last_lines) - contents + 1)]
+
+
+def test_bookmarks_hold_every_part_and_page(edition):
+    from pypdf import PdfReader
+
+    reader = PdfReader(_pdf(edition))
+    top = [item.title for item in reader.outline if not isinstance(item, list)]
+    assert top[1:] == _captions(edition), f"top-level bookmarks of the {edition} PDF: {top}"
+    titles = []
+    for item in reader.outline:
+        if isinstance(item, list):
+            titles += [entry.title for entry in item if not isinstance(entry, list)]
+    for docname in PAGES[1:]:
+        heading = " ".join(_article(edition, docname).headings[0])
+        assert any(_squeezed(heading) == _squeezed(title) for title in titles), f"no bookmark for {heading!r}"
 
 
 def test_the_front_page_links_both_pdfs():

@@ -77,6 +77,21 @@ FIT_DISPLAYS = """() => {
         width: Math.round(width), column: Math.round(column)}));
     return {scaled, left};
 }"""
+# Whatever else would be cut at the margin: elements of the article reaching past its right edge
+# (a table, an output, a picture), even inside a scroll box, which paper does not have.
+PAST_THE_MARGIN = """() => {
+    const article = document.querySelector('article') || document.body;
+    const right = article.getBoundingClientRect().right;
+    const found = [];
+    for (const element of article.querySelectorAll('*')) {
+        if (element.closest('mjx-assistive-mml, .print-anchor-links')) continue;
+        const box = element.getBoundingClientRect();
+        if (box.width > 0 && box.right > right + 1)
+            found.push(`<${element.tagName.toLowerCase()} class="${element.className}">`
+                + ` by ${Math.round(box.right - right)} px`);
+    }
+    return found;
+}"""
 # Each animation shows its last frame, and its player's controls give way to a note.
 STILL_ANIMATIONS = """note => {
     const players = Array.from(document.querySelectorAll('.animation img[id^="_anim_img"]'));
@@ -152,6 +167,13 @@ def toc_pages(toc_path=ROOT / "_toc.yml"):
     return pages
 
 
+def part_captions(front_page):
+    """The parts' captions as an edition shows them in its navigation (the Chinese edition
+    translates them), in order, read from a built page ``front_page``."""
+    found = re.findall(r'class="caption-text">([^<]*)<', Path(front_page).read_text(encoding="utf-8"))
+    return [html.unescape(caption) for caption in found]
+
+
 def _serve(root):
     handler = functools.partial(_Quiet, directory=str(root))
     server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
@@ -212,6 +234,8 @@ async def _print_page(browser, base_url, edition, printed, fragments):
         errors = await page.locator("mjx-merror").count()
         if errors:
             printed.problems.append(f"{errors} formulas MathJax could not typeset")
+    for element in (await page.evaluate(PAST_THE_MARGIN))[:5]:
+        printed.problems.append(f"cut at the margin: {element}")
     printed.headings = await page.evaluate(HEADINGS)
     printed.pdf = await page.pdf(
         format="A4",
@@ -439,7 +463,10 @@ def build(html_root, editions=("en", "zh"), folders=("pdf", "zh/pdf")):
             if missing:
                 raise SystemExit(f"{edition_root}: pages not built: {missing}; run `make book` first")
             started = time.monotonic()
-            pages = [Printed(docname, caption) for docname, caption in toc_pages()]
+            english = list(dict.fromkeys(caption for _, caption in toc_pages() if caption))
+            shown = part_captions(edition_root / f"{toc_pages()[0][0]}.html")
+            captions = dict(zip(english, shown)) if len(shown) == len(english) else {}
+            pages = [Printed(docname, captions.get(caption, caption)) for docname, caption in toc_pages()]
             extras = asyncio.run(_print_edition(base_url, edition, pages, _linked_fragments(edition_root)))
             writer, _ = join(pages, extras, title, language, base_url, prefix)
             target = html_root / folders[0] / name
