@@ -58,8 +58,9 @@ COLUMN_PX = round((210 - MARGIN_MM["left"] - MARGIN_MM["right"]) / 25.4 * 96)
 PAGES_AT_ONCE = 2
 TIMEOUT_MS = 180_000
 
-# Scale down each display equation whose typeset content is wider than its container, then
-# report those still wider (which would be cut at the margin): [{tex, width, column}].
+# Scale down each display equation whose typeset content is wider than its container, and each
+# table that reaches past the article's edge, then report the equations still wider (cut at the margin):
+# {scaled: how many, left: [{tex, width, column}]}.
 FIT_DISPLAYS = """() => {
     const wide = () => Array.from(document.querySelectorAll('mjx-container[display="true"]')).map(box => {
         const range = document.createRange();
@@ -71,6 +72,17 @@ FIT_DISPLAYS = """() => {
     for (const {box, width, column} of wide()) {
         box.style.fontSize = `${Math.floor(1000 * column / width) / 10}%`;
         scaled++;
+    }
+    // A table whose cells cannot wrap (formulas) is zoomed out, padding and all, to the room
+    // between its left edge and the article's right one.
+    const article = document.querySelector('article') || document.body;
+    const right = article.getBoundingClientRect().right;
+    for (const table of article.querySelectorAll('table')) {
+        const box = table.getBoundingClientRect();
+        if (box.right > right + 0.5) {
+            table.style.zoom = Math.floor(1000 * (right - box.left) / box.width) / 1000;
+            scaled++;
+        }
     }
     const left = wide().map(({box, width, column}) => ({
         tex: (MathJax.startup.document.math.find(item => item.typesetRoot === box) || {math: ''}).math,
@@ -475,7 +487,7 @@ def build(html_root, editions=("en", "zh"), folders=("pdf", "zh/pdf")):
                 writer.write(handle)
             problems = [f"{printed.docname}: {problem}" for printed in pages for problem in printed.problems]
             summary = (
-                f"{len(writer.pages)} pages, {sum(p.scaled for p in pages)} wide equations scaled to fit, "
+                f"{len(writer.pages)} pages, {sum(p.scaled for p in pages)} wide equations or tables scaled to fit, "
                 f"{sum(p.animations for p in pages)} animations as still frames, {time.monotonic() - started:.0f} s"
             )
             results[edition] = (target, summary, problems)
