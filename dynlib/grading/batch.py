@@ -30,6 +30,7 @@ import time
 
 from . import GRADER_VERSION
 from .budget import Limits
+from .i18n import ENGLISH, normalize, notebook_language, translate
 from .keyed import batch_salt, probe_indices, student_seed
 from .limits import judge_submission
 from .results import gradebook_csv, gradescope, load_results, read_json, versions, write_atomic, write_json
@@ -85,7 +86,7 @@ def file_hash(path):
 
 
 class Batch:
-    def __init__(self, key_path, submissions, out, jobs=2, limits=None, seed=None, log=print):
+    def __init__(self, key_path, submissions, out, jobs=2, limits=None, seed=None, log=print, language=None):
         with open(key_path, encoding="utf-8") as handle:
             self.key = json.load(handle)
         self.key_path = os.path.abspath(key_path)
@@ -97,6 +98,8 @@ class Batch:
         self.seed = batch_salt(self.key, seed)  # refuses a key without a secret
         self.log = log
         self.spec = self.key["spec"]
+        # the feedback's language when a notebook carries no marker: --language, else the key's option
+        self.language = normalize(language) or normalize(self.key.get("language")) or ENGLISH
         check_kernel_dynlib()
         for sub in ("submissions", "gradescope", ".work"):
             os.makedirs(os.path.join(self.out, sub), exist_ok=True)
@@ -281,6 +284,9 @@ class Batch:
                 f"{student!r}; it was graded with the parameters of {student!r}"
             )
         timings = {**run.get("timings", {}), "judge": round(time.monotonic() - began, 3)}
+        language = notebook_language(path) or self.language
+        verdicts = [{**v, "feedback": [translate(m, language) for m in v["feedback"]]} for v in verdicts]
+        notes = [translate(note, language) for note in notes]
         result = {
             "student": student,
             "exercise": self.spec["id"],
@@ -290,7 +296,8 @@ class Batch:
             "score": round(sum(v["points"] for v in verdicts), 4),
             "max_score": sum(q["points"] for q in questions),
             "status": status,
-            "message": run.get("message"),
+            "message": translate(run.get("message"), language),
+            "language": language,
             "notes": notes,
             "questions": verdicts,
             "cells": run.get("cells", []),

@@ -13,6 +13,12 @@ grader decides that later, outside the notebook.
 I_disc: ✗ your answer uses m, expected M
 >>> check("I_disc", sp.Symbol("M") * sp.Symbol("R")**2 / 2)
 I_disc: ✓ a single expression in M, R (form only: correctness is decided when graded)
+
+The checker speaks the student's language (:func:`dynlib.grading.i18n.resolve`): an explicit
+``language``, else ``$DYNLIB_LANGUAGE``, else the marker of the notebook the kernel runs:
+
+>>> Checker(check.public, language="zh_CN")("I_disc", sp.Symbol("m") * sp.Symbol("R")**2 / 2)
+I_disc: ✗ 你的答案用了 m，应为 M
 """
 
 import json
@@ -23,6 +29,7 @@ from typing import Any
 
 from . import feedback as fb
 from .domain import Domain
+from .i18n import resolve, running_notebook, translate
 from .serialize import pack
 from .spec import load_spec_file, public_path, public_spec, student_params
 from .trees import TreeError, evaluate, fit_shape, has_op, parse, symbol_names
@@ -39,22 +46,23 @@ def public_sample(args: list[Mapping], seed: int = 0) -> list[list[float]]:
 class Checker:
     """The ``check`` object of one exercise notebook (``check = Checker.load("ex_3_1_inertia")``)."""
 
-    def __init__(self, public: Mapping):
+    def __init__(self, public: Mapping, language: str | None = None):
         self.public = public
         self.questions = {q["name"]: q for q in public["questions"]}
+        self.language = resolve(language, running_notebook())
 
     @classmethod
-    def load(cls, exercise_id: str, folder: str = ".") -> "Checker":
+    def load(cls, exercise_id: str, folder: str = ".", language: str | None = None) -> "Checker":
         """The checker of an exercise: from ``<id>.yaml`` beside the notebook (the instructor's
         source), else ``<id>.public.json`` beside it (as the grader places it), else the copy in
-        the package."""
+        the package; it speaks ``language`` (``"zh_CN"``, ``"en"``; by default the notebook's)."""
         source = os.path.join(folder, f"{exercise_id}.yaml")
         if os.path.exists(source):
-            return cls(public_spec(load_spec_file(source).to_dict()))
+            return cls(public_spec(load_spec_file(source).to_dict()), language)
         for path in (os.path.join(folder, f"{exercise_id}.public.json"), public_path(exercise_id)):
             if os.path.exists(path):
                 with open(path, encoding="utf-8") as handle:
-                    return cls(json.load(handle))
+                    return cls(json.load(handle), language)
         raise ValueError(f"exercise_id: no exercise {exercise_id!r} (is dynlib up to date?)")
 
     def params(self, student_id: str | None) -> dict:
@@ -67,23 +75,25 @@ class Checker:
         if not isinstance(student_id, str) or not student_id.strip():
             raise ValueError(f"STUDENT_ID: expected your student id as a string, got {student_id!r}")
         if student_id == PLACEHOLDER_ID:
-            print(
+            message = (
                 "STUDENT_ID is still the placeholder: these are sample values, not yours. "
                 "Set STUDENT_ID to your student id and run the notebook again."
             )
+            print(translate(message, self.language))
         return student_params(names, self.public["id"], student_id)
 
     def __call__(self, name: str, value: Any) -> None:
         question = self.questions.get(name)
         if question is None:
-            print(f"{name}: ✗ this exercise has no question called {name!r} (questions: {', '.join(self.questions)})")
+            text = f"this exercise has no question called {name!r} (questions: {', '.join(self.questions)})"
+            print(f"{name}: ✗ {translate(text, self.language)}")
             return
         if question["kind"] == "function":
             lines = check_function(question, value)
         else:
             lines = public_checks(question, pack(value))
         for good, text in lines:
-            print(f"{name}: {'✓' if good else '✗'} {text}")
+            print(f"{name}: {'✓' if good else '✗'} {translate(text, self.language)}")
 
 
 def check_function(question: Mapping, func: Any) -> list[tuple[bool, str]]:

@@ -1,9 +1,14 @@
 """The ``dynlib-grade`` command.
 
     dynlib-grade build [--src exercises/src] [--student exercises] [--key exercises/_key]
-    dynlib-grade grade KEY SUBMISSIONS --out RESULTS [--jobs 2] [--seed N] [--gradescope FILE]
-    dynlib-grade validate NOTEBOOK [--spec PUBLIC.json]
-    dynlib-grade gradescope KEY --out autograder.zip
+    dynlib-grade grade KEY SUBMISSIONS --out RESULTS [--jobs 2] [--seed N] [--gradescope FILE] [--language zh_CN]
+    dynlib-grade validate NOTEBOOK [--spec PUBLIC.json] [--language zh_CN]
+    dynlib-grade gradescope KEY --out autograder.zip [--language zh_CN]
+
+``--language`` (``en``, ``zh_CN``) is the language of what a student reads: for ``validate``
+by default the notebook's (its marker, :mod:`dynlib.grading.i18n`); for ``grade`` and
+``gradescope`` the language of the feedback on a notebook that carries no marker (a marked
+notebook's feedback is in its own language).
     dynlib-grade instructor-book [--toc _toc.yml] [--config _config.yml] [--out exercises/_instructor]
 
 Exit status: 0 on success; 1 when something could not be done (a message says what);
@@ -18,6 +23,7 @@ import os
 import sys
 from collections.abc import Mapping
 
+from .i18n import normalize, resolve, translate
 from .status import Status
 
 
@@ -72,7 +78,15 @@ def cmd_grade(args: argparse.Namespace) -> int:
             + "; see the security section of exercises/GRADING.md",
             file=sys.stderr,
         )
-    batch = Batch(args.key, args.submissions, args.out, jobs=args.jobs, limits=_limits(args), seed=args.seed)
+    batch = Batch(
+        args.key,
+        args.submissions,
+        args.out,
+        jobs=args.jobs,
+        limits=_limits(args),
+        seed=args.seed,
+        language=args.language,
+    )
     try:
         timing = batch.run()
     except Interrupted as err:
@@ -100,6 +114,11 @@ def cmd_validate(args: argparse.Namespace) -> int:
     from .runner import run
     from .sandbox import check_kernel_dynlib
 
+    language = resolve(args.language, args.notebook)
+
+    def say(mark, text):
+        print(f"{mark}{translate(text, language)}")
+
     spec_path = args.spec or _find_public_spec(args.notebook)
     if spec_path is None:
         print("dynlib-grade: cannot tell which exercise this notebook is; pass --spec", file=sys.stderr)
@@ -116,21 +135,22 @@ def cmd_validate(args: argparse.Namespace) -> int:
         "limits": _limits(args),
     }
     check_kernel_dynlib()
-    print(f"running {args.notebook} from top to bottom in a fresh kernel ...")
+    say("", f"running {args.notebook} from top to bottom in a fresh kernel ...")
     result = run(job)
     if result["status"] != Status.OK:
-        print(f"✗ the notebook could not be run: {result['status']} {result.get('message') or ''}")
+        say("✗ ", f"the notebook could not be run: {result['status']} {result.get('message') or ''}")
         return 1
     failed = [c for c in result["cells"] if c["status"] != Status.OK]
     for cell in failed:
-        print(f"✗ the cell starting {cell.get('line', '')!r} {describe_failure(cell)}")
+        say("✗ ", f"the cell starting {cell.get('line', '')!r} {describe_failure(cell)}")
     bad = bool(failed)
     payload = result["payload"]
     if payload.get("student_id") == PLACEHOLDER_ID:
         bad = True
-        print(
-            f"✗ STUDENT_ID is still {PLACEHOLDER_ID!r}: set it to your student id (your parameters "
-            "and the grading of your notebook depend on it)"
+        say(
+            "✗ ",
+            f"STUDENT_ID is still {PLACEHOLDER_ID!r}: set it to your student id (your parameters "
+            "and the grading of your notebook depend on it)",
         )
     for q in questions:
         tree = (
@@ -141,12 +161,12 @@ def cmd_validate(args: argparse.Namespace) -> int:
         broke = [c for c in failed if q["name"] in c.get("sets", ())]
         if tree == ["Unanswered"] and broke:
             bad = True
-            print(f"{q['name']}: ✗ not set, because the cell starting {broke[0].get('line', '')!r} failed")
+            say(f"{q['name']}: ✗ ", f"not set, because the cell starting {broke[0].get('line', '')!r} failed")
             continue
         for good, text in public_checks(q, tree):
             bad |= not good
-            print(f"{q['name']}: {'✓' if good else '✗'} {text}")
-    print("form checks only: correctness is decided when your notebook is graded")
+            say(f"{q['name']}: {'✓' if good else '✗'} ", text)
+    say("", "form checks only: correctness is decided when your notebook is graded")
     return 1 if bad else 0
 
 
@@ -163,7 +183,7 @@ def cmd_gradescope(args: argparse.Namespace) -> int:
     if not os.path.isfile(args.key):
         print(f"dynlib-grade: no key file {args.key!r} (run dynlib-grade build first)", file=sys.stderr)
         return 1
-    names = build_autograder(args.key, args.out)
+    names = build_autograder(args.key, args.out, language=normalize(args.language))
     print(
         f"wrote {args.out} ({', '.join(names)}); it holds the key: keep it private. "
         "Upload it on Gradescope (exercises/GRADING.md, section Gradescope)"
@@ -216,6 +236,7 @@ def parser() -> argparse.ArgumentParser:
     g.add_argument("--jobs", type=int, default=2, help="kernels run at once")
     g.add_argument("--seed", type=int, help="sampling seed (default: derived from the key)")
     g.add_argument("--gradescope", help="also write this single submission's Gradescope results.json here")
+    g.add_argument("--language", help="the feedback's language for notebooks without a marker: en, zh_CN")
     for name, kind in (("cell_seconds", float), ("total_seconds", float), ("memory_mb", int), ("output_kb", int)):
         g.add_argument("--" + name.replace("_", "-"), dest=name, type=kind)
     g.set_defaults(func=cmd_grade)
@@ -223,11 +244,13 @@ def parser() -> argparse.ArgumentParser:
     v = sub.add_parser("validate", help="run your notebook top to bottom and check the form of your answers")
     v.add_argument("notebook")
     v.add_argument("--spec", help="the exercise's .public.json (default: the one the notebook loads)")
+    v.add_argument("--language", help="en or zh_CN (default: the notebook's, else $DYNLIB_LANGUAGE, else en)")
     v.set_defaults(func=cmd_validate)
 
     z = sub.add_parser("gradescope", help="write a Gradescope autograder zip for one exercise")
     z.add_argument("key", help="the exercise's key, e.g. exercises/_key/ex_3_2_2_two_link.key.json")
     z.add_argument("--out", default="autograder.zip", help="the zip to write (default autograder.zip)")
+    z.add_argument("--language", help="the feedback's language for notebooks without a marker: en, zh_CN")
     z.set_defaults(func=cmd_gradescope)
 
     i = sub.add_parser("instructor-book", help="write the toc and config of the book with solutions")

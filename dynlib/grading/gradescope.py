@@ -6,6 +6,8 @@ with, at its top, ``setup.sh``, ``run_autograder``, ``key.json``, a wheel of ``d
 Gradescope unpacks it into ``$AUTOGRADER_ROOT/source`` (``/autograder/source``), runs
 ``setup.sh`` once, then ``run_autograder`` per submission, which calls :func:`run` to grade
 ``$AUTOGRADER_ROOT/submission/`` and write ``$AUTOGRADER_ROOT/results/results.json``.
+``--language zh_CN`` stores the option ``"language"`` in the zip's ``key.json``: the feedback
+on a notebook without a language marker is then in Chinese (:mod:`dynlib.grading.i18n`).
 
 >>> student_id({"users": [{"email": "a.b@uni.edu", "sid": "s 123/4"}]})
 's_123_4'
@@ -25,6 +27,7 @@ from importlib import metadata
 from typing import Any
 
 from ..wheel import build_wheel
+from .i18n import normalize, translate
 
 # What the grader needs in the autograder's environment: the package's own dependencies
 # (with ipykernel for the kernels), and everything those need in turn.
@@ -101,12 +104,16 @@ def pinned_requirements(names: Iterable[str] | None = None) -> list[str]:
     return sorted(pins.values(), key=str.lower)
 
 
-def build_autograder(key_path: str, out_zip: str) -> list[str]:
-    """Write the autograder zip for the key at ``key_path``; return the names it holds."""
+def build_autograder(key_path: str, out_zip: str, language: str | None = None) -> list[str]:
+    """Write the autograder zip for the key at ``key_path``; return the names it holds.
+
+    ``language`` (``"zh_CN"``, ``"en"``) becomes the key's option ``language``: the feedback's
+    language for notebooks that carry no marker."""
     with open(key_path, encoding="utf-8") as handle:
         key = json.load(handle)
     if not isinstance(key, dict) or "spec" not in key:
         raise ValueError(f"{key_path} is not a grading key (make one with dynlib-grade build)")
+    language = normalize(language)
     with tempfile.TemporaryDirectory(prefix="dynlib-autograder-") as work:
         wheel = str(build_wheel(work))
         entries = {
@@ -122,8 +129,11 @@ def build_autograder(key_path: str, out_zip: str) -> list[str]:
                 archive.writestr(info, text)
             key_info = zipfile.ZipInfo("key.json")
             key_info.external_attr = 0o600 << 16
-            with open(key_path, "rb") as handle:
-                archive.writestr(key_info, handle.read())
+            if language:
+                archive.writestr(key_info, json.dumps({**key, "language": language}))
+            else:
+                with open(key_path, "rb") as handle:
+                    archive.writestr(key_info, handle.read())
             archive.write(wheel, os.path.basename(wheel))
         os.chmod(out_zip, 0o600)
         return [*entries, "key.json", os.path.basename(wheel)]
@@ -174,9 +184,19 @@ def run(root: str, key_path: str) -> dict:
             with open(os.path.join(out, "submissions", f"{student}.json"), encoding="utf-8") as handle:
                 data = gradescope_results(json.load(handle))
         except (OSError, ValueError) as err:
-            data = {"score": 0, "output": f"the autograder could not grade this submission: {err}", "tests": []}
+            message = translate(f"the autograder could not grade this submission: {err}", _key_language(key_path))
+            data = {"score": 0, "output": message, "tests": []}
     write_json(results_path, data)
     return data
+
+
+def _key_language(key_path):
+    """The key's ``language`` option (None when the key cannot be read or has none)."""
+    try:
+        with open(key_path, encoding="utf-8") as handle:
+            return normalize(json.load(handle).get("language"))
+    except (OSError, ValueError, AttributeError):
+        return None
 
 
 def _unique(folder, name):

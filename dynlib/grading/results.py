@@ -19,6 +19,7 @@ import tempfile
 from importlib import metadata
 
 from . import GRADER_VERSION
+from .i18n import translate
 from .status import Status
 
 LIBRARIES = ("sympy", "numpy", "nbclient", "jupyter_client", "ipykernel")
@@ -100,7 +101,8 @@ def gradebook_csv(results, question_names):
 
 
 def gradescope(result):
-    """A Gradescope autograder ``results.json`` for one submission."""
+    """A Gradescope autograder ``results.json`` for one submission, in the result's ``language``."""
+    language = result.get("language")
     tests = []
     for verdict in result.get("questions", []):
         tests.append(
@@ -109,12 +111,12 @@ def gradescope(result):
                 "score": verdict["points"],
                 "max_score": verdict["max_points"],
                 "status": "passed" if verdict["points"] >= verdict["max_points"] else "failed",
-                "output": "\n".join(verdict["feedback"]) or verdict["status"],
+                "output": "\n".join(verdict["feedback"]) or translate(verdict["status"], language),
             }
         )
     return {
         "score": result["score"],
-        "output": result.get("message") or f"status: {result['status']}",
+        "output": result.get("message") or translate(f"status: {result['status']}", language),
         "tests": tests,
         "visibility": "visible",
     }
