@@ -36,7 +36,7 @@ def _fields(text):
 
 
 def _english_left(text):
-    return ENGLISH_WORDS.findall(re.sub(r"'[^']*'|\([^()]*letter[^()]*\)", "", text))
+    return ENGLISH_WORDS.findall(re.sub(r"'[^']*'|\b(?:\w+ )?(?:capital|small) letter \w+", "", text))
 
 
 # -- the catalogue ------------------------------------------------------------------------------
@@ -79,6 +79,68 @@ def test_language_rule():
     assert notebook_language({"metadata": {"dynlib": {"language": "klingon"}}}) is None
     with pytest.raises(ValueError, match="language: expected one of en, zh_CN"):
         resolve("klingon")
+
+
+def test_every_form_check_is_translated(capsys):
+    """Each kind of form problem check() reports, in Chinese, with no English sentence left."""
+    import numpy as np
+    import sympy as sp
+
+    from dynlib.grading.checker import Checker
+
+    M, R, m = sp.Symbol("M"), sp.Symbol("R"), sp.Symbol("m")
+    policy = {"floats": "deny", "unevaluated": "deny"}
+    public = {
+        "id": "ex",
+        "params": {},
+        "questions": [
+            {"name": "e", "kind": "expr", "symbols": {"M": "positive", "R": "positive"}, "policy": policy},
+            {
+                "name": "A",
+                "kind": "matrix",
+                "shape": [2, 2],
+                "symbols": {"M": "positive"},
+                "policy": {},
+                "properties": ["symmetric"],
+            },
+            {"name": "eqs", "kind": "equation", "shape": [2], "symbols": {"M": "positive"}, "policy": {}},
+            {"name": "x", "kind": "array", "shape": [3]},
+            {"name": "f", "kind": "function", "args": [{"name": "q", "shape": [2]}], "shape": [2]},
+        ],
+    }
+    check = Checker(public, language="zh_CN")
+    answers = [
+        ("e", m * R**2),
+        ("e", sp.Symbol("\u039c") * R**2),
+        ("e", sp.Symbol("Q") * sp.Symbol("Z") * sp.Symbol("Y") * sp.Symbol("X")),
+        ("e", 0.5 * M * R**2),
+        ("e", sp.Integral(M * sp.Symbol("r"), (sp.Symbol("r"), 0, R))),
+        ("e", sp.Matrix([M])),
+        ("e", ...),
+        ("e", M * R**2 / 2),
+        ("A", sp.Matrix([[M, 1], [0, M]])),
+        ("A", sp.Matrix([[M, 0, 0]])),
+        ("A", M),
+        ("A", sp.eye(2) * M),
+        ("eqs", [sp.Eq(M, 1)]),
+        ("eqs", [sp.Eq(M, 1), sp.Eq(M, 2)]),
+        ("x", np.zeros(2)),
+        ("x", np.array([1.0, float("nan"), 2.0])),
+        ("x", M),
+        ("x", np.zeros(3)),
+        ("f", 3),
+        ("f", lambda q: 1 / 0),
+        ("f", lambda q: q),
+        ("nope", 1),
+    ]
+    for name, value in answers:
+        check(name, value)
+    printed = capsys.readouterr().out.splitlines()
+    assert len(printed) >= len(answers), printed
+    left = [line for line in printed if _english_left(line)]
+    assert not left, f"{len(left)} lines of check() left in English, first: {left[0]!r}"
+    assert "e: ✗ 含有浮点数；请写成精确数（sp.Rational(1, 2)，而不是 0.5）" in printed
+    assert "A: ✗ 不对称，但它应当是对称的" in printed
 
 
 # -- check() in a real kernel ---------------------------------------------------------------------
@@ -150,7 +212,7 @@ def test_validate_speaks_the_notebooks_language(tmp_path, capsys):
 @pytest.fixture(scope="module")
 def graded(tmp_path_factory, two_link_key):
     """Results of one batch: a wrong answer in a Chinese notebook, the same in an English one; and
-    the English one graded again with --language zh_CN."""
+    the English one graded, then graded again in the same results folder with --language zh_CN."""
     from dynlib.grading.batch import Batch
 
     work = tmp_path_factory.mktemp("i18n-batch")
@@ -165,6 +227,8 @@ def graded(tmp_path_factory, two_link_key):
     english_only.mkdir()
     nbformat.write(answer_notebook(student_blank(), wrong, student_id="smith"), str(english_only / "smith.ipynb"))
     Batch(two_link_key, str(subs), str(work / "out"), log=lambda *_: None).run()
+    Batch(two_link_key, str(english_only), str(work / "out-zh"), log=lambda *_: None).run()
+    # graded again with the option: the English result is not kept, since its feedback's language changed
     Batch(two_link_key, str(english_only), str(work / "out-zh"), log=lambda *_: None, language="zh_CN").run()
 
     def read(*parts):

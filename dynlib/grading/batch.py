@@ -145,7 +145,8 @@ class Batch:
         return read_json(self.result_path(student))
 
     def done(self, student, paths):
-        """Whether ``student`` was graded (status ``graded``) from these very files, key and grader."""
+        """Whether ``student`` was graded (status ``graded``) from these very files, key and grader,
+        in the language their feedback would be in now."""
         old = self.previous(student)
         return (
             isinstance(old, dict)
@@ -153,6 +154,7 @@ class Batch:
             and old.get("sha256") == files_hash(paths)
             and old.get("key_sha256") == self.key_sha
             and old.get("versions", {}).get("dynlib-grade") == GRADER_VERSION
+            and old.get("language", ENGLISH) == (notebook_language(paths[0] if paths else None) or self.language)
         )
 
     # -- the loop ------------------------------------------------------------------------------
