@@ -285,7 +285,11 @@ def test_gradescope_results_follow_the_keys_language(tmp_path, two_link_key):
     assert main(["gradescope", two_link_key, "--out", str(archive), "--language", "zh_CN"]) == 0
     with zipfile.ZipFile(archive) as handle:
         key = json.loads(handle.read("key.json"))
+        wheel = next(name for name in handle.namelist() if name.endswith(".whl"))
+        handle.extract(wheel, tmp_path)
     assert key["language"] == "zh_CN"
+    with zipfile.ZipFile(tmp_path / wheel) as built:  # the catalogue ships in the wheel
+        assert "dynlib/locale/zh_CN/LC_MESSAGES/dynlib.po" in built.namelist()
     root = tmp_path / "autograder"
     (root / "submission").mkdir(parents=True)
     (root / "source").mkdir()
