@@ -81,6 +81,16 @@ def test_language_rule():
         resolve("klingon")
 
 
+def test_a_hostile_file_has_no_marker(tmp_path):
+    deep = tmp_path / "deep.ipynb"
+    deep.write_text("[" * 200_000 + "]" * 200_000)
+    marked = tmp_path / "marked.ipynb"
+    marked.write_text(json.dumps({"metadata": MARKER, "cells": []}))
+    assert notebook_language(str(deep)) is None
+    assert notebook_language(str(tmp_path / "missing.ipynb")) is None
+    assert notebook_language(str(marked)) == "zh_CN"
+
+
 def test_every_form_check_is_translated(capsys):
     """Each kind of form problem check() reports, in Chinese, with no English sentence left."""
     import numpy as np

@@ -45,6 +45,7 @@ DOMAIN = "dynlib"
 LOCALE = Path(__file__).resolve().parent.parent / "locale"
 ENV = "DYNLIB_LANGUAGE"
 FIELD = re.compile(r"\{(\w+)\}")
+MAX_NOTEBOOK = 64 * 2**20
 
 
 def normalize(language: str | None) -> str | None:
@@ -63,14 +64,18 @@ def notebook_language(notebook: Mapping | str | os.PathLike | None) -> str | Non
     """The language a notebook is marked with (its ``metadata.dynlib.language``), or None.
 
     ``notebook`` is the notebook as a dict or its path; a file that cannot be read has no marker.
+    The batch reads submissions with it, outside the sandbox: a file over MAX_NOTEBOOK bytes or
+    nested too deep for :mod:`json` has no marker either.
     """
     if notebook is None:
         return None
     if not isinstance(notebook, Mapping):
         try:
+            if os.path.getsize(notebook) > MAX_NOTEBOOK:
+                return None
             with open(notebook, encoding="utf-8") as handle:
                 notebook = json.load(handle)
-        except (OSError, ValueError):
+        except (OSError, ValueError, RecursionError):
             return None
     meta = notebook.get("metadata") if isinstance(notebook, Mapping) else None
     marker = meta.get("dynlib") if isinstance(meta, Mapping) else None
