@@ -84,3 +84,14 @@ def test_a_wrong_submission_gets_only_its_right_part(autograder):
     assert data["score"] == 7
     assert [t["score"] for t in data["tests"]] == [3, 0, 4]
     assert data["tests"][1]["output"]
+
+
+def test_a_chinese_notebook_gets_chinese_results_in_the_autograders_own_venv(autograder):
+    """The venv setup.sh built holds what Chinese feedback needs (polib, the wheel's catalogue)."""
+    wrong = {**RIGHT, "G_arm": RIGHT["G_arm"].replace("= sp.Matrix([", "= -sp.Matrix([")}
+    notebook = answer_notebook(student_blank(), wrong)
+    notebook.metadata["dynlib"] = {"language": "zh_CN"}
+    data = grade(autograder, notebook, {"users": [{"email": "zhang@example.edu"}]})
+    assert [t["score"] for t in data["tests"]] == [3, 0, 4]
+    assert data["tests"][1]["output"] == "符号错误：你的答案是正确答案的相反数"
+    assert data["tests"][0]["output"] == "正确"
