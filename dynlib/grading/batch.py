@@ -30,6 +30,7 @@ import time
 
 from . import GRADER_VERSION
 from .budget import Limits
+from .i18n import ENGLISH, normalize, notebook_language, translate
 from .keyed import batch_salt, probe_indices, student_seed
 from .limits import judge_submission
 from .results import (
@@ -96,7 +97,7 @@ def file_hash(path):
 
 
 class Batch:
-    def __init__(self, key_path, submissions, out, jobs=2, limits=None, seed=None, log=print):
+    def __init__(self, key_path, submissions, out, jobs=2, limits=None, seed=None, log=print, language=None):
         with open(key_path, encoding="utf-8") as handle:
             self.key = json.load(handle)
         self.key_path = os.path.abspath(key_path)
@@ -108,6 +109,8 @@ class Batch:
         self.seed = batch_salt(self.key, seed)  # refuses a key without a secret
         self.log = log
         self.spec = self.key["spec"]
+        # the feedback's language when a notebook carries no marker: --language, else the key's option
+        self.language = normalize(language) or normalize(self.key.get("language")) or ENGLISH
         check_kernel_dynlib()
         for sub in ("submissions", "gradescope", ".work"):
             os.makedirs(os.path.join(self.out, sub), exist_ok=True)
@@ -153,7 +156,8 @@ class Batch:
         return read_json(self.result_path(student))
 
     def done(self, student, paths):
-        """Whether ``student`` was graded (status ``graded``) from these very files, key and grader."""
+        """Whether ``student`` was graded (status ``graded``) from these very files, key and grader,
+        in the language their feedback would be in now."""
         old = self.previous(student)
         return (
             isinstance(old, dict)
@@ -161,6 +165,7 @@ class Batch:
             and old.get("sha256") == files_hash(paths)
             and old.get("key_sha256") == self.key_sha
             and old.get("versions", {}).get("dynlib-grade") == GRADER_VERSION
+            and old.get("language", ENGLISH) == (notebook_language(paths[0] if paths else None) or self.language)
         )
 
     # -- the loop ------------------------------------------------------------------------------
@@ -325,6 +330,9 @@ class Batch:
                 f"{student!r}; it was graded with the parameters of {student!r}"
             )
         timings = {**run.get("timings", {}), "judge": round(time.monotonic() - began, 3)}
+        language = notebook_language(path) or self.language
+        verdicts = [{**v, "feedback": [translate(m, language) for m in v["feedback"]]} for v in verdicts]
+        notes = [translate(note, language) for note in notes]
         result = {
             "student": student,
             "exercise": self.spec["id"],
@@ -334,7 +342,8 @@ class Batch:
             "score": round(sum(v["points"] for v in verdicts), 4),
             "max_score": sum(q["points"] for q in questions),
             "status": status,
-            "message": run.get("message"),
+            "message": translate(run.get("message"), language),
+            "language": language,
             "notes": notes,
             "questions": verdicts,
             "cells": run.get("cells", []),
