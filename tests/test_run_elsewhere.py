@@ -163,8 +163,8 @@ def test_the_book_offers_every_chapter_and_exercise(edition):
 
 def test_both_editions_offer_the_same_notebooks():
     """The Chinese edition's buttons give the same notebooks with their markdown in Chinese
-    (book/_ext/edition_notebooks.py): the same code cells, outputs and metadata, so running
-    the English edition's set runs both."""
+    (book/_ext/edition_notebooks.py): the same code cells and outputs, and the same metadata
+    but for the language marker the grader reads, so running the English edition's set runs both."""
     english = offered_notebooks()
     chinese = offered_notebooks("zh/")
     assert [p.removeprefix("zh/") for p in chinese] == english
@@ -173,7 +173,7 @@ def test_both_editions_offer_the_same_notebooks():
         assert [c for c in ours["cells"] if c["cell_type"] == "code"] == [
             c for c in theirs["cells"] if c["cell_type"] == "code"
         ], path
-        assert ours["metadata"] == theirs["metadata"], path
+        assert ours["metadata"] == {**theirs["metadata"], "dynlib": {"language": "zh_CN"}}, path
         assert ours["cells"] != theirs["cells"], f"{path}: the Chinese edition offers the English notebook"
 
 

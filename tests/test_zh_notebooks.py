@@ -3,7 +3,8 @@ page catalogues (``book/_ext/edition_notebooks.py``), nothing else changed.
 
 The translation must find exactly the messages Sphinx extracts from a notebook page (else a
 paragraph would stay English in the notebook while the page shows it in Chinese), leave no
-translated English behind, and leave code cells, outputs and metadata byte for byte alone. A
+translated English behind, and leave code cells, outputs and cells' metadata byte for byte alone
+(the notebook's metadata gains only the language marker that check() and the grader read). A
 student's Chinese exercise notebook is then graded by ``dynlib-grade`` with the key built
 from the English source, to the same marks as the English notebook with the same answers.
 """
@@ -70,7 +71,11 @@ def test_the_notebooks_blocks_are_the_pages_messages(page):
 def test_the_chinese_notebook_is_the_english_one_with_its_prose_translated(page):
     english, chinese = _english(page), _chinese(page)
     nbformat.validate(nbformat.from_dict(chinese))
-    assert {k: v for k, v in chinese.items() if k != "cells"} == {k: v for k, v in english.items() if k != "cells"}
+    marked = {**english["metadata"], "dynlib": {**english["metadata"].get("dynlib", {}), "language": "zh_CN"}}
+    assert chinese["metadata"] == marked
+    assert {k: v for k, v in chinese.items() if k not in ("cells", "metadata")} == {
+        k: v for k, v in english.items() if k not in ("cells", "metadata")
+    }
     assert len(chinese["cells"]) == len(english["cells"])
     translated = {
         entry.msgid
@@ -162,3 +167,8 @@ def test_a_chinese_exercise_notebook_is_graded_by_the_english_key(tmp_path):
     assert results["chinese"]["score"] == results["english"]["score"] == full
     assert marks("chinese") == marks("english")
     assert results["chinese_blank"]["score"] == 0
+    # The edition's marker makes the feedback Chinese, the English notebook's stays English.
+    assert results["chinese"]["language"] == results["chinese_blank"]["language"] == "zh_CN"
+    assert results["english"]["language"] == "en"
+    blank_feedback = " ".join(line for v in results["chinese_blank"]["questions"] for line in v["feedback"])
+    assert re.search(r"[\u4e00-\u9fff]", blank_feedback), blank_feedback

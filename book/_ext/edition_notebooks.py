@@ -5,10 +5,13 @@ A page's message catalogue ``locale/zh_CN/LC_MESSAGES/<page>.po`` holds one mess
 heading, paragraph, list item and table cell of its markdown cells, the text MyST parsed it
 from (``rawsource``, with its lines joined: Sphinx's ``extract_messages``). A notebook is
 translated by parsing each markdown cell with MyST's own parser, finding each such block in
-the cell's text and putting its translation in place; code cells, their outputs, metadata and
-every other line (targets, displayed math, table rules) stay byte for byte as they are. So
-the Chinese notebook runs, and is graded, exactly as the English one: the grader reads code
-cells only. There is no second copy of the prose to keep in step.
+the cell's text and putting its translation in place; code cells, their outputs, the cells'
+metadata and every other line (targets, displayed math, table rules) stay byte for byte as they
+are. So the Chinese notebook runs, and is graded, exactly as the English one: the grader's marks
+come from code cells only. The notebook's own metadata gains one marker,
+``{"dynlib": {"language": "zh_CN"}}`` (:data:`LANGUAGE_MARKER`), from which ``check()`` and the
+grader choose the language of their feedback (``dynlib.grading.i18n``). There is no second copy
+of the prose to keep in step.
 
 When the HTML build finishes, this extension
 
@@ -103,9 +106,14 @@ def translate_markdown(markdown: str, catalogue: dict[str, str]) -> str:
     return "".join(pieces) + markdown[done:]
 
 
+LANGUAGE_MARKER = {"dynlib": {"language": "zh_CN"}}
+
+
 def translate_notebook(notebook: dict, catalogue: dict[str, str]) -> dict:
-    """A copy of a notebook (as read by ``json``) with its markdown cells translated."""
+    """A copy of a notebook (as read by ``json``) with its markdown cells translated and the
+    Chinese edition's :data:`LANGUAGE_MARKER` in its metadata."""
     translated = json.loads(json.dumps(notebook))
+    translated.setdefault("metadata", {}).setdefault("dynlib", {}).update(LANGUAGE_MARKER["dynlib"])
     for cell in translated["cells"]:
         if cell["cell_type"] == "markdown":
             source = cell["source"] if isinstance(cell["source"], str) else "".join(cell["source"])
