@@ -19,11 +19,24 @@ GIF, which plays anywhere, followed by a script that, where scripts run (the HTM
 trusted notebook), replaces it with Matplotlib's player (play, pause, step, speed, a frame
 slider), whose markup waits in an inert ``<script type="text/html">``. Frames are 32-colour
 images.
+
+For a reader who cannot see it, an animation says what it shows: its images carry a text
+alternative made from the motion itself (:func:`describe_motion`: which arm, over how long,
+each joint's range), after an optional sentence of the caller's, in English and in Chinese.
+Both are stored in the output (the notebook's outputs are the same in both editions of the
+book); where the player's script runs it takes the language of the page (the nearest ``lang``
+attribute: ``zh-CN`` in the Chinese edition) for the image's ``alt`` and for its controls'
+labels. Where no script runs, the GIF's ``alt`` is the English one and the Chinese one waits in
+its ``data-alt-zh`` attribute. Every control is a native ``<button>`` or slider with a label, so
+Tab reaches each one: Enter or Space presses a button (play, pause, step), the arrow keys move
+the frame slider one frame.
 """
 
 import base64
 import hashlib
+import html as markup
 import io
+import json
 import re
 import tempfile
 from pathlib import Path
@@ -190,7 +203,8 @@ class AnimationHTML:
 
 
 # The player's buttons use Font Awesome icons loaded from a CDN; a page with no network
-# would show blank buttons, so each icon is replaced by a plain Unicode symbol.
+# would show blank buttons, so each icon is replaced by a plain Unicode symbol, hidden from
+# screen readers (each button's aria-label names it).
 _ICONS = {
     "fa fa-minus": "&minus;",
     "fa fa-fast-backward": "|&#x25C0;",
@@ -221,7 +235,10 @@ def _finish_html(html):
     html = re.sub(r'data:image/png;base64,([A-Za-z0-9+/=\\\n]*)"', _palette_png, html)
     html = re.sub(r'<link rel="stylesheet"\s+href="https?://[^"]*">', "", html)
     for css, symbol in _ICONS.items():
-        html = html.replace(f'<i class="{css}"></i>', symbol)
+        html = html.replace(f'<i class="{css}"></i>', f'<span aria-hidden="true">{symbol}</span>')
+    # The frame slider has no label of its own; Matplotlib's radio group is a plain form.
+    html = html.replace('class="anim-slider"', 'class="anim-slider" aria-label="Frame"')
+    html = html.replace('class="anim-state"', 'class="anim-state" role="radiogroup"')
     uuids = set(re.findall(r"_anim_img([0-9a-f]{32})", html))
     if len(uuids) != 1:
         raise RuntimeError("unexpected HTMLWriter output: cannot find the player's element id")
@@ -230,13 +247,46 @@ def _finish_html(html):
     return html.replace(uuid, "dynlib" + digest)
 
 
+# The player's labels in the Chinese edition (Matplotlib writes them in English).
+_CHINESE_LABELS = {
+    "Decrease speed": "减慢",
+    "First frame": "第一帧",
+    "Previous frame": "上一帧",
+    "Play backwards": "倒放",
+    "Pause": "暂停",
+    "Play": "播放",
+    "Next frame": "下一帧",
+    "Last frame": "最后一帧",
+    "Increase speed": "加快",
+    "Repetition mode": "重复方式",
+    "Frame": "帧",
+    "Once": "播放一次",
+    "Loop": "循环",
+    "Reflect": "往返",
+}
+
 # Where scripts run, swap the GIF for the player: its markup is parsed, then its scripts are
-# re-created, since scripts inserted as markup never run.
+# re-created, since scripts inserted as markup never run. The player's image takes the text
+# alternative, and its controls their labels, in the language of the page.
 _UPGRADE = r"""<script>
 (function (box) {
   var markup = box.querySelector('script[type="text/html"]').textContent.replace(/<\\\/script>/g, "<\/script>");
+  var language = (box.closest("[lang]") || document.documentElement).lang || "en";
+  var chinese = language.toLowerCase().indexOf("zh") === 0;
+  var labels = chinese ? CHINESE_LABELS : {};
   var player = document.createElement("div");
   player.innerHTML = markup;
+  var image = player.querySelector('img[id^="_anim_img"]');
+  image.alt = chinese ? box.dataset.altZh : box.dataset.altEn;
+  image.lang = chinese ? "zh-CN" : "en";
+  player.querySelectorAll("[aria-label]").forEach(function (control) {
+    var label = labels[control.getAttribute("aria-label")];
+    if (label) control.setAttribute("aria-label", label);
+    if (label && control.title) control.title = label;
+  });
+  player.querySelectorAll("label").forEach(function (text) {
+    if (labels[text.textContent]) text.textContent = labels[text.textContent];
+  });
   box.replaceChildren(player);
   player.querySelectorAll("script").forEach(function (inert) {
     var script = document.createElement("script");
@@ -244,11 +294,12 @@ _UPGRADE = r"""<script>
     inert.replaceWith(script);
   });
 })(document.currentScript.parentElement);
-</script>"""
+</script>""".replace("CHINESE_LABELS", json.dumps(_CHINESE_LABELS, ensure_ascii=False))
 
 
-def _gif_or_player(player, interval_ms):
-    """The player's markup behind an animated GIF of the same frames (see the module docstring)."""
+def _gif_or_player(player, interval_ms, alt):
+    """The player's markup behind an animated GIF of the same frames (see the module docstring);
+    ``alt`` holds the text alternative in English and Chinese (keys ``"en"`` and ``"zh"``)."""
     frames = [
         Image.open(io.BytesIO(base64.b64decode(data)))
         for data in re.findall(r'data:image/png;base64,([A-Za-z0-9+/=]*)"', player)
@@ -258,9 +309,10 @@ def _gif_or_player(player, interval_ms):
     gif = base64.b64encode(buffer.getvalue()).decode("ascii")
     key = re.search(r'id="_anim_img(\w+)"', player).group(1)
     inert = player.replace("</script>", "<\\/script>")
+    english, chinese = markup.escape(alt["en"]), markup.escape(alt["zh"])
     return (
-        f'<div class="dynlib-animation" id="dynlib-animation-{key}">\n'
-        f'<img src="data:image/gif;base64,{gif}" alt="animation">\n'
+        f'<div class="dynlib-animation" id="dynlib-animation-{key}" data-alt-en="{english}" data-alt-zh="{chinese}">\n'
+        f'<img src="data:image/gif;base64,{gif}" alt="{english}" lang="en">\n'
         f'<script type="text/html">{inert}</script>\n{_UPGRADE}\n</div>\n'
     )
 
@@ -283,7 +335,101 @@ def _check_trajectory(t, q, n):
     return t, q
 
 
-def animate_arm(t, q, lengths, reference="down", frames=60, trace=True, dpi=60, size=3.2):
+_ARMS_ZH = {1: "单连杆", 2: "二连杆", 3: "三连杆"}
+
+
+def _metres(lengths):
+    return ", ".join(f"{length:.2f} m" for length in lengths)
+
+
+def describe_motion(times, poses, lengths, reference="down", trace=True):
+    """What an animation of a planar arm shows, in words: its text alternative for a reader who
+    cannot see it, in English and in Chinese.
+
+    It names the arm (a pendulum when it has one link and hangs from the downward vertical),
+    the duration and the number of frames, the range each joint angle sweeps, where the angles
+    are measured from, and whether the tip's path is drawn. Conventions as in :func:`arm_points`.
+
+    Parameters
+    ----------
+    times : array_like, shape (N,)
+        The frames' times in s, increasing.
+    poses : array_like, shape (N, n)
+        The joint angles in rad at those times.
+    lengths : array_like, shape (n,)
+        Link lengths in m.
+    reference : {"down", "x"}
+    trace : bool
+        Whether the animation draws the tip's path.
+
+    Returns
+    -------
+    dict
+        ``{"en": English sentence, "zh": Chinese sentence}``.
+
+    Examples
+    --------
+    >>> text = describe_motion([0.0, 1.0, 2.0], [[0.3], [-0.3], [0.3]], [1.0], trace=False)
+    >>> print(text["en"])  # doctest: +NORMALIZE_WHITESPACE
+    Animation, 3 frames over 2.0 s: a simple pendulum of length 1.00 m swinging
+    between -0.30 and 0.30 rad from the downward vertical.
+    >>> text["zh"]
+    '动画，共 3 帧，历时 2.0 s：长 1.00 m 的单摆在偏离竖直向下方向 -0.30 至 0.30 rad 之间摆动。'
+    """
+    lengths = _check_lengths(lengths)
+    _check_reference(reference)
+    times = np.asarray(times, dtype=float)
+    poses = np.asarray(poses, dtype=float).reshape(times.size, lengths.size)
+    low, high = poses.min(axis=0), poses.max(axis=0)
+    head_en = f"Animation, {times.size} frames over {times[-1] - times[0]:.1f} s: "
+    head_zh = f"动画，共 {times.size} 帧，历时 {times[-1] - times[0]:.1f} s："
+    tip_en = " The path of its tip is drawn." if trace else ""
+    tip_zh = "图中画出末端走过的路径。" if trace else ""
+    if lengths.size == 1 and reference == "down":
+        return {
+            "en": f"{head_en}a simple pendulum of length {lengths[0]:.2f} m swinging between "
+            f"{low[0]:.2f} and {high[0]:.2f} rad from the downward vertical.{tip_en}",
+            "zh": f"{head_zh}长 {lengths[0]:.2f} m 的单摆在偏离竖直向下方向 {low[0]:.2f} 至 {high[0]:.2f} rad "
+            f"之间摆动。{tip_zh}",
+        }
+    # A joint that spins all the way round is said to: its range alone reads like a wide swing.
+    turns = (high - low) / (2 * np.pi)
+    ranges_en = ", ".join(
+        f"joint {k + 1} between {a:.2f} and {b:.2f} rad" + (f" ({n:.1f} turns)" if n > 1 else "")
+        for k, (a, b, n) in enumerate(zip(low, high, turns))
+    )
+    ranges_zh = "，".join(
+        f"关节 {k + 1} 在 {a:.2f} 至 {b:.2f} rad 之间" + (f"（转过 {n:.1f} 圈）" if n > 1 else "")
+        for k, (a, b, n) in enumerate(zip(low, high, turns))
+    )
+    origin_en = "the downward vertical" if reference == "down" else "the x axis"
+    origin_zh = "竖直向下方向" if reference == "down" else "x 轴"
+    later_en = ", each later angle from the previous link" if lengths.size > 1 else ""
+    later_zh = "，其后各角从前一连杆量起" if lengths.size > 1 else ""
+    name_zh = _ARMS_ZH.get(lengths.size, f"{lengths.size} 连杆")
+    return {
+        "en": f"{head_en}a planar arm of {lengths.size} link{'s' if lengths.size > 1 else ''} "
+        f"({_metres(lengths)}) moving with {ranges_en} (joint 1's angle measured from {origin_en}{later_en})."
+        f"{tip_en}",
+        "zh": f"{head_zh}{name_zh}平面机械手（连杆长 {_metres(lengths).replace(', ', '、')}）运动，{ranges_zh}"
+        f"（关节 1 的角从{origin_zh}量起{later_zh}）。{tip_zh}",
+    }
+
+
+def _check_description(description):
+    """The caller's sentence as ``{"en": ..., "zh": ...}``, from a pair or such a mapping; or None."""
+    if description is None:
+        return None
+    pair = (description.get("en"), description.get("zh")) if isinstance(description, dict) else description
+    if not (isinstance(pair, (tuple, list)) and len(pair) == 2 and all(isinstance(x, str) and x.strip() for x in pair)):
+        raise ValueError(
+            "description: expected an (English, Chinese) pair of non-empty sentences or a mapping with keys "
+            f"'en' and 'zh', got {description!r}"
+        )
+    return {"en": pair[0].strip(), "zh": pair[1].strip()}
+
+
+def animate_arm(t, q, lengths, reference="down", frames=60, trace=True, dpi=60, size=3.2, description=None):
     """Animate a planar arm along a sampled trajectory, as offline HTML.
 
     The trajectory is resampled (linear interpolation) at ``frames`` evenly spaced
@@ -305,6 +451,10 @@ def animate_arm(t, q, lengths, reference="down", frames=60, trace=True, dpi=60, 
         Draw the path of the tip up to the current frame.
     dpi, size : float
         Resolution and side in inches of the square figure; ``size * dpi`` pixels.
+    description : (str, str) or dict, optional
+        What the animation shows in its chapter, in English and in Chinese (a pair, or a mapping
+        with keys ``"en"`` and ``"zh"``); the text alternative of its images is this sentence
+        followed by :func:`describe_motion`'s.
 
     Returns
     -------
@@ -325,9 +475,13 @@ def animate_arm(t, q, lengths, reference="down", frames=60, trace=True, dpi=60, 
     if int(frames) != frames or frames < 2:
         raise ValueError(f"frames: expected an integer of at least 2, got {frames}")
     frames = int(frames)
+    told = _check_description(description)
     times = np.linspace(t[0], t[-1], frames)
     poses = np.column_stack([np.interp(times, t, q[:, j]) for j in range(lengths.size)])
     points = arm_points(poses, lengths, reference)
+    alt = describe_motion(times, poses, lengths, reference, trace)
+    if told is not None:
+        alt = {"en": f"{told['en']} {alt['en']}", "zh": f"{told['zh']}{alt['zh']}"}
 
     fig, ax = plt.subplots(figsize=(size, size), dpi=dpi)
     fig.subplots_adjust(left=0.2, right=0.97, bottom=0.16, top=0.97)
@@ -346,22 +500,22 @@ def animate_arm(t, q, lengths, reference="down", frames=60, trace=True, dpi=60, 
     interval = 1000.0 * (t[-1] - t[0]) / (frames - 1)
     animation = FuncAnimation(fig, update, frames=frames, interval=interval, blit=False)
     try:
-        html = _render(animation, fps=1000.0 / interval)
+        html = _render(animation, fps=1000.0 / interval, alt=alt)
     finally:
         plt.close(fig)
     return AnimationHTML(html, frames)
 
 
-def _render(animation, fps):
+def _render(animation, fps, alt):
     writer = HTMLWriter(fps=fps, embed_frames=True, default_mode="loop")
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "animation.html"
         # No "Software" entry: the PNG frames then carry no version string or URL.
         animation.save(str(path), writer=writer, savefig_kwargs={"metadata": {"Software": None}})
-        return _gif_or_player(_finish_html(path.read_text()), 1000.0 / fps)
+        return _gif_or_player(_finish_html(path.read_text()), 1000.0 / fps, alt)
 
 
-def animate_pendulum(t, theta, length, frames=60, trace=False, dpi=60, size=3.2):
+def animate_pendulum(t, theta, length, frames=60, trace=False, dpi=60, size=3.2, description=None):
     """Animate the simple pendulum of Fig 3-6 (``theta`` in rad from the downward vertical).
 
     Same as :func:`animate_arm` with one link; ``theta`` has shape (N,).
@@ -375,4 +529,6 @@ def animate_pendulum(t, theta, length, frames=60, trace=False, dpi=60, size=3.2)
     theta = np.asarray(theta, dtype=float)
     if theta.ndim != 1:
         raise ValueError(f"theta: expected a 1-D array of angles, one per time in t, got shape {theta.shape}")
-    return animate_arm(t, theta[:, None], [length], frames=frames, trace=trace, dpi=dpi, size=size)
+    return animate_arm(
+        t, theta[:, None], [length], frames=frames, trace=trace, dpi=dpi, size=size, description=description
+    )

@@ -174,3 +174,60 @@ def test_animation_is_a_gif_where_scripts_are_stripped_and_the_player_where_they
     # The player waits in an inert script (no nested </script> ends it early) for the upgrade.
     inert = re.search(r'<script type="text/html">(.*?)</script>', anim.html, flags=re.S).group(1)
     assert 'id="_anim_img' in inert and "<\\/script>" in inert
+
+
+def test_description_of_a_pendulum_names_it_and_its_swing():
+    """A pendulum released at 0.4 rad from the downward vertical swings between -0.4 and 0.4 rad:
+    the text alternative says so, in both languages, with the duration and the frames."""
+    t = np.linspace(0.0, 3.0, 301)
+    anim = animate.animate_pendulum(t, 0.4 * np.cos(2 * np.pi * t), 1.25, frames=7)
+    english = re.search(r'data-alt-en="([^"]*)"', anim.html).group(1)
+    chinese = re.search(r'data-alt-zh="([^"]*)"', anim.html).group(1)
+    assert english.startswith("Animation, 7 frames over 3.0 s: a simple pendulum of length 1.25 m")
+    assert "between -0.40 and 0.40 rad from the downward vertical" in english
+    assert chinese.startswith("动画，共 7 帧，历时 3.0 s：长 1.25 m 的单摆") and "-0.40 至 0.40 rad" in chinese
+    # Where no script runs the GIF is all a reader gets: it carries the English text.
+    assert re.search(r'<img src="data:image/gif;base64,[^"]*" alt="([^"]*)" lang="en">', anim.html).group(1) == english
+
+
+def test_description_of_an_arm_gives_each_joints_range_and_the_callers_sentence(swing):
+    t, q = swing  # joint 1: 0.8 sin(pi t), joint 2: 0.5 cos(pi t) over 2 s: both swing fully
+    anim = animate.animate_arm(
+        t, q, [1.0, 0.8], frames=41, description=("The arm swinging.", "机械手在摆动。"), reference="x"
+    )
+    english = re.search(r'data-alt-en="([^"]*)"', anim.html).group(1)
+    chinese = re.search(r'data-alt-zh="([^"]*)"', anim.html).group(1)
+    assert english.startswith("The arm swinging. Animation, 41 frames over 2.0 s: a planar arm of 2 links")
+    assert "(1.00 m, 0.80 m) moving with" in english
+    assert "joint 1 between -0.80 and 0.80 rad, joint 2 between -0.50 and 0.50 rad" in english
+    assert "measured from the x axis" in english and english.endswith("The path of its tip is drawn.")
+    assert chinese.startswith("机械手在摆动。动画，共 41 帧") and "二连杆平面机械手" in chinese
+    assert "关节 1 在 -0.80 至 0.80 rad 之间，关节 2 在 -0.50 至 0.50 rad 之间" in chinese
+
+
+@pytest.mark.parametrize("description", ["only English", ("English", ""), {"en": "English"}, ("a", "b", "c")])
+def test_a_description_needs_both_languages(swing, description):
+    t, q = swing
+    with pytest.raises(ValueError, match="description: expected an \\(English, Chinese\\) pair"):
+        animate.animate_arm(t, q, [1.0, 0.8], frames=3, description=description)
+
+
+def test_the_players_controls_are_labelled_and_its_icons_hidden(swing):
+    t, q = swing
+    inert = re.search(
+        r'<script type="text/html">(.*?)</script>', animate.animate_arm(t, q, [1.0, 0.8], frames=3).html, flags=re.S
+    ).group(1)
+    assert re.search(r'<input id="_anim_slider\w+" type="range" class="anim-slider" aria-label="Frame"', inert)
+    buttons = re.findall(r"<button ([^>]*)>\s*(.*?)</button>", inert, flags=re.S)
+    assert len(buttons) == 9
+    for attributes, content in buttons:
+        assert 'aria-label="' in attributes and content.startswith('<span aria-hidden="true">'), (attributes, content)
+    assert 'role="radiogroup"' in inert and 'aria-label="Repetition mode"' in inert
+
+
+def test_description_says_when_a_joint_turns_all_the_way_round():
+    t = np.linspace(0.0, 1.0, 101)
+    q = np.column_stack([0.1 * t, 5 * np.pi * t])  # joint 2 turns through 5 pi rad: 2.5 turns
+    anim = animate.animate_arm(t, q, [1.0, 0.8], frames=11)
+    assert "joint 1 between 0.00 and 0.10 rad, joint 2 between 0.00 and 15.71 rad (2.5 turns)" in anim.html
+    assert "关节 2 在 0.00 至 15.71 rad 之间（转过 2.5 圈）" in anim.html

@@ -3,10 +3,12 @@
 Run after the book is built (``make test`` builds both editions and the instructor edition
 first). Each page of both editions (English in ``_build/html``, Chinese in ``_build/html/zh``)
 must show typeset math, load every image, reach no other host than the local server, log no
-console error, and fit its display equations into the text column at a laptop's and a phone's
-width; each must declare its language and link to its twin in the other edition. Screenshots
-are saved under ``_build/screenshots/<viewport>/`` for a person to look at. The instructor
-edition's solution pages are opened too.
+console error, fit its display equations into the text column at a laptop's and a phone's
+width, and pass axe-core's WCAG 2.2 AA rules at both widths in the light and the dark theme, with
+its animations usable by keyboard and its scrolling equations reachable by Tab; each must
+declare its language and link to its twin in the other edition. Screenshots are saved under
+``_build/screenshots/<viewport>/`` for a person to look at. The instructor edition's pages are
+opened too.
 """
 
 import posixpath
@@ -15,7 +17,10 @@ import shutil
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
+
+from dynlib import animate
 
 ROOT = Path(__file__).resolve().parents[1]
 HTML = ROOT / "_build" / "html"
@@ -39,10 +44,13 @@ EDITIONS = {"": "en", "zh/": "zh-CN"}  # page prefix: the <html lang> of its pag
 REDIRECTS = {"index.html", "zh/index.html"}  # Jupyter Book's one-line redirects to the first page
 # The instructor edition shares every other page with the student book: open only its own.
 SOLUTION_PAGES = [p for p in _pages(INSTRUCTOR) if p.startswith("exercises/src/")]
-# The book's own MathJax settings that matter here (_config.yml): its font, and no speech engine.
+# The book's own MathJax settings that matter here (_config.yml): its font, no speech engine or
+# explorer (with it MathJax puts every formula in the Tab order), and the hidden MathML that
+# screen readers read.
 MATHJAX_CONFIG = (
-    "<script>window.MathJax = {loader: {paths: {fonts: '[mathjax]/fonts'}}, options: {menuOptions:"
-    " {settings: {enrich: false, speech: false, braille: false}}}};</script>"
+    "<script>window.MathJax = {loader: {paths: {fonts: '[mathjax]/fonts'}}, options: {enableExplorer: false,"
+    " enableEnrichment: false, enableSpeech: false, enableBraille: false, enableComplexity: false, menuOptions:"
+    " {settings: {assistiveMml: true, enrich: false, speech: false, braille: false}}}};</script>"
 )
 
 
@@ -59,12 +67,14 @@ def _emptied(screenshots):
     return screenshots
 
 
-def _with_mathjax(body, head="", config=MATHJAX_CONFIG):
+def _page(body, head="", lang="en"):
+    """A made page that, but for ``body``, passes the accessibility rules (language, title)."""
+    return f'<html lang="{lang}"><head><title>A made page</title>{head}</head><body><main>{body}</main></body></html>'
+
+
+def _with_mathjax(body, head="", config=MATHJAX_CONFIG, lang="en"):
     """A made page that loads the built book's MathJax (the book's settings unless ``config``)."""
-    return (
-        f"<html><head>{config}{head}<script defer src='_static/mathjax/tex-mml-chtml.js'></script>"
-        f"</head><body><main>{body}</main></body></html>"
-    )
+    return _page(body, f"{config}{head}<script defer src='_static/mathjax/tex-mml-chtml.js'></script>", lang)
 
 
 ANIMATION = (  # matplotlib's player, reduced to an image and its two buttons; {play} starts it
@@ -73,6 +83,21 @@ ANIMATION = (  # matplotlib's player, reduced to an image and its two buttons; {
     "pause</button><script>var animX = {{play_animation() {{{play}}}, pause_animation() {{}}}};</script>"
     "</main></body></html>"
 )
+SHORT_SWING = np.linspace(0.0, 1.0, 21)
+# dynlib's own player (small frames), in each edition's language.
+PLAYER = animate.animate_pendulum(SHORT_SWING, 0.3 * np.cos(np.pi * SHORT_SWING), 1.0, frames=6, dpi=30, size=2.0)
+PLAYER_ALT = animate.describe_motion(
+    np.linspace(0.0, 1.0, 6), 0.3 * np.cos(np.pi * np.linspace(0.0, 1.0, 6))[:, None], [1.0], trace=False
+)
+# The theme's light/dark switch, made: in dark mode the text is dark grey on black.
+DARK_SWITCH = (
+    "<style>html[data-theme=dark] p { color: #333; background: #000; }</style>"
+    '<button class="theme-switch-button" onclick="const root = document.documentElement; '
+    "root.dataset.theme = root.dataset.theme === 'dark' ? 'light' : 'dark'\">Colour mode</button>"
+)
+BOOK_STATIC = ROOT / "book" / "_static"
+WIDE_MATRIX_PAGE = '<p>Before.</p><div class="math">\\[{matrix}\\]</div><p><a href="#">After</a></p>'
+
 LONG_SUM = " + ".join(f"m_{{{i}}} \\dot q_{{{i}}}^2" for i in range(80))
 WIDE_MATRIX = "\\begin{bmatrix}" + " & ".join(f"a_{{{i}}} + b_{{{i}}}" for i in range(8)) + "\\end{bmatrix}"
 SCROLL_BOX = (
@@ -106,6 +131,36 @@ MADE_PAGES = {
     "long.html": _with_mathjax(f'<div class="math">\\[K = {LONG_SUM}\\]</div>'),
     "bare.html": _with_mathjax(f'<div class="math">\\[{WIDE_MATRIX}\\]</div>'),
     "boxed.html": _with_mathjax(f'<div class="math">\\[{WIDE_MATRIX}\\]</div>', head=SCROLL_BOX),
+    # Three of the violations the book had: a picture with no text alternative, a slider with no
+    # label, a button whose name leaves out what it shows.
+    "unlabelled.html": _page(
+        '<img src="data:image/gif;base64,R0lGODlhAQABAAAAACw="><input type="range" min="0" max="5">'
+        '<button aria-label="Search">Search Ctrl+K</button>'
+    ),
+    "dark.html": _page(f"{DARK_SWITCH}<p>Readable in light mode only.</p>"),
+    # MathJax with its hidden MathML for screen readers turned off.
+    "silent.html": _with_mathjax(
+        '<p><span class="math">\\(E = m c^2\\)</span></p>',
+        config="<script>window.MathJax = {loader: {paths: {fonts: '[mathjax]/fonts'}}, options: {menuOptions:"
+        " {settings: {assistiveMml: false, enrich: false, speech: false, braille: false}}}};</script>",
+    ),
+    # A player whose buttons work by mouse but are not in the Tab order, and has no slider.
+    "keyless.html": ANIMATION.format(
+        play="setInterval(() => document.getElementById('_anim_imgX').setAttribute('src', 'data:,' + Date.now()), 50);"
+    ).replace("<button ", '<button tabindex="-1" '),
+    "player_en.html": _page(PLAYER.html),
+    "player_zh.html": _page(PLAYER.html, lang="zh-CN"),
+    # A wide matrix at the phone's width, in the book's scroll box with and without its script.
+    "scrolls.html": _with_mathjax(
+        WIDE_MATRIX_PAGE.format(matrix=WIDE_MATRIX),
+        head="<link rel='stylesheet' href='_static/math.css'><script src='_static/math-scroll.js'></script>",
+    ),
+    # MathJax puts each formula in the Tab order (for its menu) unless told not to, as here.
+    "stuck.html": _with_mathjax(
+        WIDE_MATRIX_PAGE.format(matrix=WIDE_MATRIX),
+        head="<link rel='stylesheet' href='_static/math.css'>",
+        config=MATHJAX_CONFIG.replace("assistiveMml: true", "assistiveMml: true, inTabOrder: false"),
+    ),
 }
 
 
@@ -126,6 +181,8 @@ def made(tmp_path_factory):
     folder = tmp_path_factory.mktemp("made_pages")
     (folder / "_static").mkdir()
     (folder / "_static" / "mathjax").symlink_to(HTML / "_static" / "mathjax")
+    for name in ("math.css", "math-scroll.js"):
+        (folder / "_static" / name).symlink_to(BOOK_STATIC / name)
     for name, html in MADE_PAGES.items():
         (folder / name).write_text(html)
     return {report.page: report for report in browser_check.check_book(folder, pages=list(MADE_PAGES))}
@@ -328,3 +385,92 @@ def test_instructor_chapters_link_to_the_solution_pages():
         for href in hrefs:
             target = (INSTRUCTOR / page).parent / href
             assert "exercises/src/" in target.as_posix() and target.resolve().is_file(), (page, href)
+
+
+# --- Accessibility: the check must be able to fail, and dynlib's player must pass it ---------
+
+
+def test_check_reports_accessibility_violations_with_rule_and_element(made):
+    problems = "\n".join(made["unlabelled.html"].problems)
+    for rule, element in [("image-alt", "img"), ("label", "input"), ("label-content-name-mismatch", "button")]:
+        assert re.search(rf"accessibility, desktop width, light mode: {rule} \(.*\) at {element}\b", problems), problems
+        assert re.search(rf"accessibility, phone width, light mode: {rule} \(", problems), problems
+
+
+def test_check_runs_the_rules_in_dark_mode_too(made):
+    problems = made["dark.html"].problems
+    assert any(p.startswith("accessibility, desktop width, dark mode: color-contrast") for p in problems), problems
+    assert not any("light mode" in p for p in problems), problems
+
+
+def test_check_detects_formulas_without_hidden_mathml(made):
+    problems = made["silent.html"].problems
+    assert any("no hidden MathML for screen readers" in p for p in problems), problems
+    assert not any("MathML" in p for p in made["fine.html"].problems)
+
+
+def test_check_detects_an_animation_the_keyboard_cannot_reach(made):
+    problems = made["keyless.html"].problems
+    assert any("cannot be used by keyboard: Tab does not reach its frame slider" in p for p in problems), problems
+
+
+@pytest.mark.parametrize("page", ["player_en.html", "player_zh.html"])
+def test_dynlibs_player_passes_by_keyboard_and_for_screen_readers(made, page):
+    """dynlib's player in a page of each language: it plays, pauses and steps by keyboard, and
+    axe-core finds nothing (text alternative, labelled controls, their names)."""
+    report = made[page]
+    assert report.animations == 1 and report.problems == [], "\n".join(report.problems)
+
+
+def _player_texts(page_html=None, url=None):
+    """The first player's picture alt and its controls' labels, as the browser shows them, on a
+    made page (``page_html``) or at ``url``."""
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as playwright:
+        browser = playwright.chromium.launch(
+            executable_path=browser_check.find_chromium(), args=browser_check.CHROMIUM_ARGS
+        )
+        page = browser.new_page()
+        if url is None:
+            page.set_content(page_html)
+        else:
+            page.goto(url)
+        page.wait_for_selector('img[id^="_anim_img"]')
+        found = page.evaluate(
+            """() => ({alt: document.querySelector('img[id^="_anim_img"]').alt,
+                       labels: Array.from(document.querySelectorAll('.animation [aria-label]'))
+                           .map(control => control.getAttribute('aria-label')),
+                       modes: Array.from(document.querySelectorAll('.animation label')).map(l => l.textContent)})"""
+        )
+        browser.close()
+    return found
+
+
+def test_the_player_speaks_the_language_of_its_page():
+    """The same stored output, in an English and in a Chinese page: the picture's text
+    alternative and the controls' labels follow the page's language."""
+    _needs_chromium()
+    english, chinese = (_player_texts(_page(PLAYER.html, lang=lang)) for lang in ("en", "zh-CN"))
+    assert english["alt"] == PLAYER_ALT["en"] and chinese["alt"] == PLAYER_ALT["zh"]
+    assert {"Play", "Pause", "Next frame", "Frame", "Repetition mode"} <= set(english["labels"])
+    assert {"播放", "暂停", "下一帧", "帧", "重复方式"} <= set(chinese["labels"]), chinese["labels"]
+    assert chinese["modes"] == ["播放一次", "循环", "往返"]
+
+
+def test_a_scrolling_equation_is_reached_by_tab_and_scrolled_by_arrow_keys(made):
+    """At the phone's width the wide matrix scrolls in its box: with the book's script the box is
+    in the Tab order and scrolls with the arrow keys; without it, the check and axe-core say so."""
+    assert made["scrolls.html"].displays["phone"] == (1, 1)
+    assert made["scrolls.html"].problems == [], made["scrolls.html"].problems
+    problems = "\n".join(made["stuck.html"].problems)
+    assert "at phone width but is not a labelled region in the Tab order" in problems, problems
+    assert "at phone width but Tab never reaches it" in problems, problems
+    assert "phone width, light mode: scrollable-region-focusable" in problems, problems
+
+
+@pytest.mark.parametrize("edition, words", [("", "simple pendulum"), ("zh/", "单摆")])
+def test_the_books_animations_are_described_in_the_editions_language(edition, words):
+    _needs_chromium()
+    found = _player_texts(url=(HTML / edition / "chapters" / "3_2_2_pendulum.html").as_uri())
+    assert words in found["alt"], found["alt"]

@@ -9,11 +9,16 @@ laptop's width it checks that the math is typeset by MathJax
 (no raw ``$$``, ``\\begin`` or ``\\frac`` and no stray ``$`` left in the visible text, no
 formula MathJax rejected, no running prose typeset as one formula, every ``\\tag`` shown),
 that every image has loaded, that every animation plays when its Play button is pressed,
-that MathJax's speech engine stays off, and that the console shows no error. At both widths it
-measures every display equation: none may be wider than the text column, except, on the phone,
-a matrix that scrolls inside its own box with a visible cue. It saves a full-page screenshot at
-each width for a person to look at. A few pages are checked at once (:data:`PAGES_AT_ONCE`).
-The test suite calls :func:`check_book`.
+that every animation can be played, paused and stepped by keyboard (Tab to its controls,
+Enter, Space and the arrow keys), that MathJax's speech engine stays off while its hidden MathML
+for screen readers stays on, and that the console shows no error. At both widths it measures
+every display equation: none may be wider than the text column, except, on the phone, a matrix
+that scrolls inside its own box with a visible cue, and that box must be reachable by Tab and
+scroll with the arrow keys. At both widths it runs axe-core's WCAG 2.2 AA rules (:data:`AXE_TAGS`)
+in the theme's light mode and their colour rules (:data:`COLOUR_RULES`) in its dark mode, and
+reports each violation with its rule and the elements it was found on. It saves a full-page
+screenshot at each width (light mode) for a person to look at. A few pages are checked at once
+(:data:`PAGES_AT_ONCE`). The test suite calls :func:`check_book`.
 """
 
 import argparse
@@ -25,10 +30,40 @@ import re
 import shutil
 import sys
 import threading
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
 CHROMIUM = "/usr/bin/chromium"
+# axe-core, pinned in package-lock.json and installed by `npm ci`, injected into each page from
+# this file (no request: the page cannot tell it from its own scripts).
+AXE = Path(__file__).resolve().parents[1] / "node_modules" / "axe-core" / "axe.min.js"
+# WCAG 2.2 at level AA: axe tags each rule with the version and level that brought it in, so
+# the five tags together are every A and AA rule of WCAG 2.0, 2.1 and 2.2 (2.1's level A holds
+# "label-content-name-mismatch").
+AXE_TAGS = ["wcag2a", "wcag2aa", "wcag21a", "wcag21aa", "wcag22aa"]
+# Each violation is reported with the first few elements it was found on, and how many more.
+AXE_NODES_LISTED = 3
+RUN_AXE = """([type, values]) => axe.run(document, {runOnly: {type, values}, resultTypes: ['violations']})
+    .then(results => results.violations.map(rule => ({
+        id: rule.id, help: rule.help, nodes: rule.nodes.map(node => node.target.join(' '))})))"""
+# The theme's own switch (pydata-sphinx-theme: light, dark, system), pressed until the page is in
+# ``mode``; false when the page has no switch or it never reaches that mode.
+SET_THEME = """async mode => {
+    const button = document.querySelector('.theme-switch-button');
+    for (let i = 0; button && i < 3 && document.documentElement.dataset.theme !== mode; i++) {
+        button.click();
+        await new Promise(done => requestAnimationFrame(() => requestAnimationFrame(done)));
+    }
+    return document.documentElement.dataset.theme === mode;
+}"""
+THEMES = ("light", "dark")
+# The rules whose verdict a colour mode can change; the others (names, roles, structure, sizes) are
+# the same in both modes, so the dark mode runs only these.
+COLOUR_RULES = ["color-contrast", "link-in-text-block"]
+# Formulas whose typeset output has no hidden MathML beside it: a screen reader would read nothing.
+WITHOUT_ASSISTIVE_MML = """() => Array.from(document.querySelectorAll('mjx-container'))
+    .filter(box => !box.querySelector('mjx-assistive-mml math')).length"""
 CHROMIUM_ARGS = [
     "--no-sandbox",
     "--disable-gpu",
@@ -123,6 +158,9 @@ class PageReport:
     animations: int = 0
     # per viewport name: (display equations measured, how many are wider than the text column)
     displays: dict = field(default_factory=dict)
+    # wall-clock seconds of the accessibility checks (axe-core in both modes at both widths, the
+    # keyboard's walks), to keep their cost in view
+    accessibility_seconds: float = 0.0
 
 
 def _short(tex, limit=70):
@@ -204,6 +242,179 @@ def record_animations(found, report):
             report.problems.append(f"animation {animation['key']} does not play: its frame did not change after Play")
         elif not animation["pauses"]:
             report.problems.append(f"animation {animation['key']} does not pause: its frame still changes after Pause")
+
+
+# Where the keyboard is: the focused element's tag, the player action its onclick calls (Matplotlib's
+# player: `anim<key>.<action>()`), and whether it is the frame slider of the animation ``key``.
+FOCUSED = """key => {
+    const element = document.activeElement;
+    const action = (element.getAttribute('onclick') || '').match(new RegExp(`anim${key}\\\\.(\\\\w+)\\\\(`));
+    return {tag: element.tagName.toLowerCase(), action: action ? action[1] : null,
+            slider: element.id === `_anim_slider${key}`};
+}"""
+# Tab presses allowed from an animation's picture to the control sought (Matplotlib's player has 13).
+KEY_STOPS = 16
+
+
+async def _tab_to(page, key, wanted, backwards=False):
+    """Press Tab (Shift+Tab) until the focused control is ``wanted`` (an action or "slider")."""
+    for _ in range(KEY_STOPS):
+        await page.keyboard.press("Shift+Tab" if backwards else "Tab")
+        focused = await page.evaluate(FOCUSED, key)
+        if (wanted == "slider" and focused["slider"]) or focused["action"] == wanted:
+            return True
+    return False
+
+
+async def _frame_after(page, image, ms):
+    await page.wait_for_timeout(ms)
+    return await image.get_attribute("src")
+
+
+async def _check_animation_keys(page, report):
+    """Each animation by keyboard alone: from its picture, Tab to the frame slider and step with
+    the right arrow; Tab to Play and press Enter (it plays); Shift+Tab to Pause and press Space (it
+    stays); Tab to Next frame and press Enter (one step)."""
+    for image in await page.locator('img[id^="_anim_img"]').all():
+        key = (await image.get_attribute("id")).removeprefix("_anim_img")
+        await image.scroll_into_view_if_needed()
+        # A click on the picture (which does nothing) is where the next Tab starts from.
+        await image.click()
+        problem = None
+        before = await image.get_attribute("src")
+        if not await _tab_to(page, key, "slider"):
+            problem = "Tab does not reach its frame slider"
+        else:
+            await page.keyboard.press("ArrowRight")
+            if await _frame_after(page, image, 50) == before:
+                problem = "the right arrow on its frame slider does not step it"
+        if problem is None:
+            if not await _tab_to(page, key, "play_animation"):
+                problem = "Tab does not reach its Play button"
+            else:
+                before = await image.get_attribute("src")
+                await page.keyboard.press("Enter")
+                if await _frame_after(page, image, 500) == before:
+                    problem = "Enter on its Play button does not play it"
+        if problem is None:
+            if not await _tab_to(page, key, "pause_animation", backwards=True):
+                problem = "Shift+Tab from Play does not reach its Pause button"
+            else:
+                await page.keyboard.press(" ")
+                paused = await _frame_after(page, image, 50)
+                if await _frame_after(page, image, 500) != paused:
+                    problem = "Space on its Pause button does not pause it"
+        if problem is None:
+            if not await _tab_to(page, key, "next_frame"):
+                problem = "Tab does not reach its Next frame button"
+            else:
+                before = await image.get_attribute("src")
+                await page.keyboard.press("Enter")
+                if await _frame_after(page, image, 50) == before:
+                    problem = "Enter on its Next frame button does not step it"
+        if problem is not None:
+            report.problems.append(f"animation {key} cannot be used by keyboard: {problem}")
+
+
+# Every display equation that scrolls sideways in its box (math.css), with what the keyboard needs:
+# a place in the Tab order, a role and a name.
+SCROLL_BOXES = """() => Array.from(document.querySelectorAll('mjx-container[display="true"]'))
+    .filter(box => box.scrollWidth > box.clientWidth + 1)
+    .map((box, k) => { box.dataset.checkScroll = k; return {
+        k, tabindex: box.tabIndex, role: box.getAttribute('role'), label: box.getAttribute('aria-label'),
+        tex: (Array.from(MathJax.startup.document.math).find(item => item.typesetRoot === box)
+            || {math: ''}).math}; })"""
+FOCUSED_SCROLL_BOX = """() => document.activeElement && document.activeElement.dataset
+    ? document.activeElement.dataset.checkScroll ?? null : null"""
+SCROLLED = """k => document.querySelector(`[data-check-scroll="${k}"]`).scrollLeft"""
+# Focus the last control before the scroll box ``k`` (or, when there is none, the top of the page),
+# so that the next Tab lands on the box if it is in the Tab order.
+FOCUS_BEFORE_BOX = """k => {
+    const box = document.querySelector(`[data-check-scroll="${k}"]`);
+    const controls = Array.from(
+        document.querySelectorAll('a[href], button, input, select, textarea, summary, [tabindex]'))
+        .filter(e => e !== box && e.tabIndex >= 0 && !e.disabled && e.getClientRects().length > 0
+            && getComputedStyle(e).visibility !== 'hidden'
+            && (e.compareDocumentPosition(box) & Node.DOCUMENT_POSITION_FOLLOWING));
+    const before = controls.pop();
+    if (before) before.focus();
+    else { document.body.tabIndex = -1; document.body.focus(); document.body.removeAttribute('tabindex'); }
+}"""
+# Tab presses allowed from there to the box (a control the list above missed may come between).
+TABS_TO_BOX = 4
+
+
+async def _check_scroll_boxes(page, viewport, report):
+    """Each display equation that scrolls in its box is a labelled region, Tab reaches it from the
+    control before it, and once focused it scrolls with the right arrow key."""
+    boxes = await page.evaluate(SCROLL_BOXES)
+    if not boxes:
+        return
+    started = time.monotonic()
+    try:
+        await _tab_through_scroll_boxes(page, viewport, boxes, report)
+    finally:
+        report.accessibility_seconds += time.monotonic() - started
+
+
+async def _tab_through_scroll_boxes(page, viewport, boxes, report):
+    for box in boxes:
+        if box["tabindex"] < 0 or box["role"] != "region" or not box["label"]:
+            report.problems.append(
+                f"display equation scrolls in its box at {viewport} width but is not a labelled region in the "
+                f"Tab order (tabindex {box['tabindex']}, role {box['role']}, label {box['label']!r}): "
+                f"{_short(box['tex'])!r}"
+            )
+    for box in boxes:
+        await page.evaluate(FOCUS_BEFORE_BOX, box["k"])
+        for _ in range(TABS_TO_BOX):
+            await page.keyboard.press("Tab")
+            if await page.evaluate(FOCUSED_SCROLL_BOX) == str(box["k"]):
+                break
+        else:
+            report.problems.append(
+                f"display equation scrolls in its box at {viewport} width but Tab never reaches it: "
+                f"{_short(box['tex'])!r}"
+            )
+            continue
+        before = await page.evaluate(SCROLLED, box["k"])
+        await page.keyboard.press("ArrowRight")
+        await page.wait_for_timeout(100)
+        if await page.evaluate(SCROLLED, box["k"]) <= before:
+            report.problems.append(
+                f"display equation's scroll box at {viewport} width does not scroll with the right arrow key: "
+                f"{_short(box['tex'])!r}"
+            )
+
+
+async def _check_accessibility(page, viewport, report):
+    """axe-core's WCAG 2.2 AA rules on the page as it is in the theme's light mode, and its colour
+    rules in the dark mode; the page is left in light mode."""
+    started = time.monotonic()
+    try:
+        await _run_axe(page, viewport, report)
+    finally:
+        report.accessibility_seconds += time.monotonic() - started
+
+
+async def _run_axe(page, viewport, report):
+    if not AXE.is_file():
+        report.problems.append(f"axe-core is missing ({AXE}): run `npm ci` (make node_modules/.installed)")
+        return
+    if not await page.evaluate("() => typeof axe !== 'undefined'"):
+        await page.add_script_tag(path=str(AXE))
+    for theme in THEMES if await page.locator(".theme-switch-button").count() else THEMES[:1]:
+        if not await page.evaluate(SET_THEME, theme) and theme != "light":
+            report.problems.append(f"the theme's switch does not reach its {theme} mode")
+            continue
+        rules = ["tag", AXE_TAGS] if theme == "light" else ["rule", COLOUR_RULES]
+        for rule in await page.evaluate(RUN_AXE, rules):
+            nodes, more = rule["nodes"][:AXE_NODES_LISTED], len(rule["nodes"]) - AXE_NODES_LISTED
+            where = "; ".join(nodes) + (f"; and {more} more" if more > 0 else "")
+            report.problems.append(
+                f"accessibility, {viewport} width, {theme} mode: {rule['id']} ({rule['help']}) at {where}"
+            )
+    await page.evaluate(SET_THEME, "light")
 
 
 def find_chromium():
@@ -298,9 +509,17 @@ async def _check_reading(page, report, formulas):
     if "$" in text.replace("$$", ""):
         at = text.replace("$$", "  ").index("$")
         report.problems.append(f"stray '$' in visible text: ...{text[max(0, at - 40) : at + 40]!r}...")
+    if formulas and (silent := await page.evaluate(WITHOUT_ASSISTIVE_MML)):
+        report.problems.append(
+            f"{silent} of {report.math_elements} formulas have no hidden MathML for screen readers: keep MathJax's "
+            "assistive MathML on (menuOptions.settings.assistiveMml in _config.yml)"
+        )
     for src in await page.evaluate(IMAGES_NOT_LOADED):
         report.problems.append(f"image not loaded: {src}")
     record_animations(await page.evaluate(PLAY_ANIMATIONS), report)
+    started = time.monotonic()
+    await _check_animation_keys(page, report)
+    report.accessibility_seconds += time.monotonic() - started
 
 
 async def _screenshot(page, screenshots, viewport, report):
@@ -317,12 +536,16 @@ async def _check_page(browser, base_url, report, landing, screenshots):
     await _check_reading(page, report, formulas)
     (laptop, *_), (phone, width, height) = VIEWPORTS
     _check_display_widths(formulas, laptop, report)
+    await _check_scroll_boxes(page, laptop, report)
+    await _check_accessibility(page, laptop, report)
     await _screenshot(page, screenshots, laptop, report)
     await page.set_viewport_size({"width": width, "height": height})
     if formulas:
         await page.evaluate(RETYPESET_AT_NEW_WIDTH)
         formulas = await page.evaluate(FORMULAS)
     _check_display_widths(formulas, phone, report)
+    await _check_scroll_boxes(page, phone, report)
+    await _check_accessibility(page, phone, report)
     await _screenshot(page, screenshots, phone, report)
     await page.context.close()
 
@@ -407,19 +630,20 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("html_root", type=Path)
     parser.add_argument("--screenshots", type=Path, default=None)
+    parser.add_argument("--page", action="append", dest="pages", help="check only this page (repeatable)")
     args = parser.parse_args(argv)
     if find_chromium() is None:
         print("Chromium is not installed (Debian package 'chromium')", file=sys.stderr)
         return 2
     failed = 0
-    for report in check_book(args.html_root, args.screenshots):
+    for report in check_book(args.html_root, args.screenshots, args.pages):
         state = "ok  " if not report.problems else "FAIL"
         widths = ", ".join(
             f"{name}: {wide} of {total} displays too wide" for name, (total, wide) in report.displays.items()
         )
         print(
             f"{state} {report.page} ({report.math_elements} typeset formulas, "
-            f"{report.animations} animations played; {widths})"
+            f"{report.animations} animations played; {widths}; accessibility {report.accessibility_seconds:.1f} s)"
         )
         for problem in report.problems:
             print(f"     {problem}")
