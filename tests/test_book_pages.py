@@ -4,8 +4,8 @@ Run after the book is built (``make test`` builds both editions and the instruct
 first). Each page of both editions (English in ``_build/html``, Chinese in ``_build/html/zh``)
 must show typeset math, load every image, reach no other host than the local server, log no
 console error, fit its display equations into the text column at a laptop's and a phone's
-width, and pass axe-core's WCAG 2.2 AA rules at both widths in the light and the dark theme, with
-its animations usable by keyboard and its scrolling equations reachable by Tab; each must
+width, and pass axe-core's WCAG 2.2 AA rules at both widths (its colour rules in the dark theme
+too), with its animations usable by keyboard and its scrolling equations reachable by Tab; each must
 declare its language and link to its twin in the other edition. Screenshots are saved under
 ``_build/screenshots/<viewport>/`` for a person to look at. The instructor edition's pages are
 opened too.

@@ -15,8 +15,8 @@ for screen readers stays on, and that the console shows no error. At both widths
 every display equation: none may be wider than the text column, except, on the phone, a matrix
 that scrolls inside its own box with a visible cue, and that box must be reachable by Tab and
 scroll with the arrow keys. At both widths it runs axe-core's WCAG 2.2 AA rules (:data:`AXE_TAGS`)
-in the theme's light mode and their colour rules (:data:`COLOUR_RULES`) in its dark mode, and
-reports each violation with its rule and the elements it was found on. It saves a full-page
+in the theme's light mode, and at the laptop's their colour rules (:data:`COLOUR_RULES`) in its
+dark mode, and reports each violation with its rule and the elements it was found on. It saves a full-page
 screenshot at each width (light mode) for a person to look at. A few pages are checked at once
 (:data:`PAGES_AT_ONCE`). The test suite calls :func:`check_book`.
 """
@@ -44,7 +44,8 @@ AXE = Path(__file__).resolve().parents[1] / "node_modules" / "axe-core" / "axe.m
 AXE_TAGS = ["wcag2a", "wcag2aa", "wcag21a", "wcag21aa", "wcag22aa"]
 # Each violation is reported with the first few elements it was found on, and how many more.
 AXE_NODES_LISTED = 3
-RUN_AXE = """([type, values]) => axe.run(document, {runOnly: {type, values}, resultTypes: ['violations']})
+RUN_AXE = """([type, values, skip]) => axe.run({include: [document], exclude: skip.map(selector => [selector])},
+        {runOnly: {type, values}, resultTypes: ['violations']})
     .then(results => results.violations.map(rule => ({
         id: rule.id, help: rule.help, nodes: rule.nodes.map(node => node.target.join(' '))})))"""
 # The theme's own switch (pydata-sphinx-theme: light, dark, system), pressed until the page is in
@@ -55,12 +56,19 @@ SET_THEME = """async mode => {
         button.click();
         await new Promise(done => requestAnimationFrame(() => requestAnimationFrame(done)));
     }
+    // Bootstrap's buttons fade their colours from one mode to the other: judge them once the fades
+    // are over (transitions only: an endless CSS animation would never finish).
+    const fades = document.getAnimations().filter(fade => fade instanceof CSSTransition);
+    await Promise.all(fades.map(fade => fade.finished.catch(() => null)));
     return document.documentElement.dataset.theme === mode;
 }"""
 THEMES = ("light", "dark")
 # The rules whose verdict a colour mode can change; the others (names, roles, structure, sizes) are
-# the same in both modes, so the dark mode runs only these.
+# the same in both modes, so the dark mode runs only these, at the laptop's width (the colours do
+# not change with the width), and without the typeset formulas' glyphs, which take the colour of
+# their text (the book sets no colour in its math) and are two thirds of a long page's elements.
 COLOUR_RULES = ["color-contrast", "link-in-text-block"]
+DARK_MODE_SKIPS = ["mjx-container > mjx-math"]
 # Formulas whose typeset output has no hidden MathML beside it: a screen reader would read nothing.
 WITHOUT_ASSISTIVE_MML = """() => Array.from(document.querySelectorAll('mjx-container'))
     .filter(box => !box.querySelector('mjx-assistive-mml math')).length"""
@@ -388,8 +396,8 @@ async def _tab_through_scroll_boxes(page, viewport, boxes, report):
 
 
 async def _check_accessibility(page, viewport, report):
-    """axe-core's WCAG 2.2 AA rules on the page as it is in the theme's light mode, and its colour
-    rules in the dark mode; the page is left in light mode."""
+    """axe-core's WCAG 2.2 AA rules on the page as it is in the theme's light mode, and at the
+    laptop's width its colour rules in the dark mode; the page is left in light mode."""
     started = time.monotonic()
     try:
         await _run_axe(page, viewport, report)
@@ -403,11 +411,12 @@ async def _run_axe(page, viewport, report):
         return
     if not await page.evaluate("() => typeof axe !== 'undefined'"):
         await page.add_script_tag(path=str(AXE))
-    for theme in THEMES if await page.locator(".theme-switch-button").count() else THEMES[:1]:
+    switch = await page.locator(".theme-switch-button").count()
+    for theme in THEMES if switch and viewport == VIEWPORTS[0][0] else THEMES[:1]:
         if not await page.evaluate(SET_THEME, theme) and theme != "light":
             report.problems.append(f"the theme's switch does not reach its {theme} mode")
             continue
-        rules = ["tag", AXE_TAGS] if theme == "light" else ["rule", COLOUR_RULES]
+        rules = ["tag", AXE_TAGS, []] if theme == "light" else ["rule", COLOUR_RULES, DARK_MODE_SKIPS]
         for rule in await page.evaluate(RUN_AXE, rules):
             nodes, more = rule["nodes"][:AXE_NODES_LISTED], len(rule["nodes"]) - AXE_NODES_LISTED
             where = "; ".join(nodes) + (f"; and {more} more" if more > 0 else "")
