@@ -85,6 +85,8 @@ RAW_TEX = ("$$", "\\begin", "\\frac")
 # (name, width, height): a laptop, and a phone held upright.
 VIEWPORTS = [("desktop", 1366, 768), ("phone", 390, 844)]
 TIMEOUT_MS = 120_000
+# pydata-sphinx-theme updates the Tab stops of scrolling code blocks 300 ms after a resize.
+RESIZE_SETTLES_MS = 600
 # Pages open at once: while one waits on its load event, MathJax or a paused animation, another
 # lays out or is screenshot, which keeps two cores busy.
 PAGES_AT_ONCE = 2
@@ -549,6 +551,8 @@ async def _check_page(browser, base_url, report, landing, screenshots):
     await _check_accessibility(page, laptop, report)
     await _screenshot(page, screenshots, laptop, report)
     await page.set_viewport_size({"width": width, "height": height})
+    # The theme puts a code block that now scrolls into the Tab order 300 ms after the last resize.
+    await page.wait_for_timeout(RESIZE_SETTLES_MS)
     if formulas:
         await page.evaluate(RETYPESET_AT_NEW_WIDTH)
         formulas = await page.evaluate(FORMULAS)
