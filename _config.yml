@@ -69,7 +69,7 @@ sphinx:
     # the script that puts such a box in the Tab order (so the keyboard can scroll it); the
     # colours the theme gives too little contrast (WCAG 2.2 AA, tools/browser_check.py).
     html_static_path: [book/_static]
-    html_css_files: [math.css, contrast.css]
+    html_css_files: [math.css, contrast.css, print.css]
     html_js_files: [math-scroll.js]
     # A cell's Markdown output (a table of numbers from the same run) is read as MyST, so its
     # $...$ math is typeset like the prose's.
