@@ -26,7 +26,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import sympy as sp
 
-from dynlib import checks, codegen, kinematics, newton_euler, trace_form
+from dynlib import codegen, kinematics, newton_euler, trace_form
 from dynlib.crosscheck import pinocchio_model
 from dynlib.description import PRISMATIC, REVOLUTE, ChainDescription, Link
 from dynlib.simulate import Trajectory, forward_dynamics_trajectory
@@ -369,9 +369,7 @@ class SerialChain:
             return newton_euler.inverse_dynamics(self._description, q, qd, qdd)
         if method == "closed_form":
             return self.compile().inverse_dynamics(q, qd, qdd)
-        (q, qd, qdd), one = checks.states(self.n, q=q, qd=qd, qdd=qdd)
-        tau = trace_form.trace_inverse_dynamics(self._description, q, qd, qdd)
-        return tau[0] if one else tau
+        return trace_form.trace_inverse_dynamics(self._description, q, qd, qdd)
 
     def mass_matrix(self, q: object, method: str = "rnea") -> np.ndarray:
         """``D(q)``, shape (n, n) or (N, n, n): by Newton-Euler with unit accelerations, or "trace".
@@ -385,9 +383,7 @@ class SerialChain:
             return newton_euler.mass_matrix(self._description, q)
         if method != "trace":
             raise ValueError(f"method: expected 'rnea' or 'trace', got {method!r}")
-        (q,), one = checks.states(self.n, q=q)
-        D = trace_form.trace_mass_matrix(self._description, q)
-        return D[0] if one else D
+        return trace_form.trace_mass_matrix(self._description, q)
 
     def velocity_terms(self, q: object, qd: object) -> np.ndarray:
         """``h(q, qd) = C(q, qd) qd`` (:func:`dynlib.newton_euler.velocity_terms`).

@@ -5,6 +5,8 @@ got: ``"qd: expected shape (2,) or (N, 2) for 2 joints, got (3,)"``. Each check 
 checked value in the form the caller computes with (a float, an array, a SymPy expression).
 """
 
+import math
+
 import numpy as np
 import sympy as sp
 
@@ -76,6 +78,26 @@ def vector(name: str, value: object, n: int | None = None) -> np.ndarray:
     return array
 
 
+def finite_floats(name: str, values: object) -> list[float]:
+    """``values`` (a sequence of numbers) as a list of finite floats, in plain Python: for calls
+    made once per integration step, where NumPy's overhead would dominate.
+
+    >>> finite_floats("q", [1, 2.5])
+    [1.0, 2.5]
+    >>> finite_floats("q", [1, float("nan")])
+    Traceback (most recent call last):
+    ...
+    ValueError: q: expected finite values, got [1, nan]
+    """
+    try:
+        floats = [float(v) for v in values]
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected a list of numbers, got {values!r}") from None
+    if not all(map(math.isfinite, floats)):
+        raise ValueError(f"{name}: expected finite values, got {list(values)}")
+    return floats
+
+
 def sample_times(name: str, value: object) -> np.ndarray:
     """Sample times: a 1-D array of at least two finite, strictly increasing values, s.
 
@@ -129,7 +151,8 @@ def states(n: int, **arrays: object) -> tuple[list[np.ndarray], bool]:
 
 
 def real_scalar(name: str, value: object) -> sp.Expr:
-    """``value`` as a real SymPy expression (a number or a symbol).
+    """``value`` as a real SymPy expression (a number or a symbol), refusing infinities, NaN,
+    complex numbers and text.
 
     >>> real_scalar("mass", 2)
     2
@@ -137,14 +160,29 @@ def real_scalar(name: str, value: object) -> sp.Expr:
     Traceback (most recent call last):
     ...
     ValueError: mass: expected a real scalar, got [2]
+    >>> real_scalar("mass", float("nan"))
+    Traceback (most recent call last):
+    ...
+    ValueError: mass: expected a real scalar, got nan
     """
+    if isinstance(value, str):
+        # sympify would evaluate the text as Python; a symbol is made with sp.Symbol.
+        raise ValueError(f"{name}: expected a number or a SymPy expression, got {value!r}")
     try:
         expr = sp.sympify(value)
     except (sp.SympifyError, TypeError):
         raise ValueError(f"{name}: expected a number or a SymPy expression, got {value!r}") from None
-    if not isinstance(expr, sp.Expr) or expr.is_real is False:
+    if not isinstance(expr, sp.Expr) or not _may_be_real(expr):
         raise ValueError(f"{name}: expected a real scalar, got {value!r}")
     return expr
+
+
+def _may_be_real(expr: sp.Expr) -> bool:
+    """False for an expression known not to be a finite real number: infinite, complex or NaN.
+
+    SymPy leaves ``nan.is_real`` undecided (None), so NaN is refused explicitly, like ``oo``.
+    """
+    return expr.is_real is not False and not expr.has(sp.nan)
 
 
 def positive_scalar(name: str, value: object) -> sp.Expr:
@@ -184,7 +222,8 @@ def nonnegative_scalar(name: str, value: object) -> sp.Expr:
 
 
 def real_matrix(name: str, value: object, shape: tuple[int, int]) -> sp.Matrix:
-    """``value`` as a SymPy Matrix of the given shape with entries not known to be complex.
+    """``value`` as a SymPy Matrix of the given shape with entries not known to be complex,
+    infinite or NaN.
 
     >>> real_matrix("inertia", [[1, 0], [0, 1]], (2, 2))
     Matrix([
@@ -202,7 +241,7 @@ def real_matrix(name: str, value: object, shape: tuple[int, int]) -> sp.Matrix:
     if matrix.shape != shape:
         raise ValueError(f"{name}: expected a {shape[0]}x{shape[1]} matrix, got shape {matrix.shape}")
     for entry in matrix:
-        if entry.is_real is False:
+        if not _may_be_real(entry):
             raise ValueError(f"{name}: expected real entries, got {entry}")
     return matrix
 

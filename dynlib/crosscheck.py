@@ -53,6 +53,9 @@ def split_at_joint(p: Parameters, i: int) -> tuple:
     >>> post.translation
     array([0.5, 0. , 0.2])
     """
+    n = len(p.revolute)
+    if isinstance(i, bool) or not isinstance(i, (int, np.integer)) or not 0 <= i < n:
+        raise ValueError(f"i: expected a joint index from 0 to {n - 1} (zero-based), got {i!r}")
     import pinocchio as pin
 
     rot_z = pin.SE3(pin.utils.rotate("z", p.theta[i]), np.zeros(3))

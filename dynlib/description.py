@@ -163,7 +163,7 @@ class ChainDescription:
             g = sp.ImmutableMatrix(gravity).reshape(3, 1)
         except (ValueError, TypeError, sp.SympifyError):
             raise ValueError(f"gravity: expected a 3-vector (m/s^2, base coordinates), got {gravity!r}") from None
-        return cls(named, g)
+        return cls(named, sp.ImmutableMatrix(checks.vector3("gravity", g)))
 
     @property
     def n(self) -> int:

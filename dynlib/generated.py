@@ -23,6 +23,8 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 import sympy as sp
 
+from dynlib import checks
+
 
 @runtime_checkable
 class NumericModelProtocol(Protocol):
@@ -75,14 +77,14 @@ class MatrixModel:
 
     def acceleration(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """``qdd`` solving ``M(q) qdd = tau - bias(q, qd)`` for one state (see the class docstring)."""
-        return np.linalg.solve(self.mass_matrix(q), np.asarray(tau, dtype=float) - self.bias(q, qd))
+        q, qd, tau = (checks.vector(name, v, self.n) for name, v in (("q", q), ("qd", qd), ("tau", tau)))
+        return np.linalg.solve(self.mass_matrix(q), tau - self.bias(q, qd))
 
     def inverse_dynamics(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
         """``M(q) qdd + bias(q, qd)``, state by state for ``(N, n)`` arrays (see the class docstring)."""
-        q, qd, qdd = (np.asarray(a, dtype=float) for a in (q, qd, qdd))
-        if q.ndim == 1:
-            return self.mass_matrix(q) @ qdd + self.bias(q, qd)
-        return np.array([self.inverse_dynamics(*state) for state in zip(q, qd, qdd)])
+        (q, qd, qdd), one = checks.states(self.n, q=q, qd=qd, qdd=qdd)
+        tau = np.array([self.mass_matrix(a) @ b + self.bias(a, v) for a, v, b in zip(q, qd, qdd)])
+        return tau[0] if one else tau
 
 
 def needed_steps(steps: Sequence, outputs: Sequence) -> list:
@@ -244,7 +246,10 @@ class GeneratedModel:
         """Check ``(n,)`` or ``(N, n)`` arrays of one shape; return their columns, then the parameter values."""
         columns, shape = [], None
         for name, value in arrays.items():
-            a = np.asarray(value, dtype=float)
+            try:
+                a = np.asarray(value, dtype=float)
+            except (TypeError, ValueError):
+                raise ValueError(f"{name}: expected numbers, got {value!r}") from None
             if a.ndim not in (1, 2) or a.shape[-1] != self.n or (shape is not None and a.shape != shape):
                 raise ValueError(
                     f"{name}: expected shape ({self.n},) or (N, {self.n}), the same for "
@@ -306,6 +311,7 @@ class GeneratedModel:
             # the integrator's call, once per step: kept free of NumPy overhead where possible
             if not len(q) == len(qd) == len(tau) == self.n:
                 raise ValueError(f"q, qd, tau: expected {self.n} values each, got {len(q)}, {len(qd)}, {len(tau)}")
+            q, qd, tau = (checks.finite_floats(name, v) for name, v in (("q", q), ("qd", qd), ("tau", tau)))
             if self._qdd is not None:
                 return np.array(self._qdd(*q, *qd, *tau, *self._values()))
             n = self.n

@@ -444,7 +444,7 @@ def principal_moments(tensor: object) -> list:
     >>> principal_moments([[2, -1, 0], [-1, 2, 0], [0, 0, 3]])
     [1, 3, 3]
     """
-    matrix = check_inertia(tensor)
+    matrix = check_inertia(tensor, "tensor")
     if matrix.free_symbols and _has_cubic_factor(matrix):
         raise ValueError(
             "the principal moments of this symbolic tensor are roots of an irreducible cubic; "
@@ -492,7 +492,7 @@ def exact_principal_axes(tensor: object) -> tuple:
     >>> axes[:, 0].T
     Matrix([[sqrt(3)/3, sqrt(3)/3, sqrt(3)/3]])
     """
-    matrix = check_inertia(tensor)
+    matrix = check_inertia(tensor, "tensor")
     if _has_cubic_factor(matrix):
         raise ValueError(
             "the principal moments are roots of an irreducible cubic, so exact axes would be "
@@ -508,9 +508,9 @@ def exact_principal_axes(tensor: object) -> tuple:
         columns += sp.GramSchmidt(vectors, orthonormal=True)
     axes = sp.Matrix.hstack(*columns).applyfunc(sp.simplify)
     det = sp.simplify(axes.det())
-    if det == -1:
+    if _vanishes(det + 1, 1):
         axes[:, 2] = -axes[:, 2]
-    elif det != 1:
+    elif not _vanishes(det - 1, 1):
         raise ValueError(
             f"could not orient the principal axes as a rotation (det = {det}); use principal_axes with numbers instead"
         )
@@ -538,7 +538,7 @@ def principal_axes(tensor: object) -> tuple:
     >>> np.allclose(axes[:, 0], [2**-0.5, 2**-0.5, 0])
     True
     """
-    matrix = check_inertia(tensor)
+    matrix = check_inertia(tensor, "tensor")
     if not _is_numeric(matrix):
         symbols = sorted(str(s) for s in matrix.free_symbols)
         raise ValueError(f"principal_axes needs a numeric tensor; substitute values for {', '.join(symbols)}")
@@ -565,7 +565,7 @@ def rotate_inertia(tensor: object, rotation: object) -> sp.Matrix:
     [0, 1, 0],
     [0, 0, 3]])
     """
-    matrix = check_inertia(tensor)
+    matrix = check_inertia(tensor, "tensor")
     rotation = check_rotation(rotation)
     return (rotation * matrix * rotation.T).applyfunc(sp.simplify)
 

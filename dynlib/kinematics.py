@@ -22,6 +22,7 @@ def dh_transform(theta: object, d: object, a: object, alpha: object) -> sp.Matri
     [         0,           0, 1,          0],
     [         0,           0, 0,          1]])
     """
+    theta, d, a, alpha = (checks.real_scalar(k, v) for k, v in zip(("theta", "d", "a", "alpha"), (theta, d, a, alpha)))
     c, s, ca, sa = sp.cos(theta), sp.sin(theta), sp.cos(alpha), sp.sin(alpha)
     return sp.Matrix([[c, -s * ca, s * sa, a * c], [s, c * ca, -c * sa, a * s], [0, sa, ca, d], [0, 0, 0, 1]])
 

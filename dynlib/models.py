@@ -21,6 +21,7 @@ import numpy as np
 import sympy as sp
 from scipy.special import ellipk
 
+from dynlib import checks
 from dynlib.lagrange import LagrangeResult, coordinates, lagrange_equations, t
 
 
@@ -35,6 +36,8 @@ def point_kinetic_energy(mass: object, x: sp.Expr, y: sp.Expr) -> sp.Expr:
     >>> point_kinetic_energy(m, *pendulum_position(theta, l))
     l**2*m*Derivative(theta(t), t)**2/2
     """
+    mass = checks.positive_scalar("mass", mass)
+    x, y = checks.real_scalar("x", x), checks.real_scalar("y", y)
     return sp.trigsimp(sp.expand(mass * (x.diff(t) ** 2 + y.diff(t) ** 2) / 2))
 
 
@@ -86,6 +89,7 @@ def pendulum_position(theta: sp.Expr, l: object) -> tuple[sp.Expr, sp.Expr]:
     >>> pendulum_position(theta, 2).T
     Matrix([[2*sin(theta), -2*cos(theta)]])
     """
+    theta, l = checks.real_scalar("theta", theta), checks.positive_scalar("l", l)
     return sp.Matrix([l * sp.sin(theta), -l * sp.cos(theta)])
 
 
@@ -130,12 +134,13 @@ def pendulum_period(amplitude: float, l: float, g: float) -> float:
     >>> round(float(pendulum_period(np.pi / 2, 1.0, 1.0)), 6)
     7.416299
     """
-    amplitude = np.asarray(amplitude, dtype=float)
+    try:
+        amplitude = np.asarray(amplitude, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"amplitude: expected angles in rad, got {amplitude!r}") from None
     if not np.all(np.isfinite(amplitude) & (np.abs(amplitude) < np.pi)):
         raise ValueError(f"amplitude: expected finite angles with |amplitude| < pi rad, got {amplitude}")
-    for name, value in (("l", l), ("g", g)):
-        if not (np.isfinite(value) and value > 0):
-            raise ValueError(f"{name}: expected a finite number > 0, got {value!r}")
+    l, g = checks.positive_number("l", l), checks.positive_number("g", g)
     return 4 * np.sqrt(l / g) * ellipk(np.sin(amplitude / 2) ** 2)
 
 
@@ -150,6 +155,8 @@ def two_link_positions(theta1: sp.Expr, theta2: sp.Expr, d1: object, d2: object)
     >>> elbow.T, tip.T
     (Matrix([[0, -1]]), Matrix([[1/2, -1]]))
     """
+    theta1, theta2 = checks.real_scalar("theta1", theta1), checks.real_scalar("theta2", theta2)
+    d1, d2 = checks.positive_scalar("d1", d1), checks.positive_scalar("d2", d2)
     elbow = pendulum_position(theta1, d1)
     return elbow, elbow + pendulum_position(theta1 + theta2, d2)
 

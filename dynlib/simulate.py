@@ -339,8 +339,13 @@ def simulated_period(
     model = _model(model)
     if model.n != 1:
         raise ValueError(f"model: expected one coordinate, the model has {model.n}")
-    if int(samples) != samples or samples < 3:
-        raise ValueError(f"samples: expected an integer of at least 3, got {samples}")
+    try:
+        whole = not isinstance(samples, (bool, str)) and int(samples) == samples and samples >= 3
+    except (TypeError, ValueError, OverflowError):
+        whole = False
+    if not whole:
+        raise ValueError(f"samples: expected an integer of at least 3, got {samples!r}")
+    amplitude = checks.finite_number("amplitude", amplitude)
     times = np.linspace(0.0, checks.positive_number("duration", duration), int(samples))
     speed = forward_dynamics_trajectory(model, [amplitude], [0.0], times, **options).qd[:, 0]
     sign = np.sign(speed[1])

@@ -111,9 +111,21 @@ def point_velocity(chain: ChainDescription, i: int, r: object) -> sp.Matrix:
     Matrix([[-qdot_1*sin(q_1), qdot_1*cos(q_1), 0, 0]])
     """
     i = link_index(chain, i)
-    r = sp.Matrix(r)
-    r = r.col_join(sp.Matrix([1])) if r.shape == (3, 1) else r
+    r = _homogeneous_point(r)
     return sum((U(chain, i, j) * chain.qd[j - 1] for j in range(1, i + 1)), sp.zeros(4)) * r
+
+
+def _homogeneous_point(r):
+    """``r`` (3 values, or 4 homogeneous) as a 4x1 column of real scalars."""
+    try:
+        size = len(r)
+    except TypeError:
+        size = None
+    if size == 3:
+        return checks.vector3("r", r).col_join(sp.Matrix([1]))
+    if size == 4 and not isinstance(r, str):
+        return sp.Matrix([checks.real_scalar("r", entry) for entry in r])
+    raise ValueError(f"r: expected 3 values (or 4 homogeneous), got {r!r}")
 
 
 def _trace(chain, X, i, Y):
@@ -322,26 +334,30 @@ def _blocks(*arrays):
     return zip(*(np.array_split(a, max(1, len(a) // BLOCK)) for a in arrays))
 
 
-def trace_inverse_dynamics(chain: ChainDescription, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
-    """``tau_i = sum_k D_ik qdd_k + sum_km h_ikm qd_k qd_m + c_i`` by the trace form; (N, n) arrays.
+def trace_inverse_dynamics(chain: ChainDescription, q: object, qd: object, qdd: object) -> np.ndarray:
+    """``tau_i = sum_k D_ik qdd_k + sum_km h_ikm qd_k qd_m + c_i`` by the trace form; (n,) or (N, n) arrays.
 
     >>> slider = ChainDescription.build([Link(dh=(0, 0, 0, 0), joint="P", mass=2.0)], gravity=(0, 0, -9.81))
     >>> trace_inverse_dynamics(slider, np.zeros((1, 1)), np.zeros((1, 1)), np.ones((1, 1)))
     array([[21.62]])
     """
+    (q, qd, qdd), one = checks.states(chain.n, q=q, qd=qd, qdd=qdd)
     parts = []
     for q_, qd_, qdd_ in _blocks(q, qd, qdd):
         D, H, c = trace_terms(chain, q_)
         parts.append(np.einsum("nik,nk->ni", D, qdd_) + np.einsum("nikm,nk,nm->ni", H, qd_, qd_) + c)
-    return np.concatenate(parts)
+    tau = np.concatenate(parts)
+    return tau[0] if one else tau
 
 
-def trace_mass_matrix(chain: ChainDescription, q: np.ndarray) -> np.ndarray:
-    """``D(q)`` by the trace form for states of shape (N, n); (N, n, n).
+def trace_mass_matrix(chain: ChainDescription, q: object) -> np.ndarray:
+    """``D(q)`` by the trace form for states of shape (n,) or (N, n); (n, n) or (N, n, n).
 
     >>> two = ChainDescription.build([Link(dh=(0, 0, 1, 0)), Link(dh=(0, 0, 1, 0))])
     >>> trace_mass_matrix(two, np.array([[0.0, np.pi / 2]])).round(12)[0]
     array([[3., 1.],
            [1., 1.]])
     """
-    return np.concatenate([trace_terms(chain, block)[0] for (block,) in _blocks(q)])
+    (q,), one = checks.states(chain.n, q=q)
+    D = np.concatenate([trace_terms(chain, block)[0] for (block,) in _blocks(q)])
+    return D[0] if one else D
