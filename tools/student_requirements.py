@@ -4,9 +4,10 @@
 
 ``requirements.txt`` pins everything the project uses: the book's build, the tests, the lint
 (about 1.4 GB installed). A student who downloads the chapters and exercises needs only what
-they import and what runs them: dynlib's dependencies (``dependencies`` in ``pyproject.toml``,
-with the ``grading`` extra for the exercises' checks and ``crosscheck`` for Pinocchio in 3.3.2),
-JupyterLab and the kernel (:data:`TOP_LEVEL`). :func:`student_requirements` follows their
+they import and what runs them: dynlib's ``students`` extra (``pyproject.toml``: dynlib's
+dependencies with the ``grading`` extra for the exercises' checks and ``crosscheck`` for
+Pinocchio in 3.3.2, JupyterLab and the kernel; :data:`TOP_LEVEL`), the group that
+``requirements/students.txt`` pins (tools/requirements_lock.py). :func:`student_requirements` follows their
 requirements, as the installed distributions' metadata states them, to every distribution they
 need here, and pins each at ``requirements.txt``'s version, or, where ``requirements.txt`` does
 not name it, at the version installed (which ``requirements.txt``'s own install chose). So the
@@ -30,8 +31,9 @@ from packaging.utils import canonicalize_name
 
 REQUIREMENTS = Path(__file__).resolve().parents[1] / "requirements.txt"
 DISTRIBUTION = "robot-dynamics-executable"  # dynlib (pyproject.toml); the book ships it as a wheel
-# What a student's notebooks need, each with the extras it needs: the closure starts here.
-TOP_LEVEL = {DISTRIBUTION: ("grading", "crosscheck"), "jupyterlab": (), "ipykernel": ()}
+# What a student's notebooks need: dynlib's `students` extra (its grading and crosscheck extras,
+# JupyterLab and the kernel; pyproject.toml). The closure starts here.
+TOP_LEVEL = {DISTRIBUTION: ("students",)}
 HEADER = """\
 # What the book's notebooks need to run in JupyterLab, pinned exactly (Python 3.11 or newer).
 # Install it with the wheel of dynlib beside it:
