@@ -1,7 +1,8 @@
 # Robot Dynamics, executable. Two commands do everything on a fresh machine:
 #   make book   set up .venv and build the HTML book into _build/html (中文版: _build/html/zh)
 #   make test   set up .venv and run every test (library, notebooks, both editions' and the instructor
-#               book's builds, browser, JupyterLab)
+#               book's builds, browser, JupyterLab); its last lines say what it could not run here
+# While working: make check (lint, dynlib's tests and doctests, the judge, the translations; ~2 min).
 # Also: make lab, make notebooks, make bench, make exercises, make book-instructor, make grade,
 #       make translations (after editing an English page: see CONTRIBUTING.md, "Translations").
 
@@ -12,8 +13,18 @@ JB     := $(VENV)/bin/jupyter-book
 STAMP  := $(VENV)/.installed
 JOBS   ?= 2
 
-.PHONY: book book-zh translations test lint test-lib test-notebooks test-book book-english-strict book-chinese-strict test-browser test-live lab notebooks bench chromium bwrap clean
+.PHONY: book book-zh translations test check lint test-lib test-notebooks test-book book-english-strict book-chinese-strict test-browser test-live lab notebooks bench chromium bwrap clean
 
+# What a run could not run here (each skipped test with its reason, a tool that could not be
+# installed): the tests' conftest appends to this file, and make test and make check print it last.
+NOT_RUN := _build/not-run.txt
+export DYNLIB_NOT_RUN := $(CURDIR)/$(NOT_RUN)
+START_NOT_RUN = mkdir -p _build && : > $(NOT_RUN)
+REPORT_NOT_RUN = if [ -s $(NOT_RUN) ]; then echo "== Not run here ($$(wc -l < $(NOT_RUN))), each with its reason:"; \
+  cat $(NOT_RUN); else echo "== Everything ran: no test was skipped."; fi
+
+# The development set (requirements.txt pins every distribution; the groups are pyproject.toml's
+# extras, pinned by tools/requirements_lock.py: see CONTRIBUTING.md, "Dependencies").
 $(STAMP): requirements.txt pyproject.toml
 	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info < (3, 11) and "Python 3.11 or newer is needed (set PYTHON=...)")'
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -43,7 +54,22 @@ translations: $(STAMP) $(NODE_STAMP)
 	$(PY) tools/zh_edition.py pot _build/gettext
 	$(VENV)/bin/sphinx-intl update --pot-dir _build/gettext --locale-dir locale --language zh_CN --no-obsolete
 
-test: lint test-lib test-notebooks test-book test-browser test-live
+test: $(STAMP) $(NODE_STAMP)
+	@$(START_NOT_RUN)
+	@$(MAKE) --no-print-directory lint test-lib test-notebooks test-book test-browser test-live
+	@$(REPORT_NOT_RUN)
+
+# The quick loop: the test files that start no kernel, browser or book build, chosen by their
+# measured time (CONTRIBUTING.md, "Tests"), and every doctest of dynlib but the wheel's (it builds one).
+CHECK_TESTS := $(addprefix tests/,$(addsuffix .py,test_bad_input test_chain test_draw test_errata_links \
+  test_grading_build test_grading_equivalence test_grading_piecewise test_grading_soundness test_inertia test_lagrange \
+  test_lagrange_mechanics test_models test_plots test_requirements test_rnea test_simulate \
+  test_student_requirements test_translations))
+check: $(STAMP) $(NODE_STAMP)
+	@$(START_NOT_RUN)
+	@$(MAKE) --no-print-directory lint
+	$(PY) -m pytest -n $(JOBS) -q -p no:cacheprovider $(CHECK_TESTS) dynlib --ignore=dynlib/wheel.py
+	@$(REPORT_NOT_RUN)
 
 # ruff: lint and format check, configured in pyproject.toml.
 lint: $(STAMP)
@@ -85,11 +111,12 @@ test-live: $(STAMP) chromium
 
 # Debian's Chromium for the browser check; installed when missing and we may (root + apt).
 chromium:
-	@command -v chromium >/dev/null 2>&1 || { \
+	@command -v chromium >/dev/null 2>&1 || { mkdir -p _build; \
 	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
 	    (apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q chromium fonts-noto-cjk) >/dev/null \
-	      || echo "could not install chromium: the browser check will be skipped"; \
-	  else echo "chromium is missing and cannot be installed here (needs root and apt): the browser check will be skipped"; fi; }
+	      || echo "chromium: could not be installed (apt): the browser check will be skipped" | tee -a $(NOT_RUN); \
+	  else echo "chromium: missing and cannot be installed here (needs root and apt): the browser check will be skipped" \
+	    | tee -a $(NOT_RUN); fi; }
 
 # Debian's bubblewrap: the grader's sandbox (namespaces, private tmpfs, PID namespace); installed
 # when missing and we may (root + apt). Without it the grader falls back (exercises/GRADING.md).

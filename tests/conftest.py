@@ -1,5 +1,8 @@
 """Helpers shared by the test modules, as fixtures: random chains and random states, and the
-grading key of the class exercise (built once per session)."""
+grading key of the class exercise (built once per session); and the hooks that name every test
+that did not run here, with its reason (below)."""
+
+import os
 
 import numpy as np
 import pytest
@@ -36,3 +39,30 @@ def two_link_key(tmp_path_factory):
     from class_submissions import write_key  # tests/ is on sys.path, as for every test module
 
     return write_key(str(tmp_path_factory.mktemp("two-link-key")))
+
+
+# --- what did not run ---------------------------------------------------------------------------
+# A test that cannot run here (no root for the sandbox, no Chromium) skips with its reason; these
+# hooks name each one in the run's summary, and append them to the file $DYNLIB_NOT_RUN when it is
+# set, so that `make test` and `make check` can say in their last lines what they did not run.
+
+
+def _skip_reason(report):
+    longrepr = report.longrepr
+    reason = longrepr[2] if isinstance(longrepr, tuple) else str(longrepr)
+    return reason.removeprefix("Skipped: ")
+
+
+def pytest_terminal_summary(terminalreporter):
+    if hasattr(terminalreporter.config, "workerinput"):
+        return  # a pytest-xdist worker: its controller reports the whole run
+    skipped = [(report.nodeid, _skip_reason(report)) for report in terminalreporter.stats.get("skipped", [])]
+    if not skipped:
+        return
+    terminalreporter.section(f"not run here: {len(skipped)} test(s)")
+    for nodeid, reason in skipped:
+        terminalreporter.line(f"{nodeid}: {reason}")
+    record = os.environ.get("DYNLIB_NOT_RUN")
+    if record:
+        with open(record, "a", encoding="utf-8") as handle:
+            handle.writelines(f"{nodeid}: {reason}\n" for nodeid, reason in skipped)
