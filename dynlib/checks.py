@@ -78,24 +78,29 @@ def vector(name: str, value: object, n: int | None = None) -> np.ndarray:
     return array
 
 
-def finite_floats(name: str, values: object) -> list[float]:
-    """``values`` (a sequence of numbers) as a list of finite floats, in plain Python: for calls
-    made once per integration step, where NumPy's overhead would dominate.
+def one_state(n: int, **arrays: object) -> list[list[float]]:
+    """One state's arrays, each ``n`` finite numbers, as lists of floats, in plain Python: for
+    calls made once per integration step, where NumPy's overhead would dominate.
 
-    >>> finite_floats("q", [1, 2.5])
-    [1.0, 2.5]
-    >>> finite_floats("q", [1, float("nan")])
+    >>> one_state(2, q=[1, 2.5], qd=[0, 0])
+    [[1.0, 2.5], [0.0, 0.0]]
+    >>> one_state(2, q=[1, float("nan")])
     Traceback (most recent call last):
     ...
     ValueError: q: expected finite values, got [1, nan]
     """
-    try:
-        floats = [float(v) for v in values]
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected a list of numbers, got {values!r}") from None
-    if not all(map(math.isfinite, floats)):
-        raise ValueError(f"{name}: expected finite values, got {list(values)}")
-    return floats
+    out = []
+    for name, values in arrays.items():
+        try:
+            floats = [float(v) for v in values]
+        except (TypeError, ValueError):
+            raise ValueError(f"{name}: expected {n} numbers, got {values!r}") from None
+        if len(floats) != n:
+            raise ValueError(f"{name}: expected {n} values (one per coordinate), got {len(floats)}")
+        if not all(map(math.isfinite, floats)):
+            raise ValueError(f"{name}: expected finite values, got {list(values)}")
+        out.append(floats)
+    return out
 
 
 def sample_times(name: str, value: object) -> np.ndarray:

@@ -77,7 +77,7 @@ class MatrixModel:
 
     def acceleration(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """``qdd`` solving ``M(q) qdd = tau - bias(q, qd)`` for one state (see the class docstring)."""
-        q, qd, tau = (checks.vector(name, v, self.n) for name, v in (("q", q), ("qd", qd), ("tau", tau)))
+        q, qd, tau = (np.array(v) for v in checks.one_state(self.n, q=q, qd=qd, tau=tau))
         return np.linalg.solve(self.mass_matrix(q), tau - self.bias(q, qd))
 
     def inverse_dynamics(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
@@ -311,7 +311,7 @@ class GeneratedModel:
             # the integrator's call, once per step: kept free of NumPy overhead where possible
             if not len(q) == len(qd) == len(tau) == self.n:
                 raise ValueError(f"q, qd, tau: expected {self.n} values each, got {len(q)}, {len(qd)}, {len(tau)}")
-            q, qd, tau = (checks.finite_floats(name, v) for name, v in (("q", q), ("qd", qd), ("tau", tau)))
+            q, qd, tau = checks.one_state(self.n, q=q, qd=qd, tau=tau)
             if self._qdd is not None:
                 return np.array(self._qdd(*q, *qd, *tau, *self._values()))
             n = self.n
