@@ -39,6 +39,7 @@ NOT_PHYSICS = {
     "draw": "figures; their argument checks are tested in tests/test_draw.py",
     "animate": "animations of computed trajectories; tested in tests/test_animate.py",
     "notebook": "notebook display helpers (widgets, PNGs), no physics",
+    "prose": "numbers glued into a chapter's prose (any value a cell computed); tested in tests/test_prose.py",
     "wheel": "build tooling",
     "grading": "the grader, which judges students' answers (tests/test_grading_*.py)",
 }

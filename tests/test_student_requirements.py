@@ -34,10 +34,12 @@ def test_a_dependency_asked_for_with_an_extra_brings_the_extra_s_requirements():
     assert "fqdn" in dependency_closure({"jupyter-events": ()})
 
 
-def test_dynlib_s_extras_bring_pinocchio_and_the_checker_s_needs():
+def test_dynlib_s_extras_bring_pinocchio_and_the_grader_while_the_checker_needs_only_the_base():
     plain = dependency_closure({student_requirements.DISTRIBUTION: ()})
     both = dependency_closure(student_requirements.TOP_LEVEL)
-    assert "pin" not in plain and "confusable-homoglyphs" not in plain
+    # check() and its Chinese feedback run on the base install; the grader and Pinocchio are extras.
+    assert {"confusable-homoglyphs", "polib"} <= set(plain)
+    assert "pin" not in plain and "pyyaml" not in plain and "nbclient" not in plain
     assert {"pin", "confusable-homoglyphs", "pyyaml", "sympy", "jupyterlab"} <= set(both)
 
 
