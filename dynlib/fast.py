@@ -1,0 +1,209 @@
+"""An optional compiled fast path for a chain's closed form: the same equations, JIT-compiled by Numba.
+
+:func:`fast_chain` gives a :class:`FastChain`, a :class:`dynlib.codegen.CompiledChain` whose
+batched :meth:`FastChain.inverse_dynamics`, one-state :meth:`FastChain.acceleration` and
+integrator right-hand side (:meth:`FastChain.state_rate`, used by
+:func:`dynlib.simulate.forward_dynamics_trajectory`) run as machine code. They are generated
+from the very named subexpressions the pure-Python path evaluates (:func:`dynlib.codegen.closed_form`,
+:func:`dynlib.codegen.closed_form_torques`, :func:`dynlib.codegen.solve_on_tape`), so the two
+agree to rounding; the pure-Python :func:`dynlib.codegen.compile_chain` stays the default and
+the reference, and this path is only taken when asked for by name.
+
+Numba (the ``fast`` extra, ``pip install robot-dynamics-executable[fast]``) brings LLVM in its
+wheels, so nothing is compiled at install time; each chain's functions are compiled once, when
+:func:`fast_chain` is first called for it (about a second or more for a six-link arm). The other
+methods (``mass_matrix``, ``bias``, the energies, ...) are the pure-Python ones of
+:class:`dynlib.codegen.CompiledChain`. Units are SI.
+"""
+
+import math
+import time
+from collections.abc import Callable, Sequence
+
+import numpy as np
+import sympy as sp
+from sympy.printing.pycode import PythonCodePrinter
+
+from dynlib import checks
+from dynlib.codegen import CompiledChain, Tape, closed_form, closed_form_torques, solve_on_tape
+from dynlib.description import ChainDescription, Link  # noqa: F401  (Link: for the doctests)
+from dynlib.generated import needed_steps
+
+__all__ = ["FastChain", "fast_chain", "numba_available"]
+
+
+def numba_available() -> bool:
+    """Whether Numba (the ``fast`` extra) is installed.
+
+    >>> isinstance(numba_available(), bool)
+    True
+    """
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def _numba():
+    try:
+        import numba
+    except ImportError as error:
+        raise ImportError(
+            "dynlib.fast needs Numba, the optional `fast` extra: pip install 'robot-dynamics-executable[fast]' "
+            "(or use dynlib.codegen.compile_chain, the pure-Python path)"
+        ) from error
+    return numba
+
+
+def _source(name: str, inputs: Sequence, outputs: Sequence, steps: Sequence) -> str:
+    """Python source of ``name(*arrays, out)``: ``out[i] = outputs[i]`` for the input arrays' symbols.
+
+    ``inputs`` is a list of ``(array name, symbols)``; each symbol is read from its array once,
+    each step assigned to a local once, in order, as straight-line code Numba compiles whole.
+    """
+    names, lines = {}, []
+    for array, symbols in inputs:
+        for i, symbol in enumerate(symbols):
+            local = sp.Symbol(f"{array}_{i}")
+            names[symbol] = local
+            lines.append(f"    {local} = {array}[{i}]")
+    printer = PythonCodePrinter({"fully_qualified_modules": True})
+    for k, (step, expr) in enumerate(steps):
+        local = sp.Symbol(f"x_{k}")
+        lines.append(f"    {local} = {printer.doprint(expr.xreplace(names))}")
+        names[step] = local
+    for i, expr in enumerate(outputs):
+        lines.append(f"    out[{i}] = {printer.doprint(sp.sympify(expr).xreplace(names))}")
+    arguments = ", ".join([array for array, _ in inputs] + ["out"])
+    return f"def {name}({arguments}):\n" + "\n".join(lines) + "\n"
+
+
+def _compiled(source: str, name: str, signature: str) -> Callable:
+    """The function defined by ``source``, compiled now by Numba for ``signature``."""
+    namespace = {"math": math}
+    exec(compile(source, f"<dynlib.fast {name}>", "exec"), namespace)  # our own generated code only
+    return _numba().njit(signature, cache=False)(namespace[name])
+
+
+class FastChain(CompiledChain):
+    """A :class:`dynlib.codegen.CompiledChain` whose inverse dynamics and accelerations are machine code.
+
+    Made by :func:`fast_chain`. :meth:`inverse_dynamics` takes ``(n,)`` or ``(N, n)`` states;
+    :meth:`acceleration` takes one state ``(n,)`` (a batch goes the pure-Python way);
+    ``compile_seconds`` is the time Numba took to compile them. Needs numeric parameters.
+
+    >>> import pytest
+    >>> _ = pytest.importorskip("numba")
+    >>> pendulum = fast_chain(ChainDescription.build([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(9.81, 0, 0)))
+    >>> pendulum.inverse_dynamics([np.pi / 2], [0.0], [1.0])
+    array([10.31])
+    >>> pendulum.acceleration([np.pi / 2], [0.0], [9.81])
+    array([0.])
+    """
+
+    def __init__(self, chain: ChainDescription) -> None:
+        super().__init__(chain)
+        start = time.perf_counter()
+        numba, n = _numba(), chain.n
+        form = closed_form(chain)
+        tau, tau_steps = closed_form_torques(chain)
+        one = _compiled(
+            _source("torques", [("q", chain.q), ("qd", chain.qd), ("qdd", chain.qdd)], list(tau), tau_steps),
+            "torques",
+            "void(float64[::1], float64[::1], float64[::1], float64[::1])",
+        )
+
+        @numba.njit("float64[:, ::1](float64[:, ::1], float64[:, ::1], float64[:, ::1])", cache=False)
+        def torques(Q, QD, QDD):  # pragma: no cover (machine code; held to the reference in tests/test_fast.py)
+            out = np.empty(Q.shape)
+            for k in range(Q.shape[0]):
+                one(Q[k], QD[k], QDD[k], out[k])
+            return out
+
+        tape, applied = Tape(), sp.symbols(f"tau_1:{n + 1}")
+        qdd = solve_on_tape(form.D, [t - b for t, b in zip(applied, form.h + form.c)], tape)
+        # the state's rate (qd, qdd) in one call, as the integrator wants it
+        rate = _compiled(
+            _source(
+                "rate",
+                [("state", (*form.q, *form.qd)), ("tau", applied)],
+                [*form.qd, *qdd],
+                needed_steps(form.steps + tape.steps, qdd),
+            ),
+            "rate",
+            "void(float64[::1], float64[::1], float64[::1])",
+        )
+        self._fast_torques, self._fast_rate = torques, rate
+        self.compile_seconds = time.perf_counter() - start
+
+    def inverse_dynamics(self, q: object, qd: object, qdd: object) -> np.ndarray:
+        """``tau`` from the closed-form Newton-Euler pass, compiled, for ``(n,)`` or ``(N, n)`` states.
+
+        >>> import pytest
+        >>> _ = pytest.importorskip("numba")
+        >>> arm = fast_chain(ChainDescription.build([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(9.81, 0, 0)))
+        >>> arm.inverse_dynamics([[np.pi / 2], [0.0]], [[0.0], [0.0]], [[1.0], [1.0]])
+        array([[10.31],
+               [ 0.5 ]])
+        """
+        (q, qd, qdd), one = checks.states(self.n, q=q, qd=qd, qdd=qdd)
+        tau = self._fast_torques(*(np.ascontiguousarray(a, dtype=float) for a in (q, qd, qdd)))
+        return tau[0] if one else tau
+
+    def acceleration(self, q: object, qd: object, tau: object) -> np.ndarray:
+        """``qdd`` solving ``D qdd = tau - h - c``, compiled, for one state ``(n,)``; batches as the reference.
+
+        >>> import pytest
+        >>> _ = pytest.importorskip("numba")
+        >>> arm = fast_chain(ChainDescription.build([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(9.81, 0, 0)))
+        >>> arm.acceleration([0.0], [0.0], [1.0])
+        array([2.])
+        """
+        if not (np.ndim(q) == np.ndim(qd) == np.ndim(tau) == 1):
+            return super().acceleration(q, qd, tau)
+        (q, qd, tau), _ = checks.states(self.n, q=q, qd=qd, tau=tau)
+        out = np.empty(2 * self.n)
+        self._fast_rate(np.concatenate((q[0], qd[0])), np.ascontiguousarray(tau[0]), out)
+        return out[self.n :]
+
+    def state_rate(self, applied: Callable) -> Callable:
+        """The integrator's right-hand side ``f(state, time) = (qd, qdd)``, one compiled call per step.
+
+        As :meth:`dynlib.generated.GeneratedModel.state_rate`: ``applied(time, q, qd)`` gives the
+        ``n`` generalized forces; arguments are not checked per call.
+
+        >>> import pytest
+        >>> _ = pytest.importorskip("numba")
+        >>> arm = fast_chain(ChainDescription.build([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(9.81, 0, 0)))
+        >>> arm.state_rate(lambda time, q, qd: [1.0])(np.array([0.0, 3.0]), 0.0)
+        array([3., 2.])
+        """
+        n, compiled = self.n, self._fast_rate
+
+        def rate(state, time):
+            out = np.empty(2 * n)
+            compiled(state, np.asarray(applied(time, state[:n], state[n:]), dtype=float), out)
+            return out
+
+        return rate
+
+
+def fast_chain(chain: object) -> FastChain:
+    """The chain's closed form compiled to machine code by Numba (the ``fast`` extra), once per chain.
+
+    ``chain`` is a :class:`dynlib.chain.SerialChain` or its :class:`dynlib.description.ChainDescription`,
+    with numeric parameters. Raises ImportError, saying how to install it, without Numba.
+
+    >>> import pytest
+    >>> _ = pytest.importorskip("numba")
+    >>> pendulum = ChainDescription.build([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(9.81, 0, 0))
+    >>> arm = fast_chain(pendulum)
+    >>> arm.inverse_dynamics([0.0], [0.0], [2.0]), arm is fast_chain(pendulum)
+    (array([1.]), True)
+    """
+    description = getattr(chain, "description", chain)
+    if not isinstance(description, ChainDescription):
+        raise ValueError(f"chain: expected a SerialChain or a ChainDescription, got {type(chain).__name__}")
+    _numba()
+    return description.remember("compiled, fast", lambda: FastChain(description))

@@ -1,0 +1,114 @@
+"""dynlib.fast (the optional `fast` extra): the compiled path held to the pure-Python reference.
+
+The reference is :func:`dynlib.codegen.compile_chain` (the default) and, independently, the
+vectorized Newton-Euler recursion and ``M qdd = tau - bias`` solved by NumPy. Skipped, saying
+so, only when Numba is not installed.
+"""
+
+import dataclasses
+import sys
+
+import numpy as np
+import pytest
+
+from dynlib import robots, simulate
+from dynlib.codegen import CompiledChain
+from dynlib.description import ChainDescription, Link
+
+pytest.importorskip(
+    "numba", reason="the optional `fast` extra (Numba) is not installed: pip install 'robot-dynamics-executable[fast]'"
+)
+
+from dynlib.fast import FastChain, fast_chain  # noqa: E402  (after the skip: needs Numba)
+
+RELATIVE = 1e-12
+
+
+def _arms():
+    return {"PUMA 560": robots.puma560(), "7 links": robots.random_arm(7, seed=4, prismatic=(6,))}
+
+
+@pytest.fixture(scope="module")
+def arms():
+    """``{name: (SerialChain, FastChain)}``, compiled once for the module (seconds each)."""
+    return {name: (arm, fast_chain(arm)) for name, arm in _arms().items()}
+
+
+def _relative_error(value, reference):
+    """Largest difference per state, relative to that state's largest reference entry."""
+    scale = np.max(np.abs(reference), axis=-1, keepdims=True)
+    return float(np.max(np.abs(value - reference) / scale))
+
+
+def _states(seed, n, N=200):
+    return np.random.default_rng(seed).uniform(-np.pi, np.pi, size=(3, N, n))
+
+
+@pytest.mark.parametrize("name", list(_arms()))
+def test_torques_agree_with_the_reference(name, arms):
+    arm, fast = arms[name]
+    q, qd, qdd = _states(1, arm.n)
+    reference = arm.compile().inverse_dynamics(q, qd, qdd)
+    assert _relative_error(fast.inverse_dynamics(q, qd, qdd), reference) < RELATIVE
+    assert _relative_error(fast.inverse_dynamics(q, qd, qdd), arm.inverse_dynamics(q, qd, qdd)) < 1e-10
+    assert np.array_equal(fast.inverse_dynamics(q[3], qd[3], qdd[3]), fast.inverse_dynamics(q, qd, qdd)[3])
+    assert np.min(np.max(np.abs(reference), axis=-1)) > 1.0  # the comparison is not between zeros
+
+
+@pytest.mark.parametrize("name", list(_arms()))
+def test_accelerations_agree_with_the_reference(name, arms):
+    arm, fast = arms[name]
+    q, qd, tau = _states(2, arm.n, N=50)
+    tau *= 20.0
+    compiled = arm.compile()
+    ours = np.array([fast.acceleration(*state) for state in zip(q, qd, tau)])
+    assert _relative_error(ours, np.array([compiled.acceleration(*state) for state in zip(q, qd, tau)])) < RELATIVE
+    solved = np.linalg.solve(arm.mass_matrix(q), (tau - arm.bias(q, qd))[..., None])[..., 0]
+    assert _relative_error(ours, solved) < 1e-10
+    assert _relative_error(fast.acceleration(q, qd, tau), solved) < 1e-10  # a batch: the reference way
+
+
+def test_simulation_agrees_with_the_reference(arms):
+    arm, fast = arms["PUMA 560"]
+    start = np.array([0.0, np.pi / 4, np.pi, 0.0, np.pi / 4, 0.0])
+    times = np.linspace(0.0, 0.5, 11)
+    reference = simulate.forward_dynamics_trajectory(arm.compile(), start, np.zeros(6), times, damping=0.5)
+    path = simulate.forward_dynamics_trajectory(fast, start, np.zeros(6), times, damping=0.5)
+    assert np.max(np.abs(path.q - reference.q)) < 1e-8
+    assert np.max(np.abs(path.q[-1] - start)) > 0.1  # it moved
+
+
+def test_a_perturbed_fast_path_fails_the_comparison():
+    """One mass changed by one part in 1e9 is caught: the tolerance is tighter than any real error."""
+    arm = robots.random_arm(3, seed=5, prismatic=(1,))
+    links = list(arm.links)
+    links[2] = dataclasses.replace(links[2], mass=float(links[2].mass) * (1 + 1e-9))
+    perturbed = fast_chain(ChainDescription.build(links, gravity=tuple(arm.gravity)))
+    q, qd, qdd = _states(3, arm.n)
+    reference = arm.compile().inverse_dynamics(q, qd, qdd)
+    assert _relative_error(fast_chain(arm).inverse_dynamics(q, qd, qdd), reference) < RELATIVE
+    assert _relative_error(perturbed.inverse_dynamics(q, qd, qdd), reference) > 10 * RELATIVE
+
+
+def test_the_default_path_stays_pure_python(arms):
+    arm, fast = arms["PUMA 560"]
+    assert type(arm.compile()) is CompiledChain
+    assert isinstance(fast, FastChain) and fast is fast_chain(arm)
+    assert fast.compile_seconds > 0
+
+
+def test_without_numba_the_error_says_how_to_install_it(monkeypatch):
+    monkeypatch.setitem(sys.modules, "numba", None)  # import numba now raises ImportError
+    pendulum = ChainDescription.build([Link(dh=(0, 0, 0.5, 0), mass=2.0)])
+    with pytest.raises(ImportError, match=r"robot-dynamics-executable\[fast\]"):
+        fast_chain(pendulum)
+
+
+def test_bad_input_is_refused(arms):
+    _, fast = arms["PUMA 560"]
+    with pytest.raises(ValueError, match="chain: expected a SerialChain or a ChainDescription"):
+        fast_chain("puma")
+    with pytest.raises(ValueError, match="qd"):
+        fast.inverse_dynamics(np.zeros(6), np.zeros(5), np.zeros(6))
+    with pytest.raises(ValueError, match="tau"):
+        fast.acceleration(np.zeros(6), np.zeros(6), [np.nan] * 6)
