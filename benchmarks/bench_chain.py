@@ -7,11 +7,17 @@ Prints, from one run, the median of several repeats of each measurement:
 1. building the closed-form D, h, c of the PUMA 560 for symbolic joint variables and compiling
    them to numeric functions (target: under 3 s), and the same job by SymPy's KanesMethod,
    run in a subprocess capped at 120 s;
-2. batched inverse dynamics over 10,000 random states (target: at most 1 us per state), by the
-   compiled closed form, the vectorized Newton-Euler recursion and the trace form, against
+2. batched inverse dynamics over 10,000 random states (target: at most 1 us per state; with the
+   `fast` extra, at most 0.3 us), by the compiled closed form, the same closed form compiled by
+   Numba (dynlib.fast), the vectorized Newton-Euler recursion and the trace form, against
    Pinocchio's rnea called once per state from Python;
 3. a 1 s forward simulation from rest (dynlib.simulate's default tolerance; target: under
-   150 ms), with the compiled equations and with Pinocchio's aba as the model.
+   150 ms; with the `fast` extra, within 2x of Pinocchio's aba), with the compiled equations,
+   with dynlib.fast and with Pinocchio's aba as the model.
+
+Every result is checked against Pinocchio (or the pure-Python reference) before its time is
+printed; dynlib.fast's compile time (its first call) is printed apart from its steady state.
+Without Numba its rows say so and the rest runs.
 """
 
 import subprocess
@@ -20,13 +26,15 @@ import time
 
 import numpy as np
 
-from dynlib import robots, simulate
+from dynlib import fast, robots, simulate
 from dynlib.codegen import count_operations
 from dynlib.crosscheck import pinocchio_model
+from dynlib.generated import GeneratedModel
 
 STATES = 10_000
 REPEATS = 5
 KANE_TIMEOUT = 120
+FAST_ID = "dynlib closed form, Numba (fast extra), batched"
 
 KANE_SCRIPT = r"""
 import time
@@ -120,19 +128,40 @@ def main():
         for k in range(STATES):
             pin.rnea(model, data, q[k], qd[k], qdd[k])
 
-    per_state = {
-        "dynlib closed form, compiled, batched": median_time(lambda: puma.inverse_dynamics(q, qd, qdd, "closed_form"))
-        / STATES,
-        "dynlib Newton-Euler, vectorized over states": median_time(lambda: puma.inverse_dynamics(q, qd, qdd)) / STATES,
-        "dynlib trace form (1,000 states)": median_time(
-            lambda: puma.inverse_dynamics(q[:1000], qd[:1000], qdd[:1000], "trace"), 3
-        )
-        / 1000,
-        "Pinocchio rnea, one call per state": median_time(pinocchio_loop) / STATES,
+    expected = np.array([pin.rnea(model, data, q[k], qd[k], qdd[k]) for k in range(STATES)])
+    # dynlib.fast, compiled on its first call (timed apart from the steady state below)
+    fast_arm = fast.fast_chain(puma) if fast.numba_available() else None
+    methods = {
+        "dynlib closed form, compiled, batched": (lambda: puma.inverse_dynamics(q, qd, qdd, "closed_form"), STATES),
+        FAST_ID: (
+            fast_arm and (lambda: fast_arm.inverse_dynamics(q, qd, qdd)),
+            STATES,
+        ),
+        "dynlib Newton-Euler, vectorized over states": (lambda: puma.inverse_dynamics(q, qd, qdd), STATES),
+        "dynlib trace form (1,000 states)": (
+            lambda: puma.inverse_dynamics(q[:1000], qd[:1000], qdd[:1000], "trace"),
+            1000,
+        ),
+        "Pinocchio rnea, one call per state": (pinocchio_loop, STATES),  # the reference itself
     }
-    print(f"\n2. inverse dynamics, {STATES} states (target <= 1 us/state)")
-    for name, seconds in per_state.items():
-        print(f"   {name:<46} {seconds * 1e6:8.2f} us/state")
+    print(f"\n2. inverse dynamics, {STATES} states (target <= 1 us/state; fast extra <= 0.3 us/state)")
+    if fast_arm is None:
+        print("   (dynlib.fast: Numba, the `fast` extra, is not installed; its rows are left out)")
+    else:
+        print(f"   dynlib.fast compile, first call (both functions): {fast_arm.compile_seconds:.2f} s")
+    per_state = {}
+    for name, (function, count) in methods.items():
+        if function is None:
+            continue
+        result = function()
+        if result is None:
+            checked = "(the reference)"
+        else:
+            error = np.max(np.abs(result - expected[:count])) / np.max(np.abs(expected))
+            assert error < 1e-9, f"{name}: differs from Pinocchio's rnea by {error:.1e} (relative)"
+            checked = f"(checked: {error:.0e} from Pinocchio)"
+        per_state[name] = median_time(function, REPEATS if count == STATES else 3) / count
+        print(f"   {name:<48} {per_state[name] * 1e6:8.2f} us/state  {checked}")
 
     times = np.linspace(0.0, 1.0, 101)
     start_pose = np.array([0.0, np.pi / 4, np.pi, 0.0, np.pi / 4, 0.0])  # the Toolbox's "qn"
@@ -168,29 +197,49 @@ def main():
     reference = pin.aba(model, data, *state)
     assert np.allclose(compiled.acceleration(*state), reference, rtol=1e-9, atol=1e-9), "closed form != aba"
 
-    print("\n3. forward simulation, 1 s from rest at qn, dynlib.simulate defaults (target < 150 ms)")
+    arms = {"dynlib compiled closed form": compiled, "dynlib.fast (Numba)": fast_arm, "Pinocchio aba": PinocchioArm()}
+    arms = {name: arm for name, arm in arms.items() if arm is not None}
+    paths = {
+        name: simulate.forward_dynamics_trajectory(arm, start_pose, np.zeros(6), times) for name, arm in arms.items()
+    }
+    for name, path in paths.items():
+        error = np.max(np.abs(path.q - paths["Pinocchio aba"].q))
+        assert error < 1e-6, f"{name}: its simulation differs from Pinocchio's aba by {error:.1e} rad"
+
+    print("\n3. forward simulation, 1 s from rest at qn, dynlib.simulate defaults (target < 150 ms;")
+    print("   fast extra: within 2x of Pinocchio's aba); each checked against aba's trajectory first")
     print(f"   {'':<30} {'total':>9} {'RHS calls':>10} {'per RHS':>9} {'RHS share':>10}")
     results = {}
-    for name, arm in (("dynlib compiled closed form", compiled), ("Pinocchio aba", PinocchioArm())):
+    for name, arm in arms.items():
         seconds = median_time(lambda arm=arm: simulate.forward_dynamics_trajectory(arm, start_pose, np.zeros(6), times))
         counted = Counted(arm)
         simulate.forward_dynamics_trajectory(counted, start_pose, np.zeros(6), times)
-        per_call = median_time(lambda arm=arm: [arm.acceleration(*state) for _ in range(1000)]) / 1000
+        rhs = arm.state_rate(lambda time, q, qd: state[2]) if isinstance(arm, GeneratedModel) else None
+        if rhs is None:
+            per_call = median_time(lambda arm=arm: [arm.acceleration(*state) for _ in range(1000)]) / 1000
+        else:  # what the integrator calls: the model's lean right-hand side
+            per_call = median_time(lambda rhs=rhs: [rhs(np.concatenate(state[:2]), 0.0) for _ in range(1000)]) / 1000
         results[name] = (seconds, counted.calls, per_call)
         print(
             f"   {name:<30} {seconds * 1e3:7.1f} ms {counted.calls:10d} {per_call * 1e6:6.1f} us "
             f"{per_call * counted.calls / seconds:9.0%}"
         )
-    (ours, calls, per_call), (theirs, _, their_call) = results.values()
+    if fast_arm is not None:
+        theirs = results["Pinocchio aba"][0]
+        print(f"   ratios to Pinocchio's aba: pure Python {results['dynlib compiled closed form'][0] / theirs:.1f}x,")
+        print(f"   dynlib.fast {results['dynlib.fast (Numba)'][0] / theirs:.2f}x (target <= 2x);")
+        ours_id, theirs_id = (per_state[name] * 1e6 for name in (FAST_ID, "Pinocchio rnea, one call per state"))
+        print(f"   batched inverse dynamics, dynlib.fast {ours_id:.2f} us/state against Pinocchio's {theirs_id:.2f}.")
+    (ours, calls, per_call), (theirs, _, their_call) = results["dynlib compiled closed form"], results["Pinocchio aba"]
     form = puma.closed_form()
     mults, adds = count_operations([expr for _, expr in form.steps] + list(form.D) + list(form.h) + list(form.c))
     overhead = (theirs - calls * their_call) / calls * 1e6
     print(f"   ratio {ours / theirs:.1f}x. Floor: both integrate with the same LSODA calls ({calls}); the rest")
     print(f"   of a step (odeint's Python callback, state slicing, tau) costs {overhead:.1f} us per call either way.")
     print(f"   One closed-form RHS is {mults} multiplications and {adds} additions run as Python bytecode on floats")
-    print(f"   ({per_call / (mults + adds) * 1e9:.0f} ns per operation), against compiled C++ for aba: without")
-    print("   a compiler at install time,")
-    print("   the closed form's per-call cost is the floor, and no cheaper arithmetic route exists in pure Python.")
+    print(f"   ({per_call / (mults + adds) * 1e9:.0f} ns per operation), against compiled C++ for aba: in pure")
+    print("   Python the closed form's per-call cost is the floor; the `fast` extra (Numba, LLVM in its wheels,")
+    print("   no compiler at install time) compiles the same named subexpressions to machine code.")
 
 
 if __name__ == "__main__":
