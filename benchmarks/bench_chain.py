@@ -130,7 +130,7 @@ def main():
 
     expected = np.array([pin.rnea(model, data, q[k], qd[k], qdd[k]) for k in range(STATES)])
     # dynlib.fast, compiled on its first call (timed apart from the steady state below)
-    fast_arm = fast.fast_chain(puma) if fast.numba_available() else None
+    fast_arm = fast.fast_chain(puma, cache=False) if fast.numba_available() else None
     methods = {
         "dynlib closed form, compiled, batched": (lambda: puma.inverse_dynamics(q, qd, qdd, "closed_form"), STATES),
         FAST_ID: (
@@ -148,7 +148,7 @@ def main():
     if fast_arm is None:
         print("   (dynlib.fast: Numba, the `fast` extra, is not installed; its rows are left out)")
     else:
-        print(f"   dynlib.fast compile, first call (both functions): {fast_arm.compile_seconds:.2f} s")
+        print(f"   dynlib.fast compile, first call (cache off, both functions): {fast_arm.compile_seconds:.2f} s")
     per_state = {}
     for name, (function, count) in methods.items():
         if function is None:

@@ -16,9 +16,12 @@ methods (``mass_matrix``, ``bias``, the energies, ...) are the pure-Python ones 
 :class:`dynlib.codegen.CompiledChain`. Units are SI.
 """
 
-import math
+import hashlib
+import importlib.util
+import os
 import time
 from collections.abc import Callable, Sequence
+from pathlib import Path
 
 import numpy as np
 import sympy as sp
@@ -29,7 +32,7 @@ from dynlib.codegen import CompiledChain, Tape, closed_form, closed_form_torques
 from dynlib.description import ChainDescription, Link  # noqa: F401  (Link: for the doctests)
 from dynlib.generated import needed_steps
 
-__all__ = ["FastChain", "fast_chain", "numba_available"]
+__all__ = ["FastChain", "cache_directory", "fast_chain", "numba_available"]
 
 
 def numba_available() -> bool:
@@ -79,11 +82,60 @@ def _source(name: str, inputs: Sequence, outputs: Sequence, steps: Sequence) -> 
     return f"def {name}({arguments}):\n" + "\n".join(lines) + "\n"
 
 
-def _compiled(source: str, name: str, signature: str) -> Callable:
-    """The function defined by ``source``, compiled now by Numba for ``signature``."""
-    namespace = {"math": math}
-    exec(compile(source, f"<dynlib.fast {name}>", "exec"), namespace)  # our own generated code only
-    return _numba().njit(signature, cache=False)(namespace[name])
+_BATCH = """
+@njit("float64[:, ::1](float64[:, ::1], float64[:, ::1], float64[:, ::1])", cache={cache})
+def batch(Q, QD, QDD):
+    out = np.empty(Q.shape)
+    for k in range(Q.shape[0]):
+        torques(Q[k], QD[k], QDD[k], out[k])
+    return out
+"""
+
+
+def _module_source(torques: str, rate: str, cache: bool) -> str:
+    """One module: ``torques`` (one state), ``batch`` (rows of states) and ``rate`` (the integrator's)."""
+    signatures = (
+        "void(float64[::1], float64[::1], float64[::1], float64[::1])",
+        "void(float64[::1], float64[::1], float64[::1])",
+    )
+    compiled = [f'@njit("{signature}", cache={cache})\n{body}' for signature, body in zip(signatures, (torques, rate))]
+    return "\n".join(["import math", "import numpy as np", "from numba import njit", "", compiled[0]]) + "\n".join(
+        [_BATCH.format(cache=cache), compiled[1]]
+    )
+
+
+def cache_directory() -> Path:
+    """Where compiled chains are kept between processes: ``$DYNLIB_FAST_CACHE`` or ``~/.cache/dynlib/fast``.
+
+    >>> isinstance(cache_directory(), Path)
+    True
+    """
+    return Path(os.environ.get("DYNLIB_FAST_CACHE") or Path.home() / ".cache" / "dynlib" / "fast")
+
+
+def _load(source: str, cache: bool) -> dict:
+    """The module's functions, compiled now by Numba (or, with ``cache``, loaded from Numba's cache).
+
+    Numba caches a function by its source file, so the cached module is a file named by the hash
+    of its text, written once (atomically: parallel test workers may race) and never changed.
+    """
+    _numba()
+    if not cache:
+        namespace: dict = {}
+        exec(compile(source, "<dynlib.fast>", "exec"), namespace)  # our own generated code only
+        return namespace
+    directory = cache_directory()
+    directory.mkdir(parents=True, exist_ok=True)
+    name = "chain_" + hashlib.sha256(source.encode()).hexdigest()[:24]
+    path = directory / f"{name}.py"
+    if not path.exists():
+        partial = directory / f".{name}.{os.getpid()}.tmp"
+        partial.write_text(source)
+        os.replace(partial, path)
+    spec = importlib.util.spec_from_file_location(f"dynlib_fast_{name}", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return vars(module)
 
 
 class FastChain(CompiledChain):
@@ -91,7 +143,8 @@ class FastChain(CompiledChain):
 
     Made by :func:`fast_chain`. :meth:`inverse_dynamics` takes ``(n,)`` or ``(N, n)`` states;
     :meth:`acceleration` takes one state ``(n,)`` (a batch goes the pure-Python way);
-    ``compile_seconds`` is the time Numba took to compile them. Needs numeric parameters.
+    ``compile_seconds`` is the time Numba took to compile them (or to load them from its cache:
+    ``from_cache`` says which). Needs numeric parameters.
 
     >>> import pytest
     >>> _ = pytest.importorskip("numba")
@@ -102,38 +155,24 @@ class FastChain(CompiledChain):
     array([0.])
     """
 
-    def __init__(self, chain: ChainDescription) -> None:
+    def __init__(self, chain: ChainDescription, cache: bool = True) -> None:
         super().__init__(chain)
         start = time.perf_counter()
-        numba, n = _numba(), chain.n
-        form = closed_form(chain)
+        n, form = chain.n, closed_form(chain)
         tau, tau_steps = closed_form_torques(chain)
-        one = _compiled(
-            _source("torques", [("q", chain.q), ("qd", chain.qd), ("qdd", chain.qdd)], list(tau), tau_steps),
-            "torques",
-            "void(float64[::1], float64[::1], float64[::1], float64[::1])",
-        )
-
-        @numba.njit("float64[:, ::1](float64[:, ::1], float64[:, ::1], float64[:, ::1])", cache=False)
-        def torques(Q, QD, QDD):  # pragma: no cover (machine code; held to the reference in tests/test_fast.py)
-            out = np.empty(Q.shape)
-            for k in range(Q.shape[0]):
-                one(Q[k], QD[k], QDD[k], out[k])
-            return out
-
+        torques = _source("torques", [("q", chain.q), ("qd", chain.qd), ("qdd", chain.qdd)], list(tau), tau_steps)
         tape, applied = Tape(), sp.symbols(f"tau_1:{n + 1}")
         qdd = solve_on_tape(form.D, [t - b for t, b in zip(applied, form.h + form.c)], tape)
         # the state's rate (qd, qdd) in one call, as the integrator wants it
-        rate = _compiled(
-            _source(
-                "rate",
-                [("state", (*form.q, *form.qd)), ("tau", applied)],
-                [*form.qd, *qdd],
-                needed_steps(form.steps + tape.steps, qdd),
-            ),
+        rate = _source(
             "rate",
-            "void(float64[::1], float64[::1], float64[::1])",
+            [("state", (*form.q, *form.qd)), ("tau", applied)],
+            [*form.qd, *qdd],
+            needed_steps(form.steps + tape.steps, qdd),
         )
+        functions = _load(_module_source(torques, rate, cache), cache)
+        torques, rate = functions["batch"], functions["rate"]
+        self.from_cache = cache and all(f.stats.cache_hits for f in (torques, rate, functions["torques"]))
         self._fast_torques, self._fast_rate = torques, rate
         self.compile_seconds = time.perf_counter() - start
 
@@ -189,11 +228,14 @@ class FastChain(CompiledChain):
         return rate
 
 
-def fast_chain(chain: object) -> FastChain:
+def fast_chain(chain: object, *, cache: bool = True) -> FastChain:
     """The chain's closed form compiled to machine code by Numba (the ``fast`` extra), once per chain.
 
     ``chain`` is a :class:`dynlib.chain.SerialChain` or its :class:`dynlib.description.ChainDescription`,
-    with numeric parameters. Raises ImportError, saying how to install it, without Numba.
+    with numeric parameters. With ``cache`` (the default) the machine code is kept in
+    :func:`cache_directory` and later processes load it instead of compiling again; ``cache=False``
+    always compiles (as the benchmark does, to time it). Raises ImportError, saying how to install
+    Numba, without it.
 
     >>> import pytest
     >>> _ = pytest.importorskip("numba")
@@ -206,4 +248,4 @@ def fast_chain(chain: object) -> FastChain:
     if not isinstance(description, ChainDescription):
         raise ValueError(f"chain: expected a SerialChain or a ChainDescription, got {type(chain).__name__}")
     _numba()
-    return description.remember("compiled, fast", lambda: FastChain(description))
+    return description.remember(f"compiled, fast, cache={bool(cache)}", lambda: FastChain(description, bool(cache)))

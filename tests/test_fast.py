@@ -97,6 +97,20 @@ def test_the_default_path_stays_pure_python(arms):
     assert fast.compile_seconds > 0
 
 
+def test_the_cache_gives_the_same_machine_code(arms, tmp_path, monkeypatch):
+    """A chain compiled with ``cache=False`` and one loaded from Numba's cache give the same torques."""
+    monkeypatch.setenv("DYNLIB_FAST_CACHE", str(tmp_path))
+    arm = robots.random_arm(2, seed=6)
+    compiled = FastChain(arm.description, cache=False)
+    written, loaded = FastChain(arm.description, cache=True), FastChain(arm.description, cache=True)
+    assert (compiled.from_cache, written.from_cache, loaded.from_cache) == (False, False, True)
+    assert len(list(tmp_path.glob("chain_*.py"))) == 1
+    q, qd, qdd = _states(4, arm.n)
+    expected = compiled.inverse_dynamics(q, qd, qdd)
+    assert np.array_equal(loaded.inverse_dynamics(q, qd, qdd), expected)
+    assert np.array_equal(loaded.acceleration(q[0], qd[0], qdd[0]), compiled.acceleration(q[0], qd[0], qdd[0]))
+
+
 def test_without_numba_the_error_says_how_to_install_it(monkeypatch):
     monkeypatch.setitem(sys.modules, "numba", None)  # import numba now raises ImportError
     pendulum = ChainDescription.build([Link(dh=(0, 0, 0.5, 0), mass=2.0)])
