@@ -19,6 +19,7 @@ methods (``mass_matrix``, ``bias``, the energies, ...) are the pure-Python ones 
 import hashlib
 import importlib.util
 import os
+import sys
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -134,6 +135,7 @@ def _load(source: str, cache: bool) -> dict:
         os.replace(partial, path)
     spec = importlib.util.spec_from_file_location(f"dynlib_fast_{name}", path)
     module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # Numba's cache finds the functions' globals through it
     spec.loader.exec_module(module)
     return vars(module)
 

@@ -97,7 +97,7 @@ def test_the_default_path_stays_pure_python(arms):
     assert fast.compile_seconds > 0
 
 
-def test_the_cache_gives_the_same_machine_code(arms, tmp_path, monkeypatch):
+def test_the_cache_gives_the_same_machine_code(tmp_path, monkeypatch):
     """A chain compiled with ``cache=False`` and one loaded from Numba's cache give the same torques."""
     monkeypatch.setenv("DYNLIB_FAST_CACHE", str(tmp_path))
     arm = robots.random_arm(2, seed=6)
