@@ -2,7 +2,7 @@
 
     python benchmarks/bench_chain.py
 
-Prints, from one run, the median of several repeats of each measurement:
+Prints, from one run, the median of several repeats of each measurement (of at least 0.2 s of them):
 
 1. building the closed-form D, h, c of the PUMA 560 for symbolic joint variables and compiling
    them to numeric functions (target: under 3 s), and the same job by SymPy's KanesMethod,
@@ -78,9 +78,14 @@ print(f"{built - start:.2f} {compiled - built:.2f} {np.max(np.abs(np.array(M, dt
 """
 
 
-def median_time(function, repeats=REPEATS):
+def median_time(function, repeats=REPEATS, at_least=0.2):
+    """Median of ``repeats`` timings, or of more until ``at_least`` seconds have passed (at most 50).
+
+    A run of a few milliseconds is easily cut by another process on a busy machine; more repeats
+    keep its median at the unhindered time, as a long run's is.
+    """
     times = []
-    for _ in range(repeats):
+    while len(times) < repeats or (sum(times) < at_least and len(times) < 50):
         start = time.perf_counter()
         function()
         times.append(time.perf_counter() - start)
