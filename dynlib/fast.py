@@ -10,8 +10,9 @@ agree to rounding; the pure-Python :func:`dynlib.codegen.compile_chain` stays th
 the reference, and this path is only taken when asked for by name.
 
 Numba (the ``fast`` extra, ``pip install robot-dynamics-executable[fast]``) brings LLVM in its
-wheels, so nothing is compiled at install time; each chain's functions are compiled once, when
-:func:`fast_chain` is first called for it (about a second or more for a six-link arm). The other
+wheels, so nothing is compiled at install time; each chain's functions are compiled when
+:func:`fast_chain` is first called for it (15-30 s for the PUMA 560 on a busy 2-core machine) and
+kept in Numba's cache (:func:`cache_directory`), which later processes load in a second. The other
 methods (``mass_matrix``, ``bias``, the energies, ...) are the pure-Python ones of
 :class:`dynlib.codegen.CompiledChain`. Units are SI.
 """
