@@ -114,7 +114,7 @@ def kane_build():
 
 
 def main():
-    print("PUMA 560 (dynlib.robots.puma560), one run, medians of", REPEATS, "repeats\n")
+    print("PUMA 560 (dynlib.robots.puma560), one run, medians of at least", REPEATS, "repeats (0.2 s of them)\n")
     puma, build, compile_ = closed_form_build()
     print("1. closed-form D, h, c for symbolic q (target < 3 s)")
     print(
