@@ -127,13 +127,16 @@ def _load(source: str, cache: bool) -> dict:
         exec(compile(source, "<dynlib.fast>", "exec"), namespace)  # our own generated code only
         return namespace
     directory = cache_directory()
-    directory.mkdir(parents=True, exist_ok=True)
     name = "chain_" + hashlib.sha256(source.encode()).hexdigest()[:24]
     path = directory / f"{name}.py"
-    if not path.exists():
-        partial = directory / f".{name}.{os.getpid()}.tmp"
-        partial.write_text(source)
-        os.replace(partial, path)
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+        if not path.exists():
+            partial = directory / f".{name}.{os.getpid()}.tmp"
+            partial.write_text(source)
+            os.replace(partial, path)
+    except OSError:  # no writable cache (a read-only home, a sandbox): compile in memory instead
+        return _load(source.replace("cache=True", "cache=False"), False)
     spec = importlib.util.spec_from_file_location(f"dynlib_fast_{name}", path)
     module = importlib.util.module_from_spec(spec)
     sys.modules[spec.name] = module  # Numba's cache finds the functions' globals through it

@@ -109,6 +109,10 @@ def test_the_cache_gives_the_same_machine_code(tmp_path, monkeypatch):
     expected = compiled.inverse_dynamics(q, qd, qdd)
     assert np.array_equal(loaded.inverse_dynamics(q, qd, qdd), expected)
     assert np.array_equal(loaded.acceleration(q[0], qd[0], qdd[0]), compiled.acceleration(q[0], qd[0], qdd[0]))
+    (tmp_path / "a file").write_text("")
+    monkeypatch.setenv("DYNLIB_FAST_CACHE", str(tmp_path / "a file" / "cache"))  # cannot be made
+    unwritable = FastChain(arm.description, cache=True)
+    assert not unwritable.from_cache and np.array_equal(unwritable.inverse_dynamics(q, qd, qdd), expected)
 
 
 def test_without_numba_the_error_says_how_to_install_it(monkeypatch):
