@@ -30,7 +30,7 @@ import pytest
 import sympy as sp
 
 import dynlib
-from dynlib import description, generated, lagrange, models, robots
+from dynlib import description, fast, generated, lagrange, models, robots
 
 # Modules that are not physics, and why they are left to their own tests.
 NOT_PHYSICS = {
@@ -55,6 +55,8 @@ NOT_PROBED = {
     "generated.GeneratedFunction": "made by GeneratedModel from SymPy expressions, not from user numbers",
     "generated.GeneratedModel": "its arguments are SymPy expressions made by numeric_model and compile_chain",
     "generated.GeneratedModel.state_rate": "the integrator's unchecked inner function (its docstring); "
+    "forward_dynamics_trajectory checks the state and forces it is given",
+    "fast.FastChain.state_rate": "the integrator's unchecked inner function (its docstring); "
     "forward_dynamics_trajectory checks the state and forces it is given",
     "generated.needed_steps": "bookkeeping of SymPy subexpressions",
     "codegen.Tape": "a record of SymPy subexpressions",
@@ -168,6 +170,7 @@ GIVEN = {
     "free_support": (lambda: False, "a switch between two models"),
     "n": (lambda: N, "a count of links for a test arm"),
     "seed": (lambda: 0, "a random seed"),
+    "cache": (lambda: True, "a switch: keep Numba's machine code on disk"),
     "prismatic": (lambda: (), "the indices of sliding joints"),
     "damping": (lambda: None, "optional, refused when not finite (tests/test_simulate.py)"),
     "free": (lambda: (), "names of parameters, checked against the model's (tests/test_lagrange.py)"),
@@ -243,6 +246,8 @@ INSTANCES = {
     "generated.MatrixModel": functools.cache(lambda: _TwoSprings()),
     "lagrange.NumericModel": _model,
     "codegen.CompiledChain": functools.cache(lambda: robots.random_arm(N, seed=3).compile()),
+    # Numba compiles it once (tens of seconds) and keeps it in its cache for later runs.
+    "fast.FastChain": functools.cache(lambda: fast.fast_chain(robots.random_arm(N, seed=3))),
 }
 
 
