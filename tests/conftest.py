@@ -1,13 +1,61 @@
 """Helpers shared by the test modules, as fixtures: random chains and random states, and the
-grading key of the class exercise (built once per session); and the hooks that name every test
-that did not run here, with its reason (below)."""
+grading key of the class exercise (built once per session); the sandbox users' processes left
+behind; and the hooks that name every test that did not run here, with its reason (below)."""
 
 import os
+import time
 
 import numpy as np
 import pytest
 
 from dynlib import robots
+
+
+def _live_sandbox_processes(uids=None):
+    """The pids of every process of a sandbox user id (of ``uids`` when given), zombies (dead,
+    awaiting their reaper) excepted."""
+    from dynlib.grading.sandbox import UID_BASE, UID_COUNT
+
+    found = []
+    for pid in os.listdir("/proc"):
+        try:
+            uid = os.stat(f"/proc/{pid}").st_uid
+            if pid.isdigit() and UID_BASE <= uid < UID_BASE + UID_COUNT and (uids is None or uid in uids):
+                with open(f"/proc/{pid}/stat", encoding="ascii", errors="replace") as handle:
+                    if handle.read().rsplit(")", 1)[1].split()[0] != "Z":
+                        found.append(pid)
+        except (OSError, IndexError):
+            continue
+    return found
+
+
+def _batch_uids(results):
+    uids = {(r.get("sandbox") or {}).get("uid") for r in results.values()} - {None}
+    assert uids, "no result records the uid its kernel ran as"
+    return uids
+
+
+@pytest.fixture
+def batch_uids():
+    """A function: the sandbox user ids a batch's kernels ran as (each result's ``sandbox.uid``,
+    from {student: result}). A check for what a batch left behind looks at these only, since
+    other tests' batches may be running beside it (pytest -n 2)."""
+    return _batch_uids
+
+
+@pytest.fixture
+def sandbox_processes_left():
+    """A function: the live processes of the sandbox user ids ``uids`` once killed ones have had
+    3 s to be reaped."""
+
+    def left(uids):
+        for _ in range(30):
+            if not _live_sandbox_processes(uids):
+                break
+            time.sleep(0.1)
+        return _live_sandbox_processes(uids)
+
+    return left
 
 
 def _random_chain(seed, n=5, prismatic=(2,)):

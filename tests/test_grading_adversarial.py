@@ -23,7 +23,6 @@ import pytest
 
 from dynlib.grading.batch import Batch
 from dynlib.grading.build import build_key, write_private
-from dynlib.grading.sandbox import UID_BASE
 from dynlib.grading.spec import parse_spec
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -144,30 +143,8 @@ def test_batch_finishes_within_its_limits(batch):
     assert batch["elapsed"] < bound
 
 
-def _sandbox_processes():
-    found = []
-    for pid in os.listdir("/proc"):
-        try:
-            uid = os.stat(f"/proc/{pid}").st_uid
-        except (FileNotFoundError, NotADirectoryError):
-            continue
-        if pid.isdigit() and UID_BASE <= uid < UID_BASE + 5000:
-            try:
-                with open(f"/proc/{pid}/stat", encoding="ascii", errors="replace") as handle:
-                    state = handle.read().rsplit(")", 1)[1].split()[0]
-            except OSError:
-                continue
-            if state != "Z":  # a zombie is already dead, waiting for its parent to reap it
-                found.append(f"{pid} ({state})")
-    return found
-
-
-def test_no_sandbox_process_is_left_running(batch):
-    for _ in range(30):  # killed processes may take a moment to be reaped
-        if not _sandbox_processes():
-            break
-        time.sleep(0.1)
-    assert not _sandbox_processes()
+def test_no_sandbox_process_is_left_running(batch, sandbox_processes_left, batch_uids):
+    assert not sandbox_processes_left(batch_uids(batch["results"]))
 
 
 def test_nothing_outside_the_sandbox_was_written(batch):

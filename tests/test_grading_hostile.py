@@ -139,20 +139,6 @@ def _grade(key_path, subs, out):
     return subprocess.run([*command, "--jobs", "2", *limits], capture_output=True, text=True, cwd="/", timeout=600)
 
 
-def _sandbox_processes():
-    found = []
-    for pid in os.listdir("/proc"):
-        try:
-            uid = os.stat(f"/proc/{pid}").st_uid
-            if pid.isdigit() and UID_BASE <= uid < UID_BASE + UID_COUNT:
-                with open(f"/proc/{pid}/stat", encoding="ascii", errors="replace") as handle:
-                    if handle.read().rsplit(")", 1)[1].split()[0] != "Z":
-                        found.append(pid)
-        except (OSError, IndexError):
-            continue
-    return found
-
-
 def _sandbox_keys():
     """{sandbox uid: how many keys it owns} from /proc/key-users (which lists every user's)."""
     with open("/proc/key-users", encoding="ascii") as handle:
@@ -161,10 +147,10 @@ def _sandbox_keys():
     return {uid: n for uid, n in counts.items() if UID_BASE <= uid < UID_BASE + UID_COUNT}
 
 
-def _leftover_groups():
+def _leftover_groups(uids):
     found = []
     for top, dirs, _ in os.walk(cgroup.ROOT):
-        found += [os.path.join(top, d) for d in dirs if d.startswith(cgroup.PREFIX)]
+        found += [os.path.join(top, d) for d in dirs if d in {f"{cgroup.PREFIX}{uid}" for uid in uids}]
         if top.count(os.sep) > 6:
             dirs.clear()
     return found
@@ -264,19 +250,16 @@ def test_the_box_held_its_totals(graded):
         assert box["seccomp"] and box["folder_mb"] == 64 and box["groups"] == (trial is not None), box
 
 
-def test_nothing_is_left_behind(graded):
-    for _ in range(30):  # killed processes may take a moment to be reaped
-        if not _sandbox_processes():
-            break
-        time.sleep(0.1)
-    assert not _sandbox_processes()
+def test_nothing_is_left_behind(graded, sandbox_processes_left, batch_uids):
+    uids = batch_uids(graded["results"])
+    assert not sandbox_processes_left(uids)
     folders = {n for n in os.listdir(tempfile.gettempdir()) if n.startswith(FOLDER_PREFIX)}
     assert not folders - graded["folders_before"]
     for top, _, files in os.walk(graded["out"]):
         assert not [f for f in files if f.endswith(".tmp")], top
     assert not [f for f in os.listdir(graded["subs"]) if not f.endswith(".ipynb")]
-    assert not _leftover_groups()
-    more = {u: n for u, n in _sandbox_keys().items() if n > graded["keys_before"].get(u, 0)}
+    assert not _leftover_groups(uids)
+    more = {u: n for u, n in _sandbox_keys().items() if u in uids and n > graded["keys_before"].get(u, 0)}
     assert not more  # no kernel made a key, nor a keyring
 
 

@@ -37,7 +37,7 @@ from pypdf import PdfReader, PdfWriter
 from pypdf.generic import ArrayObject, FloatObject, NameObject, NullObject, TextStringObject
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from browser_check import CHROMIUM_ARGS, WAIT_FOR_MATHJAX, find_chromium  # noqa: E402
+from browser_check import CHROMIUM_ARGS, WAIT_FOR_MATHJAX, find_chromium, offline_page  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 PRINT_CSS = ROOT / "book" / "_static" / "print.css"
@@ -212,18 +212,7 @@ def _linked_fragments(edition_root):
 
 
 async def _print_page(browser, base_url, edition, printed, fragments):
-    context = await browser.new_context(viewport={"width": COLUMN_PX, "height": 1000})
-    context.set_default_timeout(TIMEOUT_MS)
-
-    async def only_local(route):
-        if route.request.url.startswith(base_url):
-            await route.continue_()
-        else:
-            printed.problems.append(f"tried to reach the network: {route.request.url}")
-            await route.abort()
-
-    await context.route("**/*", only_local)
-    page = await context.new_page()
+    page = await offline_page(browser, base_url, COLUMN_PX, 1000, printed.problems, TIMEOUT_MS)
     page.on("pageerror", lambda error: printed.problems.append(f"page error: {error}"))
     await page.emulate_media(media="print")
     await page.goto(f"{base_url}/{EDITIONS[edition][1]}{printed.docname}.html", wait_until="load")
@@ -256,7 +245,7 @@ async def _print_page(browser, base_url, edition, printed, fragments):
         outline=True,
         tagged=True,
     )
-    await context.close()
+    await page.context.close()
 
 
 async def _print_edition(base_url, edition, pages, fragments):

@@ -466,24 +466,31 @@ def _landing(relative, html):
     return posixpath.normpath(posixpath.join(posixpath.dirname(relative), found.group(1))) if found else relative
 
 
-async def _open(browser, base_url, relative, landing, report):
-    """A new page at the laptop's size in its own context, whose every request to another host
-    than the local server is refused and reported against this page; loaded up to the load event
-    of the page it lands on (``landing``, see :func:`_landing`)."""
-    _, width, height = VIEWPORTS[0]
+async def offline_page(browser, base_url, width, height, problems, timeout_ms=None):
+    """A new page of ``width`` x ``height`` CSS px in a context of its own, whose every request
+    to another host than the local server ``base_url`` is refused and added to ``problems``
+    (the book must work offline). The browser check and ``tools/book_pdf.py`` open pages so."""
     context = await browser.new_context(viewport={"width": width, "height": height})
     # Several pages load side by side on a runner with two cores: give each time.
-    context.set_default_timeout(TIMEOUT_MS)
+    context.set_default_timeout(timeout_ms or TIMEOUT_MS)
 
     async def only_local(route):
         if route.request.url.startswith(base_url):
             await route.continue_()
         else:
-            report.problems.append(f"tried to reach the network: {route.request.url}")
+            problems.append(f"tried to reach the network: {route.request.url}")
             await route.abort()
 
     await context.route("**/*", only_local)
-    page = await context.new_page()
+    return await context.new_page()
+
+
+async def _open(browser, base_url, relative, landing, report):
+    """A new page at the laptop's size (:func:`offline_page`), its problems reported against
+    this page; loaded up to the load event of the page it lands on (``landing``, see
+    :func:`_landing`)."""
+    _, width, height = VIEWPORTS[0]
+    page = await offline_page(browser, base_url, width, height, report.problems)
     page.on("console", lambda msg: msg.type == "error" and report.problems.append(f"console error: {msg.text}"))
     page.on("pageerror", lambda error: report.problems.append(f"page error: {error}"))
     page.on("requestfailed", lambda request: report.problems.append(f"request failed: {request.url}"))

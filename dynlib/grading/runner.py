@@ -152,6 +152,7 @@ def _execute(job, limits, sources, result):
         "groups": groups is not None,
         "seccomp": filtered,
         "folder_mb": box_limits["folder_mb"] if os.path.ismount(folder) else None,
+        "uid": uid,  # whose processes and keys were this kernel's (an instructor's audit, the tests)
     }
     _write_state(job.get("state"))
     nb = nbformat.v4.new_notebook()
