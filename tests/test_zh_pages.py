@@ -17,6 +17,7 @@ import threading
 import zipfile
 from pathlib import Path
 
+import polib
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -130,10 +131,12 @@ def test_the_download_button_gives_the_notebook_of_the_pages_language(browser):
         href = page.eval_on_selector(".btn-download-source-button", "a => a.href")
         notebooks[edition] = json.loads(page.request.get(href).text())
         page.close()
-    first = {edition: "".join(nb["cells"][0]["source"]) for edition, nb in notebooks.items()}
-    assert first[""].startswith("# 3.2.1 Kinetic and potential energy") and first["zh/"].startswith(
-        "# 3.2.1 刚体的动能与位能"
-    )
+    first = {edition: "".join(nb["cells"][0]["source"]).splitlines()[0] for edition, nb in notebooks.items()}
+    source = json.loads((ROOT / PAGE.replace(".html", ".ipynb")).read_text(encoding="utf-8"))
+    title = "".join(source["cells"][0]["source"]).splitlines()[0]
+    catalogue = polib.pofile(str(ROOT / "locale" / "zh_CN" / "LC_MESSAGES" / PAGE.replace(".html", ".po")))
+    assert first[""] == title
+    assert first["zh/"] == "# " + catalogue.find(title.removeprefix("# ")).msgstr != title
     code = {edition: [c for c in nb["cells"] if c["cell_type"] == "code"] for edition, nb in notebooks.items()}
     assert code[""] == code["zh/"]
 
