@@ -276,6 +276,12 @@ async def _tab_to(page, key, wanted, backwards=False):
     return False
 
 
+REWIND_AT_END = """key => {
+    const player = window['anim' + key];
+    if (player && player.current_frame === player.frames.length - 1) player.set_frame(0);
+}"""
+
+
 async def _frame_after(page, image, ms):
     await page.wait_for_timeout(ms)
     return await image.get_attribute("src")
@@ -318,6 +324,9 @@ async def _check_animation_keys(page, report):
             if not await _tab_to(page, key, "next_frame"):
                 problem = "Tab does not reach its Next frame button"
             else:
+                # A short animation may have played to its last frame, where Next frame rightly does
+                # nothing (Matplotlib's player): the step is judged from its first frame then.
+                await page.evaluate(REWIND_AT_END, key)
                 before = await image.get_attribute("src")
                 await page.keyboard.press("Enter")
                 if await _frame_after(page, image, 50) == before:
