@@ -36,13 +36,14 @@ TEST_TOOLS = ("pytest", "pytest-xdist", "nbval")
 # What the notebooks and dynlib import, and what runs them: read from the notebooks' import
 # cells, pyproject's dependencies and its grading extra (the exercises' checker), not from
 # tools/student_requirements.py.
+# polib: check() reads dynlib's feedback catalogue with it (a Chinese notebook's feedback).
 NOTEBOOK_NEEDS = (
-    "sympy numpy scipy matplotlib pillow ipywidgets pin confusable-homoglyphs pyyaml nbformat nbclient "
+    "sympy numpy scipy matplotlib pillow ipywidgets pin confusable-homoglyphs polib pyyaml nbformat nbclient "
     "ipykernel jupyterlab"
 ).split()
 # The repository's development tools, which a student does not need.
 DEVELOPMENT_ONLY = (
-    "jupyter-book sphinx jupytext pytest pytest-xdist nbval playwright ruff sphinx-intl polib jieba".split()
+    "jupyter-book sphinx jupytext pytest pytest-xdist nbval playwright ruff sphinx-intl jieba numba".split()
 )
 # Runs one notebook with nbclient inside the new environment; prints the first error's output.
 RUNNER = """
