@@ -46,6 +46,8 @@ import numpy as np
 from matplotlib.animation import FuncAnimation, HTMLWriter
 from PIL import Image
 
+from .notebook import check_alt_texts
+
 _REFERENCES = ("down", "x")
 
 
@@ -426,7 +428,8 @@ def _check_description(description):
             "description: expected an (English, Chinese) pair of non-empty sentences or a mapping with keys "
             f"'en' and 'zh', got {description!r}"
         )
-    return {"en": pair[0].strip(), "zh": pair[1].strip()}
+    english, chinese = check_alt_texts(*pair, names=("description (English)", "description (Chinese)"))
+    return {"en": english, "zh": chinese}
 
 
 def animate_arm(t, q, lengths, reference="down", frames=60, trace=True, dpi=60, size=3.2, description=None):

@@ -137,16 +137,28 @@ def alt_metadata(alt: str, alt_zh: str) -> dict:
     Traceback (most recent call last):
     ValueError: alt: expected a sentence saying what the picture shows, got a file name 'disc.png'
     """
-    for name, text in (("alt", alt), ("alt_zh", alt_zh)):
+    alt, alt_zh = check_alt_texts(alt, alt_zh)
+    return {"image/png": {"alt": alt, "alt_zh_CN": alt_zh}}
+
+
+def check_alt_texts(alt: str, alt_zh: str, names: tuple[str, str] = ("alt", "alt_zh")) -> tuple[str, str]:
+    """A picture's text alternative in English and Chinese, stripped; ``ValueError`` naming the
+    argument (``names``) for a text that is empty, a file name, English with Chinese in it, or
+    Chinese that is not Chinese. The one check of every figure's and animation's alt text.
+
+    >>> check_alt_texts(" A disc. ", "圆盘。")
+    ('A disc.', '圆盘。')
+    """
+    for name, text in zip(names, (alt, alt_zh)):
         if not isinstance(text, str) or not text.strip():
             raise ValueError(f"{name}: expected a sentence saying what the picture shows, got {text!r}")
         if _FILE_NAME.match(text.strip()):
             raise ValueError(f"{name}: expected a sentence saying what the picture shows, got a file name {text!r}")
     if _CJK.search(alt):
-        raise ValueError(f"alt: expected English (the Chinese text goes in alt_zh), got {alt!r}")
+        raise ValueError(f"{names[0]}: expected English (the Chinese text goes in {names[1]}), got {alt!r}")
     if not _CJK.search(alt_zh) or _ENGLISH_WORDS.search(alt_zh):
-        raise ValueError(f"alt_zh: expected Chinese (symbols and names may stay Latin), got {alt_zh!r}")
-    return {"image/png": {"alt": alt.strip(), "alt_zh_CN": alt_zh.strip()}}
+        raise ValueError(f"{names[1]}: expected Chinese (symbols and names may stay Latin), got {alt_zh!r}")
+    return alt.strip(), alt_zh.strip()
 
 
 def show_figure(figure, *, alt: str, alt_zh: str) -> None:
