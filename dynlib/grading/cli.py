@@ -10,6 +10,9 @@ by default the notebook's (its marker, :mod:`dynlib.grading.i18n`); for ``grade`
 ``gradescope`` the language of the feedback on a notebook that carries no marker (a marked
 notebook's feedback is in its own language).
     dynlib-grade instructor-book [--toc _toc.yml] [--config _config.yml] [--out exercises/_instructor]
+    dynlib-grade export RESULTS --to canvas|moodle --roster ROSTER.csv [--match COLUMN] [--assignment NAME]
+        [--points N] [--ungraded blank|zero] [--out FILE]
+    dynlib-grade new EXERCISE_ID [--src exercises/src]
 
 Exit status: 0 on success; 1 when something could not be done (a message says what);
 ``validate`` exits 1 when the notebook has a cell that fails, an answer of the wrong form or
@@ -217,6 +220,35 @@ def cmd_instructor_book(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_export(args: argparse.Namespace) -> int:
+    from .export import write_export
+
+    out, check, made = write_export(
+        args.results,
+        args.to,
+        args.roster,
+        args.out,
+        match=args.match,
+        assignment=args.assignment,
+        points=args.points,
+        ungraded=args.ungraded,
+    )
+    for kind, student, detail in made.problems:
+        print(f"dynlib-grade: {kind}: {student or '-'}: {detail}", file=sys.stderr)
+    rows = made.text.count("\r\n") - (2 if args.to == "canvas" else 1)
+    print(f"wrote {out} ({rows} students) and {check} ({len(made.problems)} to look at)")
+    return 0
+
+
+def cmd_new(args: argparse.Namespace) -> int:
+    from .template import write_template
+
+    for path in write_template(args.exercise_id, args.src):
+        print(f"wrote {path}")
+    print("edit them, then: dynlib-grade build (exercises/GRADING.md, section Writing an exercise)")
+    return 0
+
+
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="dynlib-grade", description="Build, grade and validate exercise notebooks.")
     sub = p.add_subparsers(dest="command", required=True)
@@ -259,6 +291,22 @@ def parser() -> argparse.ArgumentParser:
     i.add_argument("--src", default="exercises/src")
     i.add_argument("--out", default="exercises/_instructor")
     i.set_defaults(func=cmd_instructor_book)
+
+    e = sub.add_parser("export", help="write the grades as a Canvas or Moodle gradebook import file")
+    e.add_argument("results", help="the results folder (the --out of grade)")
+    e.add_argument("--to", required=True, choices=("canvas", "moodle"), help="the LMS")
+    e.add_argument("--roster", required=True, help="the class list CSV downloaded from the LMS")
+    e.add_argument("--match", help="roster column holding the student ids (canvas: SIS User ID, moodle: ID number)")
+    e.add_argument("--assignment", help="the grade column's name (default: the exercise id)")
+    e.add_argument("--points", type=float, help="scale each total to this many points (default: points as graded)")
+    e.add_argument("--ungraded", choices=("blank", "zero"), default="blank", help="cell of a student not graded")
+    e.add_argument("--out", help="the file to write (default RESULTS/<lms>.csv)")
+    e.set_defaults(func=cmd_export)
+
+    n = sub.add_parser("new", help="write a new exercise's source notebook and spec, one question of each kind")
+    n.add_argument("exercise_id", help="the new exercise's id, e.g. ex_3_4_my_exercise")
+    n.add_argument("--src", default="exercises/src", help="the folder of exercise sources")
+    n.set_defaults(func=cmd_new)
     return p
 
 
