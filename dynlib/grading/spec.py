@@ -44,6 +44,7 @@ ValueError: spec ex: question 'I': unknown field 'tolerence' (did you mean 'tole
 import difflib
 import hashlib
 import os
+import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -418,15 +419,116 @@ def load_spec(raw: Any) -> Exercise:
 
 
 def load_spec_file(path: str) -> Exercise:
-    """The checked spec in the YAML file ``path``; ValueError naming the file and the field."""
+    """The checked spec in the YAML file ``path``; ValueError naming the file, the line and the
+    field: ``ex.yaml:14: question 'I': unknown field 'tolerence' (did you mean 'tolerance'?)``.
+
+    The line is that of the field the message names, found in YAML's composed nodes (each
+    carries its mark); a field that is missing is placed at what holds it. YAML syntax errors
+    and a field written twice in one mapping (YAML would keep the last silently) are named
+    the same way.
+    """
     import yaml
 
     with open(path, encoding="utf-8") as handle:
-        raw = yaml.safe_load(handle)
+        text = handle.read()
+    loader = yaml.SafeLoader(text)
+    try:
+        node = loader.get_single_node()
+        lines = _node_lines(node, path)
+        raw = loader.construct_document(node) if node is not None else None
+    except yaml.MarkedYAMLError as err:
+        mark, context = err.problem_mark or err.context_mark, err.context_mark
+        where = f"{path}:{mark.line + 1}" if mark else path
+        began = f" ({err.context} on line {context.line + 1})" if context and err.problem and err.context else ""
+        raise ValueError(f"{where}: YAML syntax: {err.problem or err.context}{began}") from None
+    finally:
+        loader.dispose()
     try:
         return load_spec(raw)
     except ValueError as err:
-        raise ValueError(f"{path}: {err}") from None
+        message = str(err)
+        head = f"spec {raw.get('id', '')}: " if isinstance(raw, Mapping) else "spec : "
+        message = message.removeprefix(head) if message.startswith(head) else message
+        line = _error_line(message, raw, lines)
+        written = re.search(r"got '([-+]?[\d.]+e[-+]?\d+)'$", message)
+        if written:  # YAML 1.1 reads a number in e-notation without a dot as text
+            mantissa, exponent = written.group(1).lower().split("e")
+            dotted = f"{mantissa if '.' in mantissa else mantissa + '.0'}e{exponent}"
+            message += f" (YAML reads {written.group(1)} as text: write {dotted})"
+        raise ValueError(f"{path}:{line}: {message}" if line else f"{path}: {message}") from None
+
+
+_SEGMENT = re.compile(r"question (?:'((?:[^'\\]|\\.)*)'|None)|(mistakes|args)\[(\d+)\]|params\.(\w+)|symbol '(\w+)'")
+_FIELD = re.compile(
+    r"^(?:unknown field '(\w+)'(?: in (policy|tolerance))?|(policy|tolerance)\.(\w+)|'(\w+)'|.*?'(\w+)')"
+)
+
+
+def _node_lines(node: Any, path: str, at: tuple = ()) -> dict[tuple, int]:
+    """The 1-based line of every key and list item under ``node``, by its path of keys and
+    indices; ValueError for a key written twice in one mapping."""
+    import yaml
+
+    lines = {at: node.start_mark.line + 1} if node is not None else {}
+    if isinstance(node, yaml.MappingNode):
+        for key, value in node.value:
+            name = key.value if isinstance(key, yaml.ScalarNode) else None
+            if at + (name,) in lines and name is not None:
+                first = lines[at + (name,)]
+                raise ValueError(
+                    f"{path}:{key.start_mark.line + 1}: field {name!r} is written twice (also line {first})"
+                )
+            lines.update(_node_lines(value, path, at + (name,)))
+            lines[at + (name,)] = key.start_mark.line + 1
+    elif isinstance(node, yaml.SequenceNode):
+        for index, item in enumerate(node.value):
+            lines.update(_node_lines(item, path, at + (index,)))
+    return lines
+
+
+def _error_line(message: str, raw: Any, lines: Mapping[tuple, int]) -> int | None:
+    """The line of the field a :func:`load_spec` message names: the path its parts spell
+    (``question 'I'``, ``mistakes[0]``, ``params.m``, ``symbol 'M'``, then the field), cut back
+    to the deepest part the file has."""
+    at: tuple = ()
+    parts = message.split(": ")
+    rest = message
+    for number, part in enumerate(parts):
+        match = _SEGMENT.fullmatch(part)
+        if match is None:
+            rest = ": ".join(parts[number:])
+            break
+        name, listed, index, param, symbol = match.groups()
+        if part.startswith("question"):
+            at = ("questions", _question_index(raw, name, duplicate=message.endswith("duplicate name")))
+        elif listed:
+            at += (listed, int(index))
+        elif param:
+            at = ("params", param)
+        else:
+            at += ("symbols", symbol)
+    found = _FIELD.match(rest)
+    if found:
+        unknown, inside, group, key, quoted, later = found.groups()
+        if unknown:
+            at += (inside, unknown) if inside else (unknown,)
+        elif group:
+            at += (group, key)
+        else:
+            at += (quoted or later,)
+    if message.endswith("duplicate name"):
+        at += ("name",)
+    while at and at not in lines:
+        at = at[:-1]
+    return lines.get(at)
+
+
+def _question_index(raw: Any, name: str | None, duplicate: bool) -> int | None:
+    questions = raw.get("questions") if isinstance(raw, Mapping) else None
+    if not isinstance(questions, list):
+        return None
+    found = [i for i, q in enumerate(questions) if isinstance(q, Mapping) and q.get("name") == name]
+    return (found[-1] if duplicate else found[0]) if found else None
 
 
 def parse_spec(raw: Any) -> dict:
