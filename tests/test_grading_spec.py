@@ -63,8 +63,10 @@ def test_an_unknown_top_level_field_or_a_bad_parameter_is_named():
 def test_a_spec_file_error_names_the_file(tmp_path):
     path = tmp_path / "ex.yaml"
     path.write_text(yaml.safe_dump(spec_with(policy={"floats": "no"})), encoding="utf-8")
-    with pytest.raises(ValueError, match=rf"^{path}: spec ex: question 'I_disc': policy\.floats must be one of"):
+    with pytest.raises(ValueError, match=rf"^{path}:(\d+): question 'I_disc': policy\.floats must be one of") as error:
         load_spec_file(str(path))
+    line = int(error.value.args[0].split(":")[1])
+    assert path.read_text(encoding="utf-8").splitlines()[line - 1].strip() == "floats: 'no'"
 
 
 @pytest.mark.parametrize("exercise", IDS)
