@@ -243,3 +243,11 @@ def test_bad_results_folder(tmp_path, capsys):
     write_results(tmp_path, [result("s1", 1), result("s2", 1, exercise="ex_b")])
     code, _, err = export_cli(capsys, tmp_path, "moodle")
     assert code == 1 and "several exercises (ex_a, ex_b)" in err
+
+
+def test_results_of_two_keys_are_refused():
+    old, new = {**result("s1", 1), "key_sha256": "a" * 64}, {**result("s2", 1), "key_sha256": "b" * 64}
+    with pytest.raises(
+        ValueError, match=r"2 different keys \(bbbbbbbbbbbb\.\.\.: 2 results, aaaaaaaaaaaa\.\.\.: 1 result\)"
+    ):
+        export([old, new, {**result("s3", 2), "key_sha256": "b" * 64}], parse_roster(MOODLE_ROSTER, "r.csv"), "moodle")

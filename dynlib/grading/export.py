@@ -35,6 +35,7 @@ import csv
 import io
 import os
 import re
+from collections import Counter
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from decimal import ROUND_HALF_UP, Decimal
@@ -166,6 +167,13 @@ def _by_student(results: Sequence[Mapping]) -> dict[str, Mapping]:
     exercises = sorted({str(r.get("exercise")) for r in results})
     if len(exercises) > 1:
         raise ValueError(f"results: the folder holds results of several exercises ({', '.join(exercises)})")
+    keys = Counter(str(r.get("key_sha256"))[:12] for r in results)
+    if len(keys) > 1:
+        counts = ", ".join(f"{key}...: {count} result{'s' * (count != 1)}" for key, count in keys.most_common())
+        raise ValueError(
+            f"results: the folder holds results graded with {len(keys)} different keys ({counts}); grade the "
+            "folder again with one key (a result of a student no longer handed in stays: remove it)"
+        )
     return {r["student"]: r for r in results}
 
 
