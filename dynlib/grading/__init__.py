@@ -24,6 +24,8 @@ The instructor's side (the ``grading`` extra):
 - :mod:`~dynlib.grading.limits`    runs the judge killably, one forked process per question
 - :mod:`~dynlib.grading.batch`     grades a folder; :mod:`~dynlib.grading.results` writes what it found
 - :mod:`~dynlib.grading.cli`       the ``dynlib-grade`` command
+- :mod:`~dynlib.grading.export`    results -> the gradebook import file of Canvas or Moodle
+- :mod:`~dynlib.grading.template`  the source notebook and spec ``dynlib-grade new`` writes
 
 This package is imported inside students' kernels, so importing it must stay cheap and
 must never touch a key.
