@@ -188,6 +188,7 @@ def test_class_size(tmp_path, capsys):
         ("Student,ID,ID\r\nAda,1,2\r\n", "roster.csv:1: columns 2 and 3 are both named 'ID'"),
         ('Student,ID,SIS User ID\r\n"Ada,1,s1\r\n', "roster.csv:2: not valid CSV"),
         ("", "roster.csv: is empty"),
+        ("<!DOCTYPE html>\n<html><body>Log in</body></html>\n", "roster.csv:1: is an HTML or XML page, not CSV"),
     ],
 )
 def test_bad_roster(tmp_path, capsys, roster, message):

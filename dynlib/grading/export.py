@@ -92,6 +92,10 @@ def parse_roster(text: str, path: str) -> Roster:
     text = text.removeprefix(BOM)
     if "\x00" in text:
         raise ValueError(f"{path}: holds NUL bytes: not a CSV text file (a spreadsheet? save it as CSV UTF-8)")
+    if text.lstrip().startswith("<"):
+        raise ValueError(
+            f"{path}:1: is an HTML or XML page, not CSV (a login page saved by mistake? download it again)"
+        )
     reader = csv.reader(io.StringIO(text, newline=""), strict=True)
     rows, header, start = [], None, 1
     try:
