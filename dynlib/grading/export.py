@@ -137,7 +137,17 @@ def _check_header(header: tuple[str, ...], path: str, line: int) -> None:
 
 
 def read_roster(path: str) -> Roster:
-    """:func:`parse_roster` of the file ``path``, which must be UTF-8 text (ValueError naming it)."""
+    """:func:`parse_roster` of the file ``path``, which must be UTF-8 text (ValueError naming it).
+
+    >>> import tempfile
+    >>> with tempfile.NamedTemporaryFile("wb", suffix=".csv", delete=False) as handle:
+    ...     _ = handle.write("Student,ID\\r\\nZoë,2\\r\\n".encode("latin-1"))
+    >>> read_roster(handle.name)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: ...csv:2: not UTF-8 (byte 0xeb); save the roster as CSV UTF-8
+    >>> os.remove(handle.name)
+    """
     with open(path, "rb") as handle:
         data = handle.read()
     if data.startswith(b"PK\x03\x04"):
@@ -273,7 +283,11 @@ def _cell(result: Mapping, points: float | None, ungraded: str, problems: list) 
 
 
 def problems_csv(problems: Sequence[tuple[str, str, str]]) -> str:
-    """The problems as CSV text: ``problem, student, detail``, one row each."""
+    """The problems as CSV text: ``problem, student, detail``, one row each.
+
+    >>> problems_csv([("no submission", "s3", "roster.csv:4: Smith, Bo")]).splitlines()
+    ['problem,student,detail', 'no submission,s3,"roster.csv:4: Smith, Bo"']
+    """
     buffer = io.StringIO(newline="")
     writer = csv.writer(buffer, lineterminator="\r\n")
     writer.writerow(["problem", "student", "detail"])
@@ -282,7 +296,11 @@ def problems_csv(problems: Sequence[tuple[str, str, str]]) -> str:
 
 
 def check_path(out: str) -> str:
-    """The file beside the export ``out`` that lists its problems: ``canvas.csv`` -> ``canvas-check.csv``."""
+    """The file beside the export ``out`` that lists its problems.
+
+    >>> check_path("results/ex/canvas.csv")
+    'results/ex/canvas-check.csv'
+    """
     stem, ext = os.path.splitext(out)
     return f"{stem}-check{ext or '.csv'}"
 

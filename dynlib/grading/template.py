@@ -178,7 +178,12 @@ def check_id(exercise_id: str) -> str:
 
 
 def template_notebook(exercise_id: str) -> nbformat.NotebookNode:
-    """The source notebook of a new exercise (solutions in cells tagged ``solution``)."""
+    """The source notebook of a new exercise (solutions in cells tagged ``solution``).
+
+    >>> nb = template_notebook("ex_a")
+    >>> [c.metadata.get("tags", []) for c in nb.cells].count(["solution"]), 'Checker.load("ex_a")' in nb.cells[1].source
+    (5, True)
+    """
     cells = []
     for kind, tags, source in CELLS:
         text = source.replace("{id}", exercise_id)
@@ -197,7 +202,18 @@ def template_notebook(exercise_id: str) -> nbformat.NotebookNode:
 
 def write_template(exercise_id: str, src: str = "exercises/src") -> list[str]:
     """Write ``src/<id>.ipynb`` and ``src/<id>.yaml``; refuse an id already taken (either file,
-    or an exercise the package already ships). Returns the two paths."""
+    or an exercise the package already ships). Returns the two paths.
+
+    >>> import tempfile
+    >>> folder = tempfile.mkdtemp()
+    >>> [os.path.basename(p) for p in write_template("ex_a", folder)]
+    ['ex_a.ipynb', 'ex_a.yaml']
+    >>> write_template("ex_a", folder)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: EXERCISE_ID: .../ex_a.ipynb exists already; choose another id or edit that file
+    >>> import shutil; shutil.rmtree(folder)
+    """
     from .spec import public_path
 
     check_id(exercise_id)
