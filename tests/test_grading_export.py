@@ -22,6 +22,7 @@ CANVAS_ROSTER = (
     '"王, 小明",102,s2,xiaoming,Sec 1,,\r\n'
     '"Smith, ""Bo""",103,s3,bo,Sec 2,,\r\n'
     "Test Student,104,,,Sec 1,,\r\n"
+    '"Ng, Cy",105,s5,cy,Sec 2,,\r\n'
 )
 MOODLE_ROSTER = (
     "First name,Last name,ID number,Institution,Department,Email address\r\n"
@@ -74,36 +75,30 @@ def export_cli(capsys, folder, to, *extra):
 
 def test_canvas_layout_by_hand(tmp_path, capsys):
     """Column names and order, the Points Possible row, the existing assignment's header,
-    quoting, UTF-8 without BOM, CRLF; s4 (not in the roster) and the test student are listed."""
-    write_results(
-        tmp_path, [result("s1", 7.5), result("s2", 9), result("s3", 0, status="kernel failed"), result("s4", 3)]
-    )
+    quoting, UTF-8 without BOM, CRLF; s5 (kernel failed) has no row; s4 (not in the roster),
+    s5 and the test student are listed."""
+    failed = result("s5", 0, status="kernel failed")
+    write_results(tmp_path, [result("s1", 7.5), result("s2", 9), result("s3", 0), failed, result("s4", 3)])
     (tmp_path / "roster.csv").write_text(CANVAS_ROSTER, encoding="utf-8", newline="")
-    code, out, err = run_cli(
-        capsys, "export", str(tmp_path), "--to", "canvas", "--roster", str(tmp_path / "roster.csv")
-    )
+    code, out, err = export_cli(capsys, tmp_path, "canvas")
     assert code == 0, err
-    data = (tmp_path / "canvas.csv").read_bytes()
-    assert (
-        data
-        == (
-            "Student,ID,SIS User ID,SIS Login ID,Section,ex_a (4521)\r\n"
-            "    Points Possible,,,,,9\r\n"
-            '"Li, Ada",101,s1,ada,Sec 1,7.5\r\n'
-            '"王, 小明",102,s2,xiaoming,Sec 1,9\r\n'
-            '"Smith, ""Bo""",103,s3,bo,Sec 2,\r\n'
-        ).encode()
-    )
+    assert (tmp_path / "canvas.csv").read_bytes() == (
+        "Student,ID,SIS User ID,SIS Login ID,Section,ex_a (4521)\r\n"
+        "    Points Possible,,,,,9\r\n"
+        '"Li, Ada",101,s1,ada,Sec 1,7.5\r\n'
+        '"王, 小明",102,s2,xiaoming,Sec 1,9\r\n'
+        '"Smith, ""Bo""",103,s3,bo,Sec 2,0\r\n'
+    ).encode()
     check = (tmp_path / "canvas-check.csv").read_text(encoding="utf-8")
-    assert "not in roster,s4," in check and "not graded,s3,status 'kernel failed'" in check
+    assert "not in roster,s4," in check and "not graded,s5,status 'kernel failed'" in check
     assert "no id in roster,," in check and "Test Student" in check
-    assert "not in roster: s4" in err and "not graded: s3" in err
+    assert "not in roster: s4" in err and "not graded: s5" in err
     assert "wrote " in out and "(3 students)" in out
 
 
 def test_moodle_layout_by_hand(tmp_path, capsys):
     """Moodle: the identifier column (here Email address, by --match) and one grade column,
-    named by --assignment; scaled to 100 points; a roster row without result is listed."""
+    named by --assignment; scaled to 100 points; a roster row without result has no row and is listed."""
     write_results(tmp_path, [result("ada@uni.edu", 7.5), result("xm@uni.edu", 3)])
     (tmp_path / "roster.csv").write_text(MOODLE_ROSTER, encoding="utf-8", newline="")
     code, out, err = run_cli(
@@ -114,7 +109,7 @@ def test_moodle_layout_by_hand(tmp_path, capsys):
     assert code == 0, err
     # 7.5/9*100 = 83.333.. -> 83.33; 3/9*100 = 33.33
     assert (tmp_path / "m.csv").read_bytes() == (
-        b"Email address,Exercise 3.1\r\nada@uni.edu,83.33\r\nxm@uni.edu,33.33\r\nbo@uni.edu,\r\n"
+        b"Email address,Exercise 3.1\r\nada@uni.edu,83.33\r\nxm@uni.edu,33.33\r\n"
     )
     assert "no submission: bo@uni.edu" in err
     assert "no submission,bo@uni.edu," in (tmp_path / "m-check.csv").read_text(encoding="utf-8")
@@ -128,7 +123,7 @@ def test_ungraded_zero_and_review_flags():
         "moodle",
         ungraded="zero",
     )
-    assert made.text == "ID number,ex_a\r\ns1,4\r\ns2,0\r\ns3,\r\n"
+    assert made.text == "ID number,ex_a\r\ns1,4\r\ns2,0\r\ns3,0\r\n"  # s3: no submission
     kinds = {(kind, student) for kind, student, _ in made.problems}
     assert kinds == {
         ("needs review", "s1"),
@@ -140,7 +135,8 @@ def test_ungraded_zero_and_review_flags():
 
 def test_class_size(tmp_path, capsys):
     """120 results; a roster of 118 of them plus 3 who handed in nothing: every row's grade is the
-    result's score, 2 results are listed as not in the roster, 3 roster rows as without submission."""
+    result's score, 2 results are listed as not in the roster, 3 roster rows as without submission,
+    and the 7 who timed out as not graded (neither of these has a row)."""
     students = [f"u{n:04d}" for n in range(120)]
     results = [
         result(s, n % 10 - (n % 10) / 4, status="graded" if n % 17 else "timeout") for n, s in enumerate(students)
@@ -159,13 +155,11 @@ def test_class_size(tmp_path, capsys):
     assert rows[0] == "Student,ID,SIS User ID,SIS Login ID,Section,ex_a"
     assert rows[1] == "    Points Possible,,,,,9" and rows[-1] == ""
     body = rows[2:-1]
-    assert len(body) == 121
-    for n, line in enumerate(body[:118]):
-        expected = "" if n % 17 == 0 else f"{n % 10 * 0.75:g}"  # n%10 - (n%10)/4 = 0.75 (n%10)
+    graded = [n for n in range(118) if n % 17]
+    assert len(body) == len(graded) == 118 - 7
+    for n, line in zip(graded, body):
+        expected = f"{n % 10 * 0.75:g}"  # n%10 - (n%10)/4 = 0.75 (n%10)
         assert line == f'"Name{n}, Given",{5000 + n},u{n:04d},u{n:04d}@x,S{n % 3},{expected}'
-    assert body[118:] == [
-        f'"Name{118 + k}, Given",{5118 + k},late{k + 1},late{k + 1}@x,S{(118 + k) % 3},' for k in range(3)
-    ]
     assert err.count("not in roster:") == 2 and "u0118" in err and "u0119" in err
     assert err.count("no submission:") == 3
     assert err.count("not graded:") == len([n for n in range(118) if n % 17 == 0])
@@ -234,7 +228,7 @@ def test_bom_roster_is_read(tmp_path, capsys):
         "First name",
     )
     assert code == 0, err
-    assert (tmp_path / "moodle.csv").read_bytes() == b"First name,ex_a\r\nAda,2\r\n\xe5\xb0\x8f\xe6\x98\x8e,\r\nBo,\r\n"
+    assert (tmp_path / "moodle.csv").read_bytes() == b"First name,ex_a\r\nAda,2\r\n"
 
 
 def test_bad_results_folder(tmp_path, capsys):

@@ -161,7 +161,6 @@ def test_grading_md_writing_an_exercise_as_written(tmp_path):
             f"Student,ID,SIS User ID,SIS Login ID,Section,{exercise}\r\n"
             "    Points Possible,,,,,8\r\n"
             '"Li, Ada",101,alice,ada,A,8\r\n'
-            '"Wu, Bo",102,bob,bo,A,\r\n'
         )
         check = (results / "canvas-check.csv").read_text(encoding="utf-8")
         assert "no submission,bob," in check and "not in roster,blank," in check

@@ -11,7 +11,7 @@ by default the notebook's (its marker, :mod:`dynlib.grading.i18n`); for ``grade`
 notebook's feedback is in its own language).
     dynlib-grade instructor-book [--toc _toc.yml] [--config _config.yml] [--out exercises/_instructor]
     dynlib-grade export RESULTS --to canvas|moodle --roster ROSTER.csv [--match COLUMN] [--assignment NAME]
-        [--points N] [--ungraded blank|zero] [--out FILE]
+        [--points N] [--ungraded skip|zero] [--out FILE]
     dynlib-grade new EXERCISE_ID [--src exercises/src]
 
 Exit status: 0 on success; 1 when something could not be done (a message says what);
@@ -299,7 +299,9 @@ def parser() -> argparse.ArgumentParser:
     e.add_argument("--match", help="roster column holding the student ids (canvas: SIS User ID, moodle: ID number)")
     e.add_argument("--assignment", help="the grade column's name (default: the exercise id)")
     e.add_argument("--points", type=float, help="scale each total to this many points (default: points as graded)")
-    e.add_argument("--ungraded", choices=("blank", "zero"), default="blank", help="cell of a student not graded")
+    e.add_argument(
+        "--ungraded", choices=("skip", "zero"), default="skip", help="a student without a grade: no row (skip) or 0"
+    )
     e.add_argument("--out", help="the file to write (default RESULTS/<lms>.csv)")
     e.set_defaults(func=cmd_export)
 

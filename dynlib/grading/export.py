@@ -10,8 +10,9 @@ file written names each student exactly as the LMS knows them.
   ``Points Possible`` row, a test student) are skipped and listed.
 - The grade is the result's total (points, as in ``gradebook.csv``), or scaled to ``points``
   (``score / max * points``, rounded to 2 decimals).
-- A student whose status is not ``graded`` (``kernel failed``, ``no notebook``, ...) gets an
-  empty cell (``ungraded="blank"``), or 0 (``ungraded="zero"``).
+- A student without a grade, whose status is not ``graded`` (``kernel failed``, ``no notebook``,
+  ...) or who has a roster row and no result, is left out of the file, so the import leaves
+  their grade in the LMS as it is (``ungraded="skip"``), or gets 0 (``ungraded="zero"``).
 - Nothing is dropped silently: results with no roster row, roster rows with no result,
   students not graded or with answers that need review are the :class:`Export`'s ``problems``,
   printed and written beside the export (:func:`write_export`).
@@ -46,7 +47,7 @@ FORMATS = ("canvas", "moodle")
 CANVAS_COLUMNS = ("Student", "ID", "SIS User ID", "SIS Login ID", "Section")
 DEFAULT_MATCH = {"canvas": "SIS User ID", "moodle": "ID number"}
 POINTS_ROW = "    Points Possible"  # as Canvas writes it in its own export, under the header
-UNGRADED = ("blank", "zero")
+UNGRADED = ("skip", "zero")
 BOM = "\ufeff"
 
 
@@ -198,14 +199,15 @@ def export(
     match: str | None = None,
     assignment: str | None = None,
     points: float | None = None,
-    ungraded: str = "blank",
+    ungraded: str = "skip",
 ) -> Export:
     """The LMS import file for ``results`` (per-student result dicts) and ``roster``.
 
     ``to`` is ``"canvas"`` or ``"moodle"``; ``match`` the roster column holding the student ids
     (default :data:`DEFAULT_MATCH`); ``assignment`` the grade column's name (default the exercise
     id; for Canvas, a roster column ``<assignment> (<number>)`` is the existing assignment and
-    its header is kept); ``points`` scales totals; ``ungraded`` is what a student not graded gets.
+    its header is kept); ``points`` scales totals; ``ungraded`` says what a student without a
+    grade gets: no row (``"skip"``) or 0 (``"zero"``).
     """
     if to not in FORMATS:
         raise ValueError(f"to: expected one of {', '.join(FORMATS)}, got {to!r}")
@@ -233,9 +235,11 @@ def export(
         result = by_student.get(student)
         if result is None:
             made.problems.append(("no submission", student, f"{roster.path}:{line}: {_who(row)}"))
-            cell = ""
+            cell = "0" if ungraded == "zero" else None
         else:
             cell = _cell(result, points, ungraded, made.problems)
+        if cell is None:
+            continue
         if to == "canvas":
             rows.append([row.get(name, "") for name in CANVAS_COLUMNS] + [cell])
         else:
@@ -268,11 +272,11 @@ def _who(row: Mapping) -> str:
     return " ".join(names) or "(no name)"
 
 
-def _cell(result: Mapping, points: float | None, ungraded: str, problems: list) -> str:
+def _cell(result: Mapping, points: float | None, ungraded: str, problems: list) -> str | None:
     student = result["student"]
     if result.get("status") != Status.GRADED:
         problems.append(("not graded", student, f"status {result.get('status')!r}: {result.get('message') or ''}"))
-        return "0" if ungraded == "zero" else ""
+        return "0" if ungraded == "zero" else None
     review = [q["question"] for q in result.get("questions", []) if q.get("status") == Status.NEEDS_REVIEW]
     if review:
         problems.append(("needs review", student, "0 points until reviewed: " + " ".join(review)))
