@@ -446,9 +446,7 @@ def load_spec_file(path: str) -> Exercise:
     try:
         return load_spec(raw)
     except ValueError as err:
-        message = str(err)
-        head = f"spec {raw.get('id', '')}: " if isinstance(raw, Mapping) else "spec : "
-        message = message.removeprefix(head) if message.startswith(head) else message
+        message = re.sub(r"^spec [^:]*: ", "", str(err), count=1)  # the file names the exercise
         line = _error_line(message, raw, lines)
         written = re.search(r"got '([-+]?[\d.]+e[-+]?\d+)'$", message)
         if written:  # YAML 1.1 reads a number in e-notation without a dot as text
