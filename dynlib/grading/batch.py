@@ -29,6 +29,7 @@ import threading
 import time
 
 from . import GRADER_VERSION
+from .answers import keep_answers
 from .budget import Limits
 from .i18n import ENGLISH, normalize, notebook_language, translate
 from .keyed import batch_salt, probe_indices, student_seed
@@ -43,6 +44,8 @@ from .results import (
     write_atomic,
     write_json,
 )
+from .review import FILE as REVIEWS
+from .review import apply_reviews, read_reviews
 from .runner import DEFAULTS as RUN_DEFAULTS
 from .runner import sweep_state
 from .sandbox import check_kernel_dynlib
@@ -178,6 +181,7 @@ class Batch:
         """
         self.sweep()
         found = find_submissions(self.submissions)
+        decisions = self.reviews(found)  # a wrong line stops the batch before any kernel starts
         todo = [(s, p) for s, p in found if not self.done(s, p)]
         retried = sum(1 for s, _ in todo if (self.previous(s) or {}).get("status", Status.GRADED) != Status.GRADED)
         self.log(
@@ -217,8 +221,29 @@ class Batch:
                 for worker in slots:
                     worker.close()
                 self.sweep()
+        self.apply_reviews(decisions)
         self.write_summaries()
         return timing
+
+    def reviews(self, found):
+        """The instructor's decisions in ``<out>/reviews.csv`` (:mod:`dynlib.grading.review`)."""
+        points = {q["name"]: q["points"] for q in self.spec["questions"]}
+        return read_reviews(os.path.join(self.out, REVIEWS), {s for s, _ in found}, points)
+
+    def apply_reviews(self, decisions):
+        """Apply ``decisions`` to every stored result of this key (and undo dropped ones):
+        data only, no kernel; each changed result and its Gradescope file is written again."""
+        changed = 0
+        for result in load_results(os.path.join(self.out, "submissions")):
+            if result.get("key_sha256") != self.key_sha:
+                continue
+            reviewed = apply_reviews(result, decisions)
+            if reviewed != result:
+                changed += 1
+                write_json(self.result_path(result["student"]), reviewed)
+                write_json(os.path.join(self.out, "gradescope", f"{result['student']}.json"), gradescope(reviewed))
+        if decisions or changed:
+            self.log(f"{len(decisions)} decisions in {REVIEWS} applied; {changed} results changed")
 
     @staticmethod
     def report(result):
@@ -322,6 +347,7 @@ class Batch:
             ]
             status = run["status"]
         verdicts = [_explain_unanswered(v, run.get("cells", [])) for v in verdicts]
+        verdicts = keep_answers(verdicts, run.get("payload"), self.key)  # for the report
         notes = []
         claimed = (run.get("payload") or {}).get("student_id") if isinstance(run.get("payload"), dict) else None
         if self.spec.get("params") and claimed != student:

@@ -4,6 +4,7 @@
     dynlib-grade grade KEY SUBMISSIONS --out RESULTS [--jobs 2] [--seed N] [--gradescope FILE] [--language zh_CN]
     dynlib-grade validate NOTEBOOK [--spec PUBLIC.json] [--language zh_CN]
     dynlib-grade gradescope KEY --out autograder.zip [--language zh_CN]
+    dynlib-grade report RESULTS [--language zh_CN]
 
 ``--language`` (``en``, ``zh_CN``) is the language of what a student reads: for ``validate``
 by default the notebook's (its marker, :mod:`dynlib.grading.i18n`); for ``grade`` and
@@ -191,6 +192,14 @@ def cmd_gradescope(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_report(args: argparse.Namespace) -> int:
+    from .report import write_report
+
+    page = write_report(args.results, language=args.language)
+    print(f"wrote {page} (open it in a browser; it needs no network) and {os.path.dirname(page)}/reviews-todo.csv")
+    return 0
+
+
 def _find_public_spec(notebook):
     """The public spec of the exercise whose ``Checker.load("<id>")`` the notebook calls."""
     from .spec import public_path
@@ -252,6 +261,11 @@ def parser() -> argparse.ArgumentParser:
     z.add_argument("--out", default="autograder.zip", help="the zip to write (default autograder.zip)")
     z.add_argument("--language", help="the feedback's language for notebooks without a marker: en, zh_CN")
     z.set_defaults(func=cmd_gradescope)
+
+    r = sub.add_parser("report", help="write RESULTS/report/index.html: what the class got right and wrong")
+    r.add_argument("results", help="a results folder written by dynlib-grade grade")
+    r.add_argument("--language", help="en or zh_CN (default: the language most results were graded in)")
+    r.set_defaults(func=cmd_report)
 
     i = sub.add_parser("instructor-book", help="write the toc and config of the book with solutions")
     i.add_argument("--toc", default="_toc.yml")

@@ -126,9 +126,11 @@ def catalogue(language: str) -> gettext.NullTranslations:
     return gettext.GNUTranslations(io.BytesIO(po.to_binary()))
 
 
-def say(message: str, language: str | None = ENGLISH, /, **values: object) -> str:
-    """``message`` in ``language``, its ``{fields}`` filled with ``values``."""
-    text = catalogue(normalize(language) or ENGLISH).gettext(message)
+def say(message: str, language: str | None = ENGLISH, /, *, context: str | None = None, **values: object) -> str:
+    """``message`` in ``language``, its ``{fields}`` filled with ``values``. A ``context`` (the
+    catalogue's ``msgctxt``, such as the report's) keeps its messages out of :func:`translate`."""
+    table = catalogue(normalize(language) or ENGLISH)
+    text = table.pgettext(context, message) if context else table.gettext(message)
     return text.format(**values) if values else text
 
 

@@ -110,6 +110,8 @@ def gradebook_row(result):
     row["max"] = result["max_score"]
     review = [v["question"] for v in result.get("questions", []) if v.get("status") == Status.NEEDS_REVIEW]
     row["status"] = result["status"] + (f"; needs review: {' '.join(review)}" if review else "")
+    reviewed = [v["question"] for v in result.get("questions", []) if v.get("review")]
+    row["status"] += f"; reviewed: {' '.join(reviewed)}" if reviewed else ""
     return row
 
 
