@@ -9,16 +9,20 @@ test fails if the rerun starts a kernel.
 """
 
 import csv
+import json
 import os
 import re
+import subprocess
+import sys
 
+import nbformat
 import pytest
 import sympy as sp
 from bs4 import BeautifulSoup
 
 from dynlib.grading import cli
 from dynlib.grading.results import write_json
-from dynlib.grading.review import parse_reviews
+from dynlib.grading.review import FILE, parse_reviews
 from dynlib.grading.serialize import to_tree
 
 M, R = sp.symbols("M R", positive=True)
@@ -254,3 +258,155 @@ def test_a_bad_line_is_an_error_naming_it():
         parse_reviews("name,question\n", students, points)
     found = parse_reviews(header + "alice,I_disc,,,\nbob,G,accept,1.5,half\n", students, points)
     assert list(found) == [("bob", "G")] and found["bob", "G"].points == 1.5  # an empty decision: undecided
+
+
+def test_a_row_with_a_comma_outside_quotes_is_an_error():
+    text = "student,question,decision,points,note\nbob,G,accept,,zero, really\n"
+    with pytest.raises(ValueError, match=re.escape("line 2: 6 cells, but the header has 5 columns")):
+        parse_reviews(text, {"bob"}, {"G": 2})
+
+
+# -- the round trip: grade, decide, grade again without a kernel -------------------------------
+
+
+@pytest.fixture(scope="module")
+def graded(tmp_path_factory, two_link_key):
+    """A real batch: an honest notebook, one whose G_arm is right but written with Mod and floor
+    (equal, not provable: needs review) and one with G_arm's sign wrong."""
+    from class_submissions import G_RIGHT, RIGHT, student_blank
+
+    from dynlib.grading.build import answer_notebook
+
+    work = tmp_path_factory.mktemp("review")
+    subs = work / "submissions"
+    subs.mkdir()
+    review = G_RIGHT.replace("*sp.sin(q1) +", "*sp.sin(q1) + sp.Mod(m1, 1) - m1 + sp.floor(m1) +")
+    wrong = G_RIGHT.replace("= sp.Matrix([", "= -sp.Matrix([")
+    blank = student_blank()
+    for name, answers in {"honest": {}, "review": {"G_arm": review}, "wrong": {"G_arm": wrong}}.items():
+        nbformat.write(answer_notebook(blank, {**RIGHT, **answers}), str(subs / f"{name}.ipynb"))
+    out = work / "out"
+    done = subprocess.run(
+        [sys.executable, "-m", "dynlib.grading.cli", "grade", two_link_key, str(subs), "--out", str(out)],
+        cwd="/",
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    return {"key": two_link_key, "subs": subs, "out": out}
+
+
+def stored(out, student):
+    with open(out / "submissions" / f"{student}.json", encoding="utf-8") as handle:
+        return json.load(handle)
+
+
+def gradebook(out):
+    with open(out / "gradebook.csv", encoding="utf-8") as handle:
+        return {row["student"]: row for row in csv.DictReader(handle)}
+
+
+@pytest.fixture
+def no_kernel(monkeypatch):
+    """Every way the batch starts a runner (and so a kernel) fails the test; returns the list of
+    runner command lines seen (it must stay empty)."""
+    from dynlib.grading import batch, runner
+
+    launched = []
+    real_popen = subprocess.Popen
+
+    def popen(args, *rest, **options):
+        if "dynlib.grading.runner" in " ".join(map(str, args)):
+            launched.append(args)
+            raise AssertionError(f"a runner was started: {args}")
+        return real_popen(args, *rest, **options)
+
+    def refuse(*args, **options):
+        launched.append(args)
+        raise AssertionError("a kernel was to be started")
+
+    monkeypatch.setattr(batch.subprocess, "Popen", popen)
+    monkeypatch.setattr(batch._Worker, "submit", refuse)
+    monkeypatch.setattr(runner, "run", refuse)
+    return launched
+
+
+def regrade(graded):
+    return cli.main(["grade", graded["key"], str(graded["subs"]), "--out", str(graded["out"])])
+
+
+def test_decisions_are_applied_without_a_kernel_and_shown(graded, no_kernel, capsys):
+    out = graded["out"]
+    before = stored(out, "review")
+    (g_arm,) = [q for q in before["questions"] if q["question"] == "G_arm"]
+    assert g_arm["status"] == "needs review" and g_arm["points"] == 0 and "answer" in g_arm
+    assert gradebook(out)["review"]["status"] == "graded; needs review: G_arm"
+    note = "Mod(m1, 1) - m1 + floor(m1) is 0, so this is right"
+    (out / FILE).write_text(
+        "student,question,decision,points,note\n"
+        f'review,G_arm,accept,,"{note}"\n'
+        "wrong,G_arm,accept,0.5,half a point for the magnitude\n",
+        encoding="utf-8",
+    )
+    assert regrade(graded) == 0
+    assert no_kernel == []
+    assert "0 submissions to grade" in capsys.readouterr().out
+    after = stored(out, "review")
+    (g_arm,) = [q for q in after["questions"] if q["question"] == "G_arm"]
+    assert (g_arm["points"], g_arm["status"]) == (2, "correct")
+    assert g_arm["judge"]["status"] == "needs review" and g_arm["judge"]["points"] == 0
+    assert g_arm["judge"]["feedback"] == [q for q in before["questions"] if q["question"] == "G_arm"][0]["feedback"]
+    assert g_arm["review"] == {"decision": "accept", "points": 2, "note": note, "line": 2}
+    assert after["score"] == 9 and after["sha256"] == before["sha256"]
+    assert stored(out, "wrong")["score"] == 7.5
+    book = gradebook(out)
+    assert (book["review"]["G_arm"], book["review"]["total"], book["review"]["status"]) == (
+        "2.0",
+        "9.0",
+        "graded; reviewed: G_arm",
+    )
+    assert (book["wrong"]["G_arm"], book["wrong"]["total"]) == ("0.5", "7.5")
+    assert book["honest"]["status"] == "graded"
+    with open(out / "gradescope" / "review.json", encoding="utf-8") as handle:
+        scope = json.load(handle)
+    (test,) = [t for t in scope["tests"] if t["name"] == "G_arm"]
+    assert scope["score"] == 9 and test["score"] == 2 and note in test["output"]
+    assert "reviewed by the instructor: accepted (2 of 2 points)" in test["output"]
+    page = report(out)
+    decided = {r.th.get_text(): r.get_text(" ") for r in section(page, "decisions").tbody.find_all("tr")}
+    assert set(decided) == {"review", "wrong"}
+    assert "judged needs review, 0 points" in decided["review"] and "accepted: 2 of 2 points" in decided["review"]
+    assert "accepted: 0.5 of 2 points (half a point for the magnitude)" in decided["wrong"]
+    (queued,) = section(page, "review").tbody.find_all("tr")
+    assert queued.th.get_text() == "review" and queued.find("math") is not None and note in queued.get_text()
+    with open(out / "report" / "reviews-todo.csv", encoding="utf-8") as handle:
+        assert len(list(csv.reader(handle))) == 1  # nothing is left to decide
+
+    # a decision taken back: the judge's own verdict again
+    (out / FILE).write_text("student,question,decision,points,note\n", encoding="utf-8")
+    assert regrade(graded) == 0 and no_kernel == []
+    assert stored(out, "review")["questions"] == before["questions"]
+    assert gradebook(out)["review"]["status"] == "graded; needs review: G_arm"
+
+
+def test_a_wrong_decision_stops_the_grade_command_before_anything(graded, no_kernel, capsys):
+    out = graded["out"]
+    keep = (out / FILE).read_text(encoding="utf-8") if (out / FILE).exists() else None
+    before = {s: stored(out, s) for s in ("honest", "review", "wrong")}
+    try:
+        for row, message in [
+            ("mallory,G_arm,accept,,", "reviews.csv line 2: no submission of a student 'mallory'"),
+            ("review,H_arm,accept,,", "reviews.csv line 2: no question 'H_arm'"),
+            ("review,G_arm,accept,3,", "reviews.csv line 2: points must be between 0 and 2"),
+        ]:
+            (out / FILE).write_text("student,question,decision,points,note\n" + row + "\n", encoding="utf-8")
+            assert regrade(graded) == 1
+            assert message in capsys.readouterr().err
+            assert {s: stored(out, s) for s in before} == before
+    finally:
+        if keep is None:
+            (out / FILE).unlink()
+        else:
+            (out / FILE).write_text(keep, encoding="utf-8")
+    assert no_kernel == []

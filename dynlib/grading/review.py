@@ -87,6 +87,11 @@ def parse_reviews(
     decisions = {}
     for row in reader:
         line = reader.line_num
+        if len(row) > len(header) and any(cell.strip() for cell in row[len(header) :]):
+            raise ValueError(
+                f"{path} line {line}: {len(row)} cells, but the header has {len(header)} columns "
+                "(put a note that holds a comma in double quotes)"
+            )
         cells = {name: (row[i].strip() if i < len(row) else "") for i, name in enumerate(header)}
         if not any(cells.values()):
             continue
