@@ -10,6 +10,7 @@ told apart from those of other grading runs on the machine.
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -156,3 +157,86 @@ def test_sigint_midway_then_resume_gives_the_same_verdicts(klass):
 def test_max_score_is_the_table_total(klass):
     with open(klass["work"] / "out" / "submissions" / "honest_000.json", encoding="utf-8") as handle:
         assert json.load(handle)["max_score"] == MAX_SCORE
+
+
+# -- the report of this class, in a real browser (dynlib/grading/report.py) ----------------------
+
+MATH_RENDERED = """() => Array.from(document.querySelectorAll('math')).map(m => {
+    const box = m.getBoundingClientRect();
+    return {display: getComputedStyle(m).display, width: box.width, height: box.height};
+})"""
+PLOTS = """() => Array.from(document.querySelectorAll('img')).map(i => ({alt: i.alt, width: i.naturalWidth}))"""
+ROWS = """caption => Array.from(document.querySelectorAll('table')).filter(t => t.caption.innerText.trim() === caption)
+    .flatMap(t => Array.from(t.tBodies[0].rows).map(r => Array.from(r.cells).map(c => c.innerText.trim())))"""
+
+
+def test_the_report_of_the_class_passes_the_browser_check(klass):
+    """``dynlib-grade report`` on this class's results, opened offline in headless Chromium: axe-core
+    finds no violation, every plot has a text alternative giving the counts of the table above,
+    the answers are MathML that Chromium lays out itself, and the counts are the table's."""
+    from collections import Counter
+
+    from class_submissions import VARIANTS
+
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "tools"))
+    import browser_check
+
+    if browser_check.find_chromium() is None:
+        pytest.skip("Chromium is not installed (Debian package 'chromium')")
+    out = klass["work"] / "out"
+    done = subprocess.run(
+        [sys.executable, "-m", "dynlib.grading.cli", "report", str(out)], cwd="/", capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    (checked,) = browser_check.check_book(out / "report", pages=["index.html"])
+    assert checked.problems == []
+
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as playwright:
+        browser = playwright.chromium.launch(
+            executable_path=browser_check.find_chromium(), args=browser_check.CHROMIUM_ARGS
+        )
+        page = browser.new_page()
+        page.route("**/*", lambda route: route.continue_() if route.request.url.startswith("file:") else route.abort())
+        page.goto((out / "report" / "index.html").as_uri(), wait_until="load")
+        lang, plots, maths = (
+            page.evaluate("document.documentElement.lang"),
+            page.evaluate(PLOTS),
+            page.evaluate(MATH_RENDERED),
+        )
+        rows = {
+            caption: page.evaluate(ROWS, caption)
+            for caption in (
+                "Total scores",
+                "Authored mistakes on G_arm",
+                "Other wrong forms of G_arm",
+                "Other wrong forms of M_arm",
+                "Submissions that could not be graded",
+            )
+        }
+        browser.close()
+    assert lang == "en"
+    assert len(plots) == 1 + 3 and all(p["width"] > 0 and p["alt"].startswith("Bar chart of ") for p in plots)
+    totals = Counter(score for score, _ in klass["expected"].values())
+    said = dict(re.findall(r"(\d+(?:\.\d+)?) points: (\d+)", plots[0]["alt"]))
+    assert {float(p): int(c) for p, c in said.items()} == totals
+    assert {float(p): int(c) for p, c in rows["Total scores"]} == totals
+    assert maths and all(m["display"].endswith("math") and m["width"] > 0 and m["height"] > 0 for m in maths)
+    # G_arm: the sign flipped (one form), cos for sin (the key's authored mistake), the rounded-points trick
+    authored = [(r[0], int(r[2])) for r in rows["Authored mistakes on G_arm"]]
+    assert authored == [
+        (
+            "cos where sin belongs: the angles are measured from the downward vertical, not from the horizontal",
+            VARIANTS["G_cos"]["count"],
+        )
+    ]
+    by_group = lambda table: sorted((int(r[1]), r[2].split(", ")[0].rsplit("_", 1)[0]) for r in table)  # noqa: E731
+    assert by_group(rows["Other wrong forms of G_arm"]) == sorted(
+        [(VARIANTS["G_sign"]["count"], "G_sign"), (VARIANTS["rounded_points"]["count"], "rounded_points")]
+    )
+    assert by_group(rows["Other wrong forms of M_arm"]) == sorted(
+        [(VARIANTS["M_no_m2"]["count"], "M_no_m2"), (VARIANTS["partial_domain"]["count"], "partial_domain")]
+    )
+    failed = sorted(r[0] for r in rows["Submissions that could not be graded"])
+    assert failed == sorted(s for s, (_, status) in klass["expected"].items() if status != "graded")

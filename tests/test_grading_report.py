@@ -8,6 +8,7 @@ grade command again, in-process, with every way of starting a runner made to fai
 test fails if the rerun starts a kernel.
 """
 
+import base64
 import csv
 import json
 import os
@@ -126,6 +127,10 @@ def report(folder, *extra):
         return BeautifulSoup(handle.read(), "html.parser")
 
 
+def svg_of(image):
+    return base64.b64decode(image["src"].split(",", 1)[1]).decode()
+
+
 def section(page, key):
     return page.find("section", attrs={"aria-labelledby": key})
 
@@ -161,7 +166,7 @@ def test_score_distributions_are_plotted_with_their_counts(english):
     assert "13 submissions" in images[0]["alt"]
     assert alt_counts(images[1]["alt"]) == expected["I_disc"]
     for image in images:
-        assert "<svg" in __import__("base64").b64decode(image["src"].split(",", 1)[1]).decode()
+        assert "<svg" in svg_of(image) and "NotoSansCJK" not in svg_of(image)  # English: Matplotlib's own font
 
 
 def test_wrong_forms_are_grouped_by_canonical_form_and_typeset(english):
@@ -216,6 +221,8 @@ def test_the_page_is_in_chinese_for_a_chinese_class(tmp_path):
     assert images[0]["alt"].startswith("总分的柱状图")
     assert alt_counts(images[0]["alt"]) == expected["totals"]
     assert "尚未决定" in section(page, "review").get_text()
+    # the labels' Chinese glyphs come from dynlib's own font (drawn as paths: no font needed to show them)
+    assert "NotoSansCJKscdynlib-Regular-" in svg_of(images[0]) and "<svg" in svg_of(images[0])
     # an English class asked for in Chinese, and the other way round
     english = report(tmp_path, "--language", "en")
     assert english.html["lang"] == "en" and english.h1.get_text().startswith("Grading report")

@@ -23,6 +23,8 @@ The instructor's side (the ``grading`` extra):
 - :mod:`~dynlib.grading.runner`    runs a submission in a sandboxed kernel, collects answers as data
 - :mod:`~dynlib.grading.limits`    runs the judge killably, one forked process per question
 - :mod:`~dynlib.grading.batch`     grades a folder; :mod:`~dynlib.grading.results` writes what it found
+- :mod:`~dynlib.grading.report`    the page after grading (:mod:`~dynlib.grading.charts`,
+  :mod:`~dynlib.grading.typeset`); :mod:`~dynlib.grading.review` the instructor's decisions
 - :mod:`~dynlib.grading.cli`       the ``dynlib-grade`` command
 
 This package is imported inside students' kernels, so importing it must stay cheap and
