@@ -356,6 +356,7 @@ def test_decisions_are_applied_without_a_kernel_and_shown(graded, no_kernel, cap
         "wrong,G_arm,accept,0.5,half a point for the magnitude\n",
         encoding="utf-8",
     )
+    assert "2 decisions in reviews.csv are not applied yet" in section(report(out), "decisions").get_text()
     assert regrade(graded) == 0
     assert no_kernel == []
     assert "0 submissions to grade" in capsys.readouterr().out
@@ -383,6 +384,7 @@ def test_decisions_are_applied_without_a_kernel_and_shown(graded, no_kernel, cap
     page = report(out)
     decided = {r.th.get_text(): r.get_text(" ") for r in section(page, "decisions").tbody.find_all("tr")}
     assert set(decided) == {"review", "wrong"}
+    assert "not applied yet" not in section(page, "decisions").get_text()
     assert "judged needs review, 0 points" in decided["review"] and "accepted: 2 of 2 points" in decided["review"]
     assert "accepted: 0.5 of 2 points (half a point for the magnitude)" in decided["wrong"]
     (queued,) = section(page, "review").tbody.find_all("tr")

@@ -39,7 +39,8 @@ from collections.abc import Mapping, Sequence
 
 from .i18n import ENGLISH, normalize, say
 from .results import load_results, write_atomic
-from .review import COLUMNS, judged
+from .review import COLUMNS, judged, parse_reviews
+from .review import FILE as REVIEWS
 from .status import Status
 
 MOST = 10  # forms listed per question and kind; the rest are counted
@@ -81,7 +82,7 @@ def number(x: float) -> str:
 class Report:
     """What the results say, gathered once; :meth:`html` writes the page."""
 
-    def __init__(self, results: Sequence[Mapping], language: str | None = None):
+    def __init__(self, results: Sequence[Mapping], language: str | None = None, reviews: str | None = None):
         if not results:
             raise ValueError("results: expected at least one graded submission, got none")
         self.results = sorted(results, key=lambda r: r["student"])
@@ -94,6 +95,7 @@ class Report:
                 self.questions.setdefault(entry["question"], entry["max_points"])
         self.max_score = max(r.get("max_score", 0) for r in self.results)
         self.forms = {}  # the JSON text of a tree -> its typeset forms (each tree typeset once)
+        self.reviews = reviews  # the text of reviews.csv, if there is one
 
     def say(self, message: str, **values) -> str:
         """``message`` in the report's language (the catalogue's context ``report``)."""
@@ -347,10 +349,36 @@ class Report:
         )
         return text + (f" ({review['note']})" if review.get("note") else "")
 
+    def pending(self) -> str:
+        """A sentence when reviews.csv says something the results do not show yet, else ''."""
+        if self.reviews is None:
+            return ""
+        try:
+            decisions = parse_reviews(self.reviews, {r["student"] for r in self.results}, self.questions, REVIEWS)
+        except ValueError as err:
+            return self.say("reviews.csv cannot be applied: {error}", error=str(err))
+        applied = {(r["student"], e["question"]): e["review"] for r, e in self.decisions()}
+        wanted = {k: {"decision": d.decision, "points": d.points, "note": d.note} for k, d in decisions.items()}
+        stale = sum(
+            1
+            for k in set(applied) | set(wanted)
+            if wanted.get(k)
+            != ({f: applied[k].get(f) for f in ("decision", "points", "note")} if k in applied else None)
+        )
+        if not stale:
+            return ""
+        return self.say(
+            "{count} decisions in reviews.csv are not applied yet (or were removed from it): run the grade "
+            "command again.",
+            count=stale,
+        )
+
     def decisions_section(self) -> str:
         decided = self.decisions()
+        pending = self.pending()
+        notice = f'<p role="note"><strong>{esc(pending)}</strong></p>' if pending else ""
         if not decided:
-            return f"<p>{esc(self.say('No decision has been applied.'))}</p>"
+            return notice + f"<p>{esc(self.say('No decision has been applied.'))}</p>"
         rows = []
         for result, entry in decided:
             judge = entry.get("judge", {})
@@ -365,7 +393,7 @@ class Report:
                 f'<td class="n">{entry["review"].get("line", "")}</td></tr>'
             )
         heads = [self.say(h) for h in ("student", "question", "the judge's verdict", "decision", "line of reviews.csv")]
-        return table_html(self.say("Decisions in reviews.csv"), heads, "".join(rows))
+        return notice + table_html(self.say("Decisions in reviews.csv"), heads, "".join(rows))
 
     def failures_section(self) -> str:
         parts = []
@@ -446,7 +474,12 @@ def write_report(results_dir: str, language: str | None = None) -> str:
     results = load_results(folder)
     if not results:
         raise ValueError(f"results_dir: expected graded results in {folder}, found none (run dynlib-grade grade first)")
-    report = Report(results, language)
+    try:
+        with open(os.path.join(results_dir, REVIEWS), encoding="utf-8-sig", newline="") as handle:
+            reviews = handle.read()
+    except FileNotFoundError:
+        reviews = None
+    report = Report(results, language, reviews)
     out = os.path.join(results_dir, "report")
     os.makedirs(out, exist_ok=True)
     page = os.path.join(out, "index.html")
