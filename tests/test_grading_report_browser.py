@@ -26,19 +26,19 @@ IN_SCROLL_BOX = """() => document.activeElement.closest('div.scroll')
 SCROLL_BOXES = """() => Array.from(document.querySelectorAll('div.scroll')).map(d => d.getAttribute('aria-label'))"""
 
 
+APPLIED = 'student,question,decision,points,note\ne1,I_disc,accept,1.5,"|M| is M, but say so"\n'
+
+
 def reviewed_class(language):
     results, _ = class_results(language)
-    decisions = parse_reviews(
-        'student,question,decision,points,note\ne1,I_disc,accept,1.5,"|M| is M, but say so"\n',
-        {r["student"] for r in results},
-        {"I_disc": 2, "G": 2, "tau": 4},
-    )
+    decisions = parse_reviews(APPLIED, {r["student"] for r in results}, {"I_disc": 2, "G": 2, "tau": 4})
     return [apply_reviews(r, decisions) for r in results]
 
 
 @pytest.mark.parametrize("language", ["en", "zh_CN"])
 def test_the_report_passes_the_browser_check(tmp_path, language):
     write_results(tmp_path, reviewed_class(language))
+    (tmp_path / "reviews.csv").write_text(APPLIED + "b1,I_disc,accept,1,\n", encoding="utf-8")  # b1's: not applied
     assert cli.main(["report", str(tmp_path)]) == 0
     (checked,) = browser_check.check_book(tmp_path / "report", pages=["index.html"])
     assert checked.problems == []
@@ -64,8 +64,10 @@ def test_the_report_passes_the_browser_check(tmp_path, language):
             reached.add(page.evaluate(IN_SCROLL_BOX))
         labels = set(page.evaluate(SCROLL_BOXES))
         decided = page.evaluate("document.querySelector('section[aria-labelledby=decisions] tbody').innerText")
+        notice = page.evaluate("document.querySelector('section[aria-labelledby=decisions] [role=note]').innerText")
         browser.close()
     assert lang == {"en": "en", "zh_CN": "zh-CN"}[language]
     assert (first, landed) == ("#main", "main")
     assert boxes == len(labels) >= 10 and labels <= reached
     assert "e1" in decided and "1.5" in decided and "|M| is M, but say so" in decided
+    assert notice.startswith("1 decisions in reviews.csv") if language == "en" else "1 项决定尚未应用" in notice
