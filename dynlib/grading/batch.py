@@ -30,6 +30,7 @@ import time
 
 from . import GRADER_VERSION
 from .budget import Limits
+from .copies import answer_of, flag_copies
 from .i18n import ENGLISH, normalize, notebook_language, translate
 from .keyed import batch_salt, probe_indices, student_seed
 from .limits import judge_submission
@@ -46,8 +47,9 @@ from .results import (
 from .runner import DEFAULTS as RUN_DEFAULTS
 from .runner import sweep_state
 from .sandbox import check_kernel_dynlib
-from .spec import public_spec
+from .spec import public_spec, student_choices
 from .status import Status
+from .variants import student_key
 
 PROBES = 8
 
@@ -304,9 +306,14 @@ class Batch:
         questions = self.spec["questions"]
         params = {}
         if run["status"] == Status.OK:
+            choices = student_choices(self.spec.get("params", {}), self.spec["id"], student)
+            key = student_key(self.key, choices)  # the references of this student's variant
             verdicts, params = judge_submission(
-                self.key, run["payload"], student, student_seed(self.key, student, self.seed), probes, self.limits
+                key, run["payload"], student, student_seed(self.key, student, self.seed), probes, self.limits
             )
+            params = {**params, **choices}
+            # kept for the copy pass after the batch (dynlib.grading.copies), never shown to a student
+            verdicts = [{**v, "answer": answer_of(run["payload"], q)} for v, q in zip(verdicts, questions)]
             status = Status.GRADED
         else:
             verdicts = [
@@ -371,6 +378,8 @@ class Batch:
         results = [
             r for r in load_results(os.path.join(self.out, "submissions")) if r.get("key_sha256") == self.key_sha
         ]
+        for changed in flag_copies(self.key, results, self.limits):
+            write_json(self.result_path(changed["student"]), changed)
         names = [q["name"] for q in self.spec["questions"]]
         write_atomic(os.path.join(self.out, "gradebook.csv"), gradebook_csv(results, names))
 

@@ -16,9 +16,16 @@ fresh random secret (:mod:`dynlib.grading.keyed`); function questions get a pool
 :data:`POOL` hidden inputs drawn from it, unrounded, with the solution's outputs, so the
 pool differs at every build and cannot be rebuilt without the key. Keys are written with
 mode 0600 into a 0700 folder.
+
+Per-student data (:mod:`dynlib.grading.variants`): the solution runs once per combination of
+the spec's choices, with the numbers as SymPy symbols, and the key stores each combination's
+references in ``variants`` (the first combination's also in ``references``). An ``array`` or
+``function`` answer is numbers, so it can follow choices but not numbers: a build whose array
+or function reference depends on a numeric param fails, naming the question and the param.
 """
 
 import copy
+import hashlib
 import json
 import os
 import re
@@ -35,6 +42,8 @@ from .keyed import new_secret, pool_rng
 from .runner import run
 from .spec import Arg, load_spec_file, public_path, public_spec
 from .status import Status
+from .trees import parse, symbol_names
+from .variants import build_file, combinations, label
 
 BEGIN, END = "# BEGIN SOLUTION", "# END SOLUTION"
 POOL = 256
@@ -111,35 +120,92 @@ def probe_pool(spec: Mapping, question: Mapping, secret: str) -> list[list[list[
 
 
 def build_key(spec: Mapping, source_path: str, limits: Mapping | None = None, secret: str | None = None) -> dict:
-    """Run the solution notebook and return the key dict (raise ValueError if a reference fails).
+    """Run the solution notebook (once per combination of choices, all in one kernel) and return
+    the key dict (raise ValueError if a reference fails).
 
     ``secret`` (hex text) is drawn fresh unless given (tests give one to compare builds)."""
-    from .serialize import to_tree
-
     secret = secret or new_secret()
+    combos = combinations(spec.get("params", {}))
     limits = Limits.of(limits).overrides()  # a limit of a name that does not exist is an error
+    limits.setdefault("total_seconds", Limits().total_seconds * len(combos))
     names = [q["name"] for q in spec["questions"] if q["kind"] != "function"]
     names += [m["from"] for q in spec["questions"] for m in q["mistakes"] if "from" in m]
-    pools = {q["name"]: probe_pool(spec, q, secret) for q in spec["questions"] if q["kind"] == "function"}
+    functions = [q["name"] for q in spec["questions"] if q["kind"] == "function"]
+    pools = {name: probe_pool(spec, q, secret) for q in spec["questions"] if (name := q["name"]) in functions}
     folder = os.path.dirname(os.path.abspath(source_path))
     with open(os.path.join(folder, f"{spec['id']}.yaml"), encoding="utf-8") as handle:
         spec_text = handle.read()
-    job = {
-        "notebook": source_path,
-        "names": names,
-        "calls": pools,
-        "limits": limits,
-        "files": {f"{spec['id']}.yaml": spec_text},
-    }
-    result = run(job)
+    with open(source_path, "rb") as handle:
+        source_sha = hashlib.sha256(handle.read()).hexdigest()
+    source = nbformat.read(source_path, as_version=4)
+    with tempfile.TemporaryDirectory() as tmp:
+        passes = os.path.join(tmp, os.path.basename(source_path))
+        nbformat.write(_passes_notebook(source, spec["id"], combos, names + functions), passes)
+        job = {
+            "notebook": passes,
+            "names": [_renamed(i, n) for i in range(len(combos)) for n in names],
+            "calls": {_renamed(i, n): pool for i in range(len(combos)) for n, pool in pools.items()},
+            "limits": limits,
+            "files": {f"{spec['id']}.yaml": spec_text},
+        }
+        result = run(job)
     if result["status"] != Status.OK:
         raise ValueError(
             f"{source_path}: the solution notebook did not run ({result['status']}: {result.get('message')})"
         )
-    failed = [c for c in result["cells"] if c["status"] != Status.OK]
+    per_pass = len(result["cells"]) // len(combos)
+    failed = [(i // per_pass, c) for i, c in enumerate(result["cells"]) if c["status"] != Status.OK]
     if failed:
-        raise ValueError(f"{source_path}: solution cells failed: {failed}")
-    answers, calls = result["payload"]["answers"], result["payload"]["calls"]
+        at = label(combos[failed[0][0]])
+        raise ValueError(f"{source_path}{f' ({at})' if at else ''}: solution cells failed: {[c for _, c in failed]}")
+    payload = result["payload"]
+    variants = []
+    for i, choices in enumerate(combos):
+        answers = {n: payload["answers"][_renamed(i, n)] for n in names}
+        calls = {n: payload["calls"][_renamed(i, n)] for n in functions}
+        where = f"{source_path} ({label(choices)})" if choices else source_path
+        variants.append({"choices": choices, "references": _references(spec, where, answers, calls, pools)})
+    return {
+        "format": KEY_FORMAT,
+        "id": spec["id"],
+        "secret": secret,
+        "spec": spec,
+        "references": variants[0]["references"],
+        "variants": variants,
+        "source_dir": folder,
+        "source_sha256": source_sha,
+        "grader_version": GRADER_VERSION,
+    }
+
+
+def _renamed(index, name):
+    """The name an answer of the ``index``-th combination is kept under in the build's kernel."""
+    return f"_variant{index}_{name}"
+
+
+def _passes_notebook(source, exercise_id, combos, names):
+    """The solution's code cells once per combination, each pass starting from the combination's
+    build file (:func:`dynlib.grading.variants.build_file`, read by ``check.params(None)``) with
+    no answer of the pass before, and ending by keeping its answers under their renamed names."""
+    code = [cell.source for cell in source.cells if cell.cell_type == "code"]
+    cells = []
+    for i, choices in enumerate(combos):
+        start = (
+            f"with open({build_file(exercise_id)!r}, 'w', encoding='utf-8') as _handle:\n"
+            f"    _handle.write({json.dumps(choices)!r})\n"
+            f"for _name in {names!r}:\n"
+            "    globals().pop(_name, None)"
+        )
+        keep = "\n".join(f"{_renamed(i, n)} = {n}" for n in names) or "pass"
+        cells += [start, *code, keep]
+    return nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(c) for c in cells])
+
+
+def _references(spec, where, answers, calls, pools):
+    """The key's references of one combination of choices, from its answers and function calls."""
+    from .serialize import to_tree
+
+    numbers = [name for name, p in spec.get("params", {}).items() if "choose" not in p]
     references = {}
     for q in spec["questions"]:
         name = q["name"]
@@ -147,12 +213,20 @@ def build_key(spec: Mapping, source_path: str, limits: Mapping | None = None, se
         if q["kind"] == "function":
             outs = calls[name]
             if any(o[0] != "Arr" for o in outs):
-                raise ValueError(f"{source_path}: reference function {name} failed on a probe: {outs[0]}")
+                bad = next(o for o in outs if o[0] != "Arr")
+                raise ValueError(f"{where}: reference function {name} failed on a probe: {bad}{_follow(numbers)}")
             ref["probes"] = [{"args": a, "out": o} for a, o in zip(pools[name], outs)]
         else:
             if answers[name][0] in ("Unanswered", "Err"):
-                raise ValueError(f"{source_path}: reference {name} could not be read: {answers[name]}")
+                raise ValueError(f"{where}: reference {name} could not be read: {answers[name]}{_follow(numbers)}")
             ref["tree"] = answers[name]
+            used = sorted(symbol_names(parse(answers[name])) & set(numbers))
+            if q["kind"] == "array" and (used or answers[name][0] != "Arr"):
+                raise ValueError(
+                    f"{where}: question {name} (array): its reference depends on the numeric param "
+                    f"{', '.join(used) or 'of the spec'}, which an array of numbers cannot follow; "
+                    "make that param a choice, or ask for an expr"
+                )
         for mistake in q["mistakes"]:
             if "from" in mistake:
                 tree = answers[mistake["from"]]
@@ -160,16 +234,17 @@ def build_key(spec: Mapping, source_path: str, limits: Mapping | None = None, se
                 tree = to_tree(_instructor_expr(mistake["expr"], q))
             ref["mistakes"].append({"tree": tree, "feedback": mistake["feedback"], "points": mistake.get("points", 0)})
         references[name] = ref
-    return {
-        "format": KEY_FORMAT,
-        "id": spec["id"],
-        "secret": secret,
-        "spec": spec,
-        "references": references,
-        "source_dir": folder,
-        "source_sha256": result["sha256"],
-        "grader_version": GRADER_VERSION,
-    }
+    return references
+
+
+def _follow(numbers):
+    """The likely reason a numeric reference fails to be read, when the spec has numeric params."""
+    if not numbers:
+        return ""
+    return (
+        f" (the solution runs with the numeric params {', '.join(numbers)} as SymPy symbols: an array "
+        "or function answer cannot follow a number; make it a choice, or ask for an expr)"
+    )
 
 
 def _instructor_expr(text, question):

@@ -29,10 +29,11 @@ from typing import Any
 
 from . import feedback as fb
 from .domain import Domain
-from .i18n import resolve, running_notebook, translate
+from .i18n import resolve, running_notebook, say, translate
 from .serialize import pack
-from .spec import Arg, load_spec_file, public_path, public_spec, student_params
+from .spec import Arg, load_spec_file, public_path, public_spec, student_values
 from .trees import TreeError, evaluate, fit_shape, has_op, parse, symbol_names
+from .variants import build_file, combinations
 
 PLACEHOLDER_ID = "your-id"
 
@@ -46,10 +47,12 @@ def public_sample(args: list[Mapping], seed: int = 0) -> list[list[float]]:
 class Checker:
     """The ``check`` object of one exercise notebook (``check = Checker.load("ex_3_1_inertia")``)."""
 
-    def __init__(self, public: Mapping, language: str | None = None):
+    def __init__(self, public: Mapping, language: str | None = None, build_choices: Mapping | None = None):
         self.public = public
         self.questions = {q["name"]: q for q in public["questions"]}
         self.language = resolve(language, running_notebook())
+        # the combination of choices a build runs the solution with (dynlib.grading.variants)
+        self.build_choices = dict(build_choices or combinations(public.get("params", {}))[0])
 
     @classmethod
     def load(cls, exercise_id: str, folder: str = ".", language: str | None = None) -> "Checker":
@@ -58,7 +61,12 @@ class Checker:
         the package; it speaks ``language`` (``"zh_CN"``, ``"en"``; by default the notebook's)."""
         source = os.path.join(folder, f"{exercise_id}.yaml")
         if os.path.exists(source):
-            return cls(public_spec(load_spec_file(source).to_dict()), language)
+            chosen = os.path.join(folder, build_file(exercise_id))
+            choices = None
+            if os.path.exists(chosen):
+                with open(chosen, encoding="utf-8") as handle:
+                    choices = json.load(handle)
+            return cls(public_spec(load_spec_file(source).to_dict()), language, choices)
         for path in (os.path.join(folder, f"{exercise_id}.public.json"), public_path(exercise_id)):
             if os.path.exists(path):
                 with open(path, encoding="utf-8") as handle:
@@ -66,12 +74,23 @@ class Checker:
         raise ValueError(f"exercise_id: no exercise {exercise_id!r} (is dynlib up to date?)")
 
     def params(self, student_id: str | None) -> dict:
-        """This student's parameter values (exact Rationals); symbols when ``student_id`` is None."""
+        """This student's data: numbers as exact Rationals, choices as words. With ``student_id``
+        None (the instructor's copy), numbers are symbols and choices are those of the
+        combination the build runs (else each choice's first word).
+
+        >>> check = Checker({"id": "ex", "questions": [], "params": {"M": {"min": 1, "max": 2, "step": 1},
+        ...     "axis": {"choose": ["x", "y"]}}})
+        >>> check.params(None), check.params("alice")
+        ({'M': M, 'axis': 'x'}, {'M': 2, 'axis': 'y'})
+        """
         import sympy as sp
 
         names = self.public.get("params", {})
         if student_id is None:
-            return {name: sp.Symbol(name, positive=True) for name in names}
+            return {
+                name: self.build_choices[name] if "choose" in p else sp.Symbol(name, positive=True)
+                for name, p in names.items()
+            }
         if not isinstance(student_id, str) or not student_id.strip():
             raise ValueError(f"STUDENT_ID: expected your student id as a string, got {student_id!r}")
         if student_id == PLACEHOLDER_ID:
@@ -80,7 +99,20 @@ class Checker:
                 "Set STUDENT_ID to your student id and run the notebook again."
             )
             print(translate(message, self.language))
-        return student_params(names, self.public["id"], student_id)
+        return student_values(names, self.public["id"], student_id)
+
+    def tell(self, sentence: str, values: Mapping) -> None:
+        """Print ``sentence`` (a catalogued format string, ``"your disc: {M} kg"``) in the notebook's
+        language, filled with ``values`` (choices translated as words, numbers as decimals).
+
+        >>> Checker({"id": "ex", "questions": []}, language="en").tell("your body is a {body}", {"body": "rod"})
+        your body is a rod
+        """
+        shown = {
+            name: translate(value, self.language) if isinstance(value, str) else _decimal(value)
+            for name, value in values.items()
+        }
+        print(say(sentence, self.language, **shown))
 
     def __call__(self, name: str, value: Any) -> None:
         question = self.questions.get(name)
@@ -94,6 +126,14 @@ class Checker:
             lines = public_checks(question, pack(value))
         for good, text in lines:
             print(f"{name}: {'✓' if good else '✗'} {translate(text, self.language)}")
+
+
+def _decimal(value: Any) -> str:
+    """A number as a student reads it: ``0.35``, not ``7/20`` (a symbol stays its name)."""
+    try:
+        return f"{float(value):g}"
+    except TypeError:
+        return str(value)
 
 
 def check_function(question: Mapping, func: Any) -> list[tuple[bool, str]]:

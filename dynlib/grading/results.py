@@ -7,6 +7,9 @@ batch leaves either a finished result or none, never half of one.
 ...     "questions": [{"question": "I_disc", "points": 2}, {"question": "I_rod", "points": 1}]})
 >>> row["I_disc"], row["total"]
 (2, 3)
+>>> gradebook_row({"student": "bob", "score": 0, "max_score": 2, "status": "graded",
+...     "questions": [{"question": "I_disc", "points": 0, "fits_variant_of": ["alice"]}]})["status"]
+"graded; fits another's variant: I_disc"
 """
 
 import csv
@@ -110,6 +113,9 @@ def gradebook_row(result):
     row["max"] = result["max_score"]
     review = [v["question"] for v in result.get("questions", []) if v.get("status") == Status.NEEDS_REVIEW]
     row["status"] = result["status"] + (f"; needs review: {' '.join(review)}" if review else "")
+    # a copy flag (dynlib.grading.copies): whose variant it fits is in the result, for the instructor
+    copied = [v["question"] for v in result.get("questions", []) if v.get("fits_variant_of")]
+    row["status"] += f"; fits another's variant: {' '.join(copied)}" if copied else ""
     return row
 
 

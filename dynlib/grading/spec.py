@@ -15,8 +15,9 @@ the question, never a setting silently ignored. The checked spec is an :class:`E
 :class:`Question` values; its dict form (:meth:`Exercise.to_dict`, what :func:`parse_spec`
 returns) is what keys store, with every default filled in.
 
-Fields of an exercise: ``id``, ``title``, ``params`` (name -> ``{min, max, step}``: per-student
-values, :func:`student_params`), ``questions``. Fields of a question: ``name``, ``kind``,
+Fields of an exercise: ``id``, ``title``, ``params`` (per-student data, :func:`student_values`:
+name -> ``{min, max, step}``, a number, or ``{choose: [a, b, ...]}``, a choice that changes the
+work; :mod:`dynlib.grading.variants`), ``questions``. Fields of a question: ``name``, ``kind``,
 ``points`` (default 1), ``symbols`` (name -> domain, :mod:`dynlib.grading.domain`), ``shape``,
 ``properties`` (``[symmetric]``), ``policy`` (:data:`DEFAULT_POLICY`), ``tolerance``
 (``rtol``, ``atol``), ``mistakes`` (``expr`` or ``from``, ``feedback``, ``points``), ``units``,
@@ -39,6 +40,12 @@ Traceback (most recent call last):
 ValueError: spec ex: question 'I': unknown field 'tolerence' (did you mean 'tolerance'?)
 >>> student_params({"M": {"min": 1, "max": 2, "step": "1/10"}}, "ex", "alice")
 {'M': 13/10}
+>>> student_values({"M": {"min": 1, "max": 2, "step": "1/10"}, "axis": {"choose": ["x", "y", "z"]}}, "ex", "alice")
+{'M': 13/10, 'axis': 'y'}
+>>> parse_spec({"id": "ex", "params": {"axis": {"choose": []}}, "questions": [{"name": "I", "kind": "expr"}]})
+Traceback (most recent call last):
+...
+ValueError: spec ex: params.axis: 'choose' must be a non-empty list of distinct words, got []
 """
 
 import difflib
@@ -91,6 +98,7 @@ QUESTION_FIELDS = (
 MISTAKE_FIELDS = ("expr", "from", "feedback", "points")
 ARG_FIELDS = ("name", "shape", "min", "max")
 PARAM_FIELDS = ("min", "max", "step")
+CHOICE_FIELDS = ("choose",)
 
 
 class _Where:
@@ -201,6 +209,16 @@ class Param:
 
     def to_dict(self) -> dict:
         return {"min": self.min, "max": self.max, "step": self.step}
+
+
+@dataclass(frozen=True)
+class Choice:
+    """A per-student choice that changes the work (which axis, which body): one of ``choose``."""
+
+    choose: tuple[str, ...]
+
+    def to_dict(self) -> dict:
+        return {"choose": list(self.choose)}
 
 
 @dataclass(frozen=True)
@@ -345,8 +363,17 @@ def _arg(where: _Where, index: int, raw: Any) -> Arg:
     return arg
 
 
-def _param(where: _Where, name: str, raw: Any) -> Param:
+def _param(where: _Where, name: str, raw: Any) -> "Param | Choice":
     at = _Where(f"{where.text}: params.{name}")
+    if not isinstance(name, str) or not name.isidentifier():
+        at.fail("a parameter's name must be a Python variable name")
+    if isinstance(raw, Mapping) and "choose" in raw:
+        at.fields(raw, CHOICE_FIELDS, "a choice")
+        choices = raw["choose"]
+        words = isinstance(choices, list) and all(isinstance(c, str) and c.strip() == c and c for c in choices)
+        if not words or not choices or len(set(choices)) != len(choices):
+            at.fail(f"'choose' must be a non-empty list of distinct words, got {choices!r}")
+        return Choice(tuple(choices))
     at.fields(raw, PARAM_FIELDS, "a parameter")
     for key in PARAM_FIELDS:
         value = raw.get(key)
@@ -367,7 +394,7 @@ def _param(where: _Where, name: str, raw: Any) -> Param:
 class Exercise:
     id: str
     questions: tuple[Question, ...]
-    params: Mapping[str, Param] = field(default_factory=dict)
+    params: Mapping[str, "Param | Choice"] = field(default_factory=dict)
     title: str | None = None
 
     def question(self, name: str) -> Question:
@@ -408,13 +435,16 @@ def load_spec(raw: Any) -> Exercise:
         parsed.append(question)
     params = raw.get("params", {})
     if not isinstance(params, Mapping):
-        where.fail(f"'params' must map names to {{min, max, step}}, got {type(params).__name__}")
-    return Exercise(
-        id=raw["id"],
-        questions=tuple(parsed),
-        params={name: _param(where, name, p) for name, p in params.items()},
-        title=raw.get("title"),
-    )
+        where.fail(f"'params' must map names to {{min, max, step}} or {{choose: [...]}}, got {type(params).__name__}")
+    checked = {name: _param(where, name, p) for name, p in params.items()}
+    for name, param in checked.items():
+        clash = [q.name for q in parsed if name in q.symbols]
+        if isinstance(param, Choice) and clash:
+            where.fail(
+                f"params.{name}: a choice is a word, not a symbol, but question {clash[0]!r} "
+                f"declares a symbol {name!r}; rename one of them"
+            )
+    return Exercise(id=raw["id"], questions=tuple(parsed), params=checked, title=raw.get("title"))
 
 
 def load_spec_file(path: str) -> Exercise:
@@ -448,8 +478,30 @@ def public_path(exercise_id: str) -> str:
     return os.path.join(os.path.dirname(os.path.abspath(__file__)), "public", f"{exercise_id}.public.json")
 
 
+def _pick(exercise_id: str, student_id: str, name: str, count: int) -> int:
+    digest = hashlib.sha256(f"{exercise_id}:{student_id}:{name}".encode()).digest()
+    return int.from_bytes(digest[:8], "big") % count
+
+
+def student_choices(params: Mapping, exercise_id: str, student_id: str) -> dict[str, str]:
+    """This student's choices (``{choose: [...]}`` entries of ``params``), by the same public hash."""
+    return {
+        name: p["choose"][_pick(exercise_id, student_id, name, len(p["choose"]))]
+        for name, p in params.items()
+        if "choose" in p
+    }
+
+
+def student_values(params: Mapping, exercise_id: str, student_id: str) -> dict:
+    """This student's data, in the spec's order: numbers (exact Rationals) and choices (words)."""
+    numbers = student_params(params, exercise_id, student_id)
+    choices = student_choices(params, exercise_id, student_id)
+    return {name: numbers[name] if name in numbers else choices[name] for name in params}
+
+
 def student_params(params: Mapping, exercise_id: str, student_id: str) -> dict:
-    """Per-student parameter values, derived from a hash of the exercise id and student id.
+    """Per-student numbers, derived from a hash of the exercise id and student id (choices,
+    ``{choose: [...]}``, are left out: :func:`student_choices`).
 
     Each parameter ``{min, max, step}`` takes a value ``min + k*step`` picked by the hash,
     as an exact SymPy Rational, so the same student always gets the same numbers.
@@ -458,9 +510,10 @@ def student_params(params: Mapping, exercise_id: str, student_id: str) -> dict:
 
     values = {}
     for name, p in params.items():
+        if "choose" in p:
+            continue
         lo, hi, step = (Fraction(str(p[k])) for k in ("min", "max", "step"))
         count = int((hi - lo) / step) + 1
-        digest = hashlib.sha256(f"{exercise_id}:{student_id}:{name}".encode()).digest()
-        value = lo + step * (int.from_bytes(digest[:8], "big") % count)
+        value = lo + step * _pick(exercise_id, student_id, name, count)
         values[name] = sp.Rational(value.numerator, value.denominator)
     return values

@@ -1,5 +1,10 @@
 id: ex_3_3_trace_form
 title: "Exercises 3.3 · Dynamic equations of a manipulator, trace form · 机械手动力学方程"
+params:
+  lies: {choose: [negative, positive]}
+  joint: {choose: [revolute, prismatic]}
+  d1: {min: "1/5", max: 2, step: "1/100"}
+  d2: {min: "1/5", max: 2, step: "1/100"}
 questions:
   - name: J_rod
     kind: matrix
@@ -10,8 +15,8 @@ questions:
     symbols: {m: positive, a: positive}
     policy: {partial: entries}
     mistakes:
-      - expr: "Matrix([[m*a**2/3, 0, 0, m*a/2], [0, 0, 0, 0], [0, 0, 0, 0], [m*a/2, 0, 0, m]])"
-        feedback: "the rod lies at negative x (from -a to 0), so the first moment, integral of x dm, is -m a/2"
+      - from: J_rod_flipped
+        feedback: "mind which side of the origin your rod lies on: the first moment, integral of x dm, is -m a/2 from -a to 0 and +m a/2 from 0 to a"
         points: 2
       - expr: "Matrix([[m*a**2/12, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, m]])"
         feedback: "that is the pseudo-inertia about the rod's centre; the frame is at the far end of the link"
@@ -28,7 +33,7 @@ questions:
     units: J
     symbols: {m: positive, a: positive, q1: angle, qd1: real}
     mistakes:
-      - expr: "m*a**2*qd1**2/3"
+      - from: K_rod_twice
         feedback: "that is twice the kinetic energy: keep the factor 1/2 in front of the trace"
   - name: D11
     kind: expr

@@ -1,0 +1,204 @@
+"""Copied answers: wrong for the student's own variant, right for another student's.
+
+When every student has a variant of their own (:mod:`dynlib.grading.variants`), an answer
+copied from a neighbour is the neighbour's answer: wrong for the copier's data, right for
+the neighbour's. After a batch has judged everyone, :func:`flag_copies` looks, for each
+question, at every answer that did not get full marks, and asks whether it is right for
+another variant present in the batch. If it is, the question's entry in that student's
+result gets ``"fits_variant_of": [<student ids of that variant>]`` and the gradebook's
+status says so (:func:`dynlib.grading.results.gradebook_row`). The flag never changes a
+score: it is for the instructor to decide. Students who truly share a variant are never
+flagged as copies of each other (an answer wrong for one is wrong for the other), and the
+flag stays out of every text a student reads (feedback, Gradescope's results).
+
+It has to be cheap at class size, so the judge is not run against every other variant:
+
+1. each variant's reference, and each wrong answer, is evaluated at a few fixed public
+   points (the same for every student, :func:`fingerprint`); an equation's values are
+   divided, per entry and per group of points, by the largest of them, as the judge
+   accepts any non-zero factor of the constants;
+2. only a variant whose fingerprint matches the answer's is judged for real
+   (:func:`dynlib.grading.judge.judge_question`, in a killable fork as for grading), and
+   only a ``correct`` verdict there raises the flag.
+
+Array and function questions (which follow choices only, :mod:`dynlib.grading.build`) have
+a handful of variants at most: each is judged directly.
+
+>>> import sympy as sp
+>>> from dynlib.grading.serialize import to_tree
+>>> q = {"name": "I", "kind": "expr", "symbols": {"M": "positive", "R": "positive"}}
+>>> M, R = sp.symbols("M R", positive=True)
+>>> half = fingerprint(q, to_tree(M * R**2 / 2), {})
+>>> matches(fingerprint(q, to_tree(R * R * M / 2), {}), half), matches(fingerprint(q, to_tree(M * R**2), {}), half)
+(True, False)
+"""
+
+import json
+import random
+from collections.abc import Iterable, Mapping
+from typing import Any
+
+from .judge import judge_question
+from .keyed import student_seed
+from .sampling import sample_points
+from .spec import SYMBOLIC
+from .status import Status
+from .trees import TreeError, evaluate, fit_shape, parse
+from .variants import choice_params, student_key
+
+MAX_ANSWER_CHARS = 200_000  # a larger answer is judged, but not kept for the copy pass
+WRONG = (Status.INCORRECT, Status.PARTIAL)
+RTOL = 1e-6  # how close two fingerprints must be (looser than any question's tolerance: a filter)
+
+
+def answer_of(payload: Any, question: Mapping) -> Any:
+    """The raw answer of ``question`` in a kernel's payload, as the copy pass needs it (None when
+    absent or too large to keep)."""
+    if not isinstance(payload, Mapping):
+        return None
+    table = payload.get("calls" if question["kind"] == "function" else "answers")
+    raw = table.get(question["name"]) if isinstance(table, Mapping) else None
+    if raw is None or len(json.dumps(raw)) > MAX_ANSWER_CHARS:
+        return None
+    return raw
+
+
+def _points(question: Mapping, params: Mapping[str, float]) -> list[dict[str, float]]:
+    rng = random.Random(f"copies:{question['name']}")  # public and fixed: the same for every student
+    return sample_points(question.get("symbols", {}), params, rng, groups=2, states=4)
+
+
+def _entries(node):
+    if node.op == "Mat":
+        return list(node.args)
+    if node.op == "List":
+        return list(node.args)
+    return [node]
+
+
+def _residual(node):
+    if node.op != "Eq":
+        return node
+    lhs, rhs = node.args
+    return type(node)("Add", (lhs, type(node)("Mul", (type(node)("Int", value="-1"), rhs))))
+
+
+def fingerprint(question: Mapping, tree: Any, params: Mapping[str, float], shape: tuple | None = None) -> tuple | None:
+    """An answer's values at the copy pass's public points, with its shape, or None when it cannot
+    be evaluated there; ``shape``: the reference's, to read a list of lists as a matrix."""
+    try:
+        node = parse(tree)
+        if shape is not None and question["kind"] == "matrix":
+            node = fit_shape(node, shape)
+        points = _points(question, params)
+        equation = question["kind"] == "equation"
+        out = []
+        for entry in _entries(node):
+            entry = _residual(entry) if equation else entry
+            values = [evaluate(entry, env) for env in points]
+            if equation:  # up to a factor: each group of points divided by its largest value
+                size = 4
+                for start in range(0, len(values), size):
+                    group = values[start : start + size]
+                    top = max(group, key=abs)
+                    values[start : start + size] = [v / top if abs(top) > 1e-12 else 0j for v in group]
+            out.append(values)
+        return (node.value if node.op == "Mat" else len(out), out)
+    except (TreeError, ArithmeticError, ValueError, TypeError, RecursionError):
+        return None
+
+
+def matches(found: tuple | None, wanted: tuple | None) -> bool:
+    """Whether two fingerprints agree (same shape, every value within RTOL of the largest)."""
+    if found is None or wanted is None or found[0] != wanted[0] or len(found[1]) != len(wanted[1]):
+        return False
+    scale = max((abs(v) for values in wanted[1] for v in values), default=0.0)
+    limit = 1e-9 + RTOL * scale
+    return all(abs(a - b) <= limit for got, want in zip(found[1], wanted[1]) for a, b in zip(got, want))
+
+
+def _variant(result: Mapping, question: Mapping, choice_names: Iterable[str]) -> tuple:
+    """What of a student's data the question's reference depends on: the choices, and the
+    numbers among the question's symbols."""
+    params = result.get("params", {})
+    choices = tuple((n, params.get(n)) for n in choice_names)
+    numbers = tuple(sorted((n, str(v)) for n, v in params.items() if n in question.get("symbols", {})))
+    return choices, numbers
+
+
+def _numbers(result: Mapping, question: Mapping) -> dict[str, float]:
+    from fractions import Fraction
+
+    params = result.get("params", {})
+    return {n: float(Fraction(str(v))) for n, v in params.items() if n in question.get("symbols", {})}
+
+
+def flag_copies(key: Mapping, results: list[dict], limits: Mapping | None = None) -> list[dict]:
+    """Set ``fits_variant_of`` on every question entry of ``results`` (in place; an entry with no
+    such variant loses the field) and return the results that changed."""
+    from .limits import DEFAULTS, run_limited
+
+    limits = {**DEFAULTS, **(limits or {})}
+    spec = key["spec"]
+    names = list(choice_params(spec.get("params", {})))
+    graded = [r for r in results if r.get("status") == Status.GRADED]
+    found: dict[tuple[str, str], list[str]] = {}
+    for index, question in enumerate(spec["questions"]):
+        groups: dict[tuple, list[dict]] = {}
+        for result in graded:
+            groups.setdefault(_variant(result, question, names), []).append(result)
+        if len(groups) < 2:
+            continue
+        refs = {v: student_key(key, dict(v[0]))["references"][question["name"]] for v in groups}
+        prints = {}
+        symbolic = question["kind"] in SYMBOLIC
+        if symbolic:
+            for variant, members in groups.items():
+                tree = parse(refs[variant]["tree"])
+                shape = tree.value if tree.op == "Mat" else None
+                prints[variant] = (shape, fingerprint(question, refs[variant]["tree"], _numbers(members[0], question)))
+        for result in graded:
+            entry = result["questions"][index]
+            answer = entry.get("answer")
+            if entry.get("status") not in WRONG or answer is None:
+                continue
+            own = _variant(result, question, names)
+            fits = []
+            for variant, members in groups.items():
+                if variant == own:
+                    continue
+                if symbolic:
+                    shape, wanted = prints[variant]
+                    if not matches(fingerprint(question, answer, _numbers(result, question), shape), wanted):
+                        continue
+                context = {
+                    "seed": student_seed(key, result["student"], result.get("seed", 0)),
+                    "params": _numbers(members[0], question),
+                    "probes": result.get("probes", {}).get(question["name"], []),
+                }
+                items, _ = run_limited(
+                    judge_question,
+                    (question, refs[variant], answer, context),
+                    limits["judge_seconds"],
+                    limits["confirm_seconds"],
+                    limits["judge_memory_mb"],
+                )
+                good = [item for item in items if "__error__" not in item]
+                if good and good[-1]["status"] == Status.CORRECT:
+                    fits += [m["student"] for m in members]
+            if fits:
+                found[(result["student"], question["name"])] = sorted(fits)
+    changed = []
+    for result in results:
+        touched = False
+        for entry in result.get("questions", []):
+            fits = found.get((result.get("student"), entry.get("question")), [])
+            if entry.get("fits_variant_of", []) != fits:
+                touched = True
+                if fits:
+                    entry["fits_variant_of"] = fits
+                else:
+                    entry.pop("fits_variant_of", None)
+        if touched:
+            changed.append(result)
+    return changed
