@@ -92,7 +92,7 @@ CASES = {
             },
             {"eom_fixed": (2, ""), "P": (1, "")},
         ),
-        "wrong": (
+        "wrong-2": (  # an id whose x axis points down (per-student data: tests/test_grading_variants.py)
             {
                 "K": "K = M1 * x1.diff(t)**2 + M0 * x0.diff(t)**2",
                 "P": "P = k * (x1 - x0)**2 / 2 + M1 * g * x1 + M0 * g * x0",
@@ -102,7 +102,7 @@ CASES = {
             },
             {
                 "K": (0, "one half"),
-                "P": (0, "gravity acts along +x"),
+                "P": (0, "decreases in the direction gravity pulls"),
                 "eom_fixed": (0, "missing the terms that contain g"),
                 "eom_free": (1.5, "as the chapter prints it"),
             },
@@ -154,7 +154,7 @@ CASES = {
         ),
     },
     "ex_3_3_trace_form": {
-        "forms": (
+        "forms-15": (  # ids whose rod lies on the negative side and whose joint 1 is revolute
             {
                 "D11": "D11 = (m1 + m2) * d1**2 + m2 * d2**2 + 2 * m2 * d1 * d2 * sp.cos(q2)",
                 "dT1": "dT1 = sp.Matrix([[-sp.sin(q1), -sp.cos(q1), 0, -a*sp.sin(q1)], [sp.cos(q1), -sp.sin(q1), 0, a*sp.cos(q1)],"
@@ -162,7 +162,7 @@ CASES = {
             },
             {"D11": (2, ""), "dT1": (2, "")},
         ),
-        "wrong": (
+        "wrong-1": (
             {
                 "J_rod": "J_rod = sp.Matrix([[m*a**2/3, 0, 0, m*a/2], [0, 0, 0, 0], [0, 0, 0, 0], [m*a/2, 0, 0, m]])",
                 "dT1": "dT1 = sp.Matrix([[sp.cos(q1), -sp.sin(q1), 0, a*sp.cos(q1)], [sp.sin(q1), sp.cos(q1), 0, a*sp.sin(q1)],"

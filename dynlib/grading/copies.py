@@ -33,13 +33,15 @@ a handful of variants at most: each is judged directly.
 (True, False)
 """
 
+import hashlib
 import json
 import random
-from collections.abc import Iterable, Mapping
+from collections.abc import Mapping
 from typing import Any
 
 from .judge import judge_question
 from .keyed import student_seed
+from .limits import DEFAULTS, run_limited
 from .sampling import sample_points
 from .spec import SYMBOLIC
 from .status import Status
@@ -117,13 +119,30 @@ def matches(found: tuple | None, wanted: tuple | None) -> bool:
     return all(abs(a - b) <= limit for got, want in zip(found[1], wanted[1]) for a, b in zip(got, want))
 
 
-def _variant(result: Mapping, question: Mapping, choice_names: Iterable[str]) -> tuple:
-    """What of a student's data the question's reference depends on: the choices, and the
-    numbers among the question's symbols."""
+def _variant(result: Mapping, question: Mapping) -> tuple:
+    """The student's numbers among the question's symbols (with the reference, the variant)."""
     params = result.get("params", {})
-    choices = tuple((n, params.get(n)) for n in choice_names)
-    numbers = tuple(sorted((n, str(v)) for n, v in params.items() if n in question.get("symbols", {})))
-    return choices, numbers
+    return tuple(sorted((n, str(v)) for n, v in params.items() if n in question.get("symbols", {})))
+
+
+def _digest(reference: Mapping) -> str:
+    return hashlib.sha256(json.dumps(reference, sort_keys=True).encode()).hexdigest()
+
+
+def _right_for(key, question, reference, answer, result, other, limits) -> bool:
+    """Whether the judge's numeric stage finds ``answer`` (of ``result``) right for the variant of
+    ``other``: at the student's own sample points, in a killable fork as for grading; the
+    symbolic stage is not waited for (a flag is a hint for the instructor, never marks)."""
+    context = {
+        "seed": student_seed(key, result["student"], result.get("seed", 0)),
+        "params": _numbers(other, question),
+        "probes": result.get("probes", {}).get(question["name"], []),
+    }
+    items, _ = run_limited(
+        judge_question, (question, reference, answer, context), limits["judge_seconds"], 0, limits["judge_memory_mb"]
+    )
+    good = [item for item in items if "__error__" not in item]
+    return bool(good) and good[0]["status"] == Status.CORRECT
 
 
 def _numbers(result: Mapping, question: Mapping) -> dict[str, float]:
@@ -136,55 +155,53 @@ def _numbers(result: Mapping, question: Mapping) -> dict[str, float]:
 def flag_copies(key: Mapping, results: list[dict], limits: Mapping | None = None) -> list[dict]:
     """Set ``fits_variant_of`` on every question entry of ``results`` (in place; an entry with no
     such variant loses the field) and return the results that changed."""
-    from .limits import DEFAULTS, run_limited
-
     limits = {**DEFAULTS, **(limits or {})}
     spec = key["spec"]
     names = list(choice_params(spec.get("params", {})))
     graded = [r for r in results if r.get("status") == Status.GRADED]
     found: dict[tuple[str, str], list[str]] = {}
     for index, question in enumerate(spec["questions"]):
+        # students whose references are the same (same tree, same numbers) share one variant here
         groups: dict[tuple, list[dict]] = {}
+        refs: dict[tuple, Mapping] = {}
         for result in graded:
-            groups.setdefault(_variant(result, question, names), []).append(result)
+            ref = student_key(key, {n: result.get("params", {}).get(n) for n in names})["references"]
+            ref = ref[question["name"]]
+            variant = (_digest(ref), _variant(result, question))
+            groups.setdefault(variant, []).append(result)
+            refs[variant] = ref
         if len(groups) < 2:
             continue
-        refs = {v: student_key(key, dict(v[0]))["references"][question["name"]] for v in groups}
-        prints = {}
         symbolic = question["kind"] in SYMBOLIC
-        if symbolic:
-            for variant, members in groups.items():
+        prints = {}
+        for variant, members in groups.items():
+            if symbolic:
                 tree = parse(refs[variant]["tree"])
                 shape = tree.value if tree.op == "Mat" else None
                 prints[variant] = (shape, fingerprint(question, refs[variant]["tree"], _numbers(members[0], question)))
+        confirmed: dict[tuple, bool] = {}
         for result in graded:
             entry = result["questions"][index]
             answer = entry.get("answer")
             if entry.get("status") not in WRONG or answer is None:
                 continue
-            own = _variant(result, question, names)
+            own = next(v for v, members in groups.items() if result in members)
+            mine: dict = {}  # the answer's fingerprint, per reference shape
             fits = []
             for variant, members in groups.items():
                 if variant == own:
                     continue
                 if symbolic:
                     shape, wanted = prints[variant]
-                    if not matches(fingerprint(question, answer, _numbers(result, question), shape), wanted):
+                    if shape not in mine:
+                        mine[shape] = fingerprint(question, answer, _numbers(result, question), shape)
+                    if not matches(mine[shape], wanted):
                         continue
-                context = {
-                    "seed": student_seed(key, result["student"], result.get("seed", 0)),
-                    "params": _numbers(members[0], question),
-                    "probes": result.get("probes", {}).get(question["name"], []),
-                }
-                items, _ = run_limited(
-                    judge_question,
-                    (question, refs[variant], answer, context),
-                    limits["judge_seconds"],
-                    limits["confirm_seconds"],
-                    limits["judge_memory_mb"],
-                )
-                good = [item for item in items if "__error__" not in item]
-                if good and good[-1]["status"] == Status.CORRECT:
+                probes = result.get("probes", {}).get(question["name"], [])
+                seen = (json.dumps(answer), json.dumps(probes), variant)
+                if seen not in confirmed:
+                    confirmed[seen] = _right_for(key, question, refs[variant], answer, result, members[0], limits)
+                if confirmed[seen]:
                     fits += [m["student"] for m in members]
             if fits:
                 found[(result["student"], question["name"])] = sorted(fits)
