@@ -257,3 +257,98 @@ def test_two_students_of_a_class_of_100_rarely_share_a_variant():
 
 def spec_params():
     return load_spec_file(os.path.join(ROOT, "exercises", "src", f"{EXERCISE}.yaml")).to_dict()["params"]
+
+
+# -- the spec's choices, and what a build refuses -------------------------------------------------
+
+
+def _spec(params, symbols=None):
+    return {"id": "ex", "params": params, "questions": [{"name": "I", "kind": "expr", "symbols": symbols or {}}]}
+
+
+@pytest.mark.parametrize(
+    ("params", "symbols", "message"),
+    [
+        (
+            {"axis": {"choose": []}},
+            None,
+            r"params\.axis: 'choose' must be a non-empty list of distinct words, got \[\]",
+        ),
+        ({"axis": {"choose": ["x", "x"]}}, None, r"params\.axis: 'choose' must be a non-empty list of distinct words"),
+        ({"axis": {"choose": [1, 2]}}, None, r"params\.axis: 'choose' must be a non-empty list of distinct words"),
+        ({"axis": {"choose": "xyz"}}, None, r"params\.axis: 'choose' must be a non-empty list"),
+        ({"axis": {"choose": ["x"], "min": 1}}, None, r"params\.axis: unknown field 'min' in a choice"),
+        (
+            {"M": {"choose": ["a", "b"]}},
+            {"M": "positive"},
+            r"params\.M: a choice is a word, not a symbol, but question 'I'",
+        ),
+        ({"2x": {"min": 1, "max": 2, "step": 1}}, None, r"params\.2x: a parameter's name must be a Python variable"),
+    ],
+)
+def test_a_bad_choice_is_an_error_naming_the_field(params, symbols, message):
+    from dynlib.grading.spec import parse_spec
+
+    with pytest.raises(ValueError, match=message):
+        parse_spec(_spec(params, symbols))
+
+
+def test_a_numeric_param_may_be_a_questions_symbol_and_choices_multiply():
+    from dynlib.grading.spec import parse_spec
+    from dynlib.grading.variants import MAX_COMBINATIONS, combinations
+
+    spec = parse_spec(_spec({"M": {"min": 1, "max": 2, "step": 1}, "side": {"choose": ["l", "r"]}}, {"M": "positive"}))
+    assert combinations(spec["params"]) == [{"side": "l"}, {"side": "r"}]
+    many = {f"c{i}": {"choose": ["a", "b"]} for i in range(7)}  # 2**7 = 128 runs of the solution
+    assert 2**7 > MAX_COMBINATIONS
+    with pytest.raises(ValueError, match=r"params: 128 combinations of choices, more than 64"):
+        combinations(many)
+
+
+TINY = {
+    "id": "ex_tiny",
+    "params": {"side": {"choose": ["left", "right"]}, "M": {"min": 1, "max": 3, "step": "1/2"}},
+    "questions": [
+        {"name": "I_tiny", "kind": "expr", "symbols": {"M": "positive", "R": "positive"}},
+        {"name": "arr", "kind": "array", "shape": [2]},
+        {"name": "f", "kind": "function", "args": [{"name": "q", "shape": [2]}], "pool": 4, "probes": 2},
+    ],
+}
+TINY_CELLS = [
+    'import numpy as np\nimport sympy as sp\nfrom dynlib.grading import Checker\ncheck = Checker.load("ex_tiny")',
+    "STUDENT_ID = None",
+    "mine = check.params(STUDENT_ID)\ns = 1 if mine['side'] == 'left' else -1",
+    "# BEGIN SOLUTION\nI_tiny = s * mine['M'] * sp.Symbol('R', positive=True) ** 2\n"
+    "arr = np.array([1.0, 2.0]) * s{scale}\n\ndef f(q):\n    return np.asarray(q) * s\n# END SOLUTION",
+]
+
+
+def _tiny(folder, scale=""):
+    import yaml
+
+    folder.mkdir()
+    (folder / "ex_tiny.yaml").write_text(yaml.safe_dump(TINY), encoding="utf-8")
+    cells = [nbformat.v4.new_code_cell(c.replace("{scale}", scale)) for c in TINY_CELLS]
+    cells[1].metadata["tags"] = ["student-id"]
+    cells[3].metadata["tags"] = ["solution"]
+    nbformat.write(nbformat.v4.new_notebook(cells=cells), str(folder / "ex_tiny.ipynb"))
+    from dynlib.grading.spec import parse_spec
+
+    return build_key(parse_spec(TINY), str(folder / "ex_tiny.ipynb"))
+
+
+def test_every_kind_follows_the_choices_and_an_array_cannot_follow_a_number(tmp_path):
+    from dynlib.grading.trees import parse, to_sympy
+
+    key = _tiny(tmp_path / "follows")
+    by_side = {v["choices"]["side"]: v["references"] for v in key["variants"]}
+    assert sorted(by_side) == ["left", "right"]
+    for side, sign in (("left", 1), ("right", -1)):
+        refs = by_side[side]
+        assert str(to_sympy(parse(refs["I_tiny"]["tree"]), {})) == ("M*R**2" if sign > 0 else "-M*R**2")
+        assert refs["arr"]["tree"][1:] == [[2], [sign * 1.0, sign * 2.0]]
+        for probe in refs["f"]["probes"]:
+            assert probe["out"][2] == pytest.approx([sign * x for x in probe["args"][0]])
+    assert by_side["left"]["f"]["probes"][0]["args"] == by_side["right"]["f"]["probes"][0]["args"]
+    with pytest.raises(ValueError, match=r"question arr \(array\): its reference depends on the numeric param M"):
+        _tiny(tmp_path / "refused", scale=" * mine['M']")

@@ -140,7 +140,7 @@ def build_key(spec: Mapping, source_path: str, limits: Mapping | None = None, se
     source = nbformat.read(source_path, as_version=4)
     with tempfile.TemporaryDirectory() as tmp:
         passes = os.path.join(tmp, os.path.basename(source_path))
-        nbformat.write(_passes_notebook(source, spec["id"], combos, names + functions), passes)
+        nbformat.write(_passes_notebook(source, spec["id"], combos, names, pools), passes)
         job = {
             "notebook": passes,
             "names": [_renamed(i, n) for i in range(len(combos)) for n in names],
@@ -153,8 +153,8 @@ def build_key(spec: Mapping, source_path: str, limits: Mapping | None = None, se
         raise ValueError(
             f"{source_path}: the solution notebook did not run ({result['status']}: {result.get('message')})"
         )
-    per_pass = len(result["cells"]) // len(combos)
-    failed = [(i // per_pass, c) for i, c in enumerate(result["cells"]) if c["status"] != Status.OK]
+    per_pass = (len(result["cells"]) - 1) // len(combos)  # the first cell defines _dynlib_frozen
+    failed = [(max(0, i - 1) // per_pass, c) for i, c in enumerate(result["cells"]) if c["status"] != Status.OK]
     if failed:
         at = label(combos[failed[0][0]])
         raise ValueError(f"{source_path}{f' ({at})' if at else ''}: solution cells failed: {[c for _, c in failed]}")
@@ -183,21 +183,43 @@ def _renamed(index, name):
     return f"_variant{index}_{name}"
 
 
-def _passes_notebook(source, exercise_id, combos, names):
+# A function's outputs must be those of its own pass: a later pass may change the globals it
+# reads, so each pass calls it on the pool at once and keeps a function that replays them.
+_FROZEN = """def _dynlib_frozen(func, pool):
+    import numpy as _np
+    def key(args):
+        return repr([[float(x) for x in a] for a in args])
+    table = {}
+    for args in pool:
+        try:
+            table[key(args)] = (True, _np.asarray(func(*[_np.array(a, dtype=float) for a in args]), dtype=float))
+        except Exception as err:
+            table[key(args)] = (False, err)
+    def frozen(*args):
+        ok, value = table[key(args)]
+        if not ok:
+            raise value
+        return value
+    return frozen"""
+
+
+def _passes_notebook(source, exercise_id, combos, names, pools):
     """The solution's code cells once per combination, each pass starting from the combination's
     build file (:func:`dynlib.grading.variants.build_file`, read by ``check.params(None)``) with
-    no answer of the pass before, and ending by keeping its answers under their renamed names."""
+    no answer of the pass before, and ending by keeping its answers under their renamed names
+    (a function's as its outputs on the pool, computed in the pass)."""
     code = [cell.source for cell in source.cells if cell.cell_type == "code"]
-    cells = []
+    cells = [_FROZEN]
     for i, choices in enumerate(combos):
         start = (
             f"with open({build_file(exercise_id)!r}, 'w', encoding='utf-8') as _handle:\n"
             f"    _handle.write({json.dumps(choices)!r})\n"
-            f"for _name in {names!r}:\n"
+            f"for _name in {[*names, *pools]!r}:\n"
             "    globals().pop(_name, None)"
         )
-        keep = "\n".join(f"{_renamed(i, n)} = {n}" for n in names) or "pass"
-        cells += [start, *code, keep]
+        keep = [f"{_renamed(i, n)} = {n}" for n in names]
+        keep += [f"{_renamed(i, n)} = _dynlib_frozen({n}, {json.dumps(pool)})" for n, pool in pools.items()]
+        cells += [start, *code, "\n".join(keep) or "pass"]
     return nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(c) for c in cells])
 
 
