@@ -116,7 +116,7 @@ CASES = {
             },
             {"eom_pend": (2, ""), "tau_traj": (2, "")},
         ),
-        "wrong": (
+        "wrong-4": (  # an id whose pendulum follows 0.5 sin(2t), as "forms"'s does
             {
                 "L_pend": "L_pend = m * l**2 * theta.diff(t)**2 / 2 - m * g * l * sp.cos(theta)",
                 "eom_pend": "eom_pend = sp.Eq(tau, m * l**2 * theta.diff(t, 2))",

@@ -1,6 +1,7 @@
 id: ex_3_2_2_pendulum
 title: "Exercises 3.2.2 · Lagrange's equation of the simple pendulum · 单摆拉格朗日方程"
 params:
+  motion: {choose: ["0.5 sin(2t)", "0.3 sin(3t)", "0.4 cos(2t)"]}
   l_mine: {min: "1/5", max: 2, step: "1/100"}
 questions:
   - name: L_pend
