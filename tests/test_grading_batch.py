@@ -53,7 +53,7 @@ def test_result_records_scores_versions_hash_and_seed(setup):
     assert alice["score"] == alice["max_score"] == 6
     assert alice["versions"]["sympy"] == sp_version()
     assert len(alice["sha256"]) == 64 and isinstance(alice["seed"], int)
-    assert set(alice["params"]) == {"l_mine"}
+    assert set(alice["params"]) == {"motion", "l_mine"}
     bob = result(setup, "bob")  # a student folder with any notebook name inside
     assert bob["questions"][0]["points"] == 1 and bob["score"] == 1
 
