@@ -20,6 +20,8 @@ The judging side (typed values, pure functions):
 The instructor's side (the ``grading`` extra):
 
 - :mod:`~dynlib.grading.build`     sources -> student notebooks + grading key
+- :mod:`~dynlib.grading.variants`  per-student data: the references of a student's combination of choices
+- :mod:`~dynlib.grading.copies`    after a batch: answers that fit another student's variant
 - :mod:`~dynlib.grading.runner`    runs a submission in a sandboxed kernel, collects answers as data
 - :mod:`~dynlib.grading.limits`    runs the judge killably, one forked process per question
 - :mod:`~dynlib.grading.batch`     grades a folder; :mod:`~dynlib.grading.results` writes what it found

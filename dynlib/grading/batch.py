@@ -378,7 +378,12 @@ class Batch:
         results = [
             r for r in load_results(os.path.join(self.out, "submissions")) if r.get("key_sha256") == self.key_sha
         ]
-        for changed in flag_copies(self.key, results, self.limits):
+        try:
+            flagged = flag_copies(self.key, results, self.limits)
+        except Exception as err:  # noqa: BLE001 - the copy pass is a hint: it must never cost the gradebook
+            self.log(printable(f"warning: the copy pass failed ({type(err).__name__}: {err}); no copy flags this run"))
+            flagged = []
+        for changed in flagged:
             write_json(self.result_path(changed["student"]), changed)
         names = [q["name"] for q in self.spec["questions"]]
         write_atomic(os.path.join(self.out, "gradebook.csv"), gradebook_csv(results, names))

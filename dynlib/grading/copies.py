@@ -90,8 +90,10 @@ def fingerprint(question: Mapping, tree: Any, params: Mapping[str, float], shape
     be evaluated there; ``shape``: the reference's, to read a list of lists as a matrix."""
     try:
         node = parse(tree)
-        if shape is not None and question["kind"] == "matrix":
-            node = fit_shape(node, shape)
+        if question["kind"] == "expr":
+            node = fit_shape(node, ())
+        elif shape is not None and question["kind"] == "matrix":
+            node = fit_shape(node, tuple(shape))
         points = _points(question, params)
         equation = question["kind"] == "equation"
         out = []
@@ -105,7 +107,7 @@ def fingerprint(question: Mapping, tree: Any, params: Mapping[str, float], shape
                     top = max(group, key=abs)
                     values[start : start + size] = [v / top if abs(top) > 1e-12 else 0j for v in group]
             out.append(values)
-        return (node.value if node.op == "Mat" else len(out), out)
+        return (tuple(node.value) if node.op == "Mat" else len(out), out)
     except (TreeError, ArithmeticError, ValueError, TypeError, RecursionError):
         return None
 
@@ -164,12 +166,17 @@ def flag_copies(key: Mapping, results: list[dict], limits: Mapping | None = None
         # students whose references are the same (same tree, same numbers) share one variant here
         groups: dict[tuple, list[dict]] = {}
         refs: dict[tuple, Mapping] = {}
+        own_of: dict[str, tuple] = {}
         for result in graded:
-            ref = student_key(key, {n: result.get("params", {}).get(n) for n in names})["references"]
+            try:
+                ref = student_key(key, {n: result.get("params", {}).get(n) for n in names})["references"]
+            except ValueError:  # a result without this key's choices: it takes no part
+                continue
             ref = ref[question["name"]]
             variant = (_digest(ref), _variant(result, question))
             groups.setdefault(variant, []).append(result)
             refs[variant] = ref
+            own_of[result["student"]] = variant
         if len(groups) < 2:
             continue
         symbolic = question["kind"] in SYMBOLIC
@@ -177,15 +184,15 @@ def flag_copies(key: Mapping, results: list[dict], limits: Mapping | None = None
         for variant, members in groups.items():
             if symbolic:
                 tree = parse(refs[variant]["tree"])
-                shape = tree.value if tree.op == "Mat" else None
+                shape = tuple(tree.value) if tree.op == "Mat" else None
                 prints[variant] = (shape, fingerprint(question, refs[variant]["tree"], _numbers(members[0], question)))
         confirmed: dict[tuple, bool] = {}
         for result in graded:
             entry = result["questions"][index]
             answer = entry.get("answer")
-            if entry.get("status") not in WRONG or answer is None:
+            own = own_of.get(result["student"])
+            if entry.get("status") not in WRONG or answer is None or own is None:
                 continue
-            own = next(v for v, members in groups.items() if result in members)
             mine: dict = {}  # the answer's fingerprint, per reference shape
             fits = []
             for variant, members in groups.items():
