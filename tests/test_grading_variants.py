@@ -352,3 +352,48 @@ def test_every_kind_follows_the_choices_and_an_array_cannot_follow_a_number(tmp_
     assert by_side["left"]["f"]["probes"][0]["args"] == by_side["right"]["f"]["probes"][0]["args"]
     with pytest.raises(ValueError, match=r"question arr \(array\): its reference depends on the numeric param M"):
         _tiny(tmp_path / "refused", scale=" * mine['M']")
+
+
+def test_an_array_and_a_function_copied_across_a_choice_are_flagged(tmp_path):
+    """The copy pass on the results of two students of each side (written here as the batch
+    writes them): a copier hands in the other side's array and function."""
+    from dynlib.grading.copies import flag_copies
+    from dynlib.grading.spec import student_choices
+
+    key = _tiny(tmp_path / "tiny")
+    side = {s: student_choices(TINY["params"], "ex_tiny", s)["side"] for s in (f"u{i}" for i in range(40))}
+    left, right = [s for s in side if side[s] == "left"][:2], [s for s in side if side[s] == "right"][:2]
+    refs = {v["choices"]["side"]: v["references"] for v in key["variants"]}
+
+    def result(student, copied_from):
+        theirs = refs[side[copied_from]]
+        right_answer = side[student] == side[copied_from]
+        probes = [0, 3]
+        answers = {"arr": theirs["arr"]["tree"], "f": [theirs["f"]["probes"][i]["out"] for i in probes]}
+        status = "correct" if right_answer else "incorrect"
+        questions = [{"question": n, "status": status, "points": 0, "answer": answers[n]} for n in ("arr", "f")]
+        questions.insert(0, {"question": "I_tiny", "status": "correct", "points": 1, "answer": None})
+        params = {"side": side[student], "M": "2"}
+        return {
+            "student": student,
+            "status": "graded",
+            "seed": 0,
+            "probes": {"f": probes},
+            "params": params,
+            "questions": questions,
+        }
+
+    results = [
+        result(left[0], left[0]),
+        result(left[1], right[0]),
+        result(right[0], right[0]),
+        result(right[1], left[1]),
+    ]
+    flag_copies(key, results)
+    fits = {r["student"]: [v.get("fits_variant_of", []) for v in r["questions"]] for r in results}
+    assert fits == {
+        left[0]: [[], [], []],
+        left[1]: [[], sorted(right), sorted(right)],  # the right side's answers: both right-side students
+        right[0]: [[], [], []],
+        right[1]: [[], sorted(left), sorted(left)],
+    }
