@@ -52,7 +52,11 @@ class Checker:
         self.questions = {q["name"]: q for q in public["questions"]}
         self.language = resolve(language, running_notebook())
         # the combination of choices a build runs the solution with (dynlib.grading.variants)
-        self.build_choices = dict(build_choices or combinations(public.get("params", {}))[0])
+        params = public.get("params", {})
+        self.build_choices = dict(build_choices or combinations(params)[0])
+        for name, word in self.build_choices.items():
+            if word not in params.get(name, {}).get("choose", ()):
+                raise ValueError(f"build_choices: {name}={word!r} is not one of the spec's choices")
 
     @classmethod
     def load(cls, exercise_id: str, folder: str = ".", language: str | None = None) -> "Checker":
@@ -82,6 +86,10 @@ class Checker:
         ...     "axis": {"choose": ["x", "y"]}}})
         >>> check.params(None), check.params("alice")
         ({'M': M, 'axis': 'x'}, {'M': 2, 'axis': 'y'})
+        >>> Checker(check.public, build_choices={"axis": "w"})
+        Traceback (most recent call last):
+        ...
+        ValueError: build_choices: axis='w' is not one of the spec's choices
         """
         import sympy as sp
 
