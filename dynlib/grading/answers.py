@@ -1,9 +1,10 @@
 """What a result keeps of each answer, for the report after grading (:mod:`dynlib.grading.report`).
 
-A question's entry in ``submissions/<student>.json`` gains ``answer``: the student's answer
-tree as the kernel sent it (format in :mod:`dynlib.grading.wire`; untrusted data, read back only
-through :func:`dynlib.grading.trees.parse`), unless the question is a ``function`` (its answer is
-the outputs on hidden inputs, not a form) or the student left it unanswered. A tree longer than
+A question's entry in ``submissions/<student>.json`` gains ``kind`` (the question's) and
+``answer``: the student's answer tree as the kernel sent it (format in :mod:`dynlib.grading.wire`;
+untrusted data, read back only through :func:`dynlib.grading.trees.parse`), or, for a
+``function``, its outputs on the hidden inputs (no form to show, but what the copy pass of
+:mod:`dynlib.grading.copies` compares), unless the student left it unanswered. A tree longer than
 :data:`MAX_ANSWER_CHARS` characters of JSON is left out, and ``answer_omitted`` gives its length.
 An answer that is one of the key's authored mistakes gains ``mistake``: that mistake's index in
 the question's ``mistakes``, so the report can count authored mistakes whatever language their
@@ -12,8 +13,9 @@ feedback was translated into.
 >>> key = {"spec": {"questions": [{"name": "I", "kind": "expr"}]},
 ...        "references": {"I": {"mistakes": [{"feedback": "off by 2", "points": 0}]}}}
 >>> verdict = {"question": "I", "points": 0, "status": "incorrect", "feedback": ["off by 2"]}
->>> keep_answers([verdict], {"answers": {"I": ["Sym", "M"]}}, key)[0]
-{'question': 'I', 'points': 0, 'status': 'incorrect', 'feedback': ['off by 2'], 'answer': ['Sym', 'M'], 'mistake': 0}
+>>> entry = keep_answers([verdict], {"answers": {"I": ["Sym", "M"]}}, key)[0]
+>>> entry["kind"], entry["answer"], entry["mistake"]
+('expr', ['Sym', 'M'], 0)
 """
 
 import json
@@ -22,21 +24,23 @@ from collections.abc import Mapping, Sequence
 from . import feedback as fb
 from .status import Status
 
-MAX_ANSWER_CHARS = 20_000
+MAX_ANSWER_CHARS = 100_000  # a larger answer is judged, but neither kept, shown nor compared
 
 
 def keep_answers(verdicts: Sequence[Mapping], payload: object, key: Mapping) -> list[dict]:
     """``verdicts`` (before their feedback is translated), each with its answer and its authored
     mistake added (see the module's doc); ``payload`` is what the kernel sent."""
-    answers = payload.get("answers") if isinstance(payload, Mapping) else None
-    answers = answers if isinstance(answers, Mapping) else {}
+    payload = payload if isinstance(payload, Mapping) else {}
+    tables = {table: payload.get(table) for table in ("answers", "calls")}
+    tables = {table: value if isinstance(value, Mapping) else {} for table, value in tables.items()}
     kinds = {q["name"]: q["kind"] for q in key["spec"]["questions"]}
     kept = []
     for verdict in verdicts:
         entry = dict(verdict)
         name = entry["question"]
-        tree = answers.get(name)
-        if kinds.get(name) != "function" and tree is not None and tree != ["Unanswered"]:
+        kind = entry["kind"] = kinds.get(name)
+        tree = tables["calls" if kind == "function" else "answers"].get(name)
+        if tree is not None and tree != ["Unanswered"]:
             text = json.dumps(tree)
             if len(text) <= MAX_ANSWER_CHARS:
                 entry["answer"] = tree

@@ -31,6 +31,7 @@ import time
 from . import GRADER_VERSION
 from .answers import keep_answers
 from .budget import Limits
+from .copies import flag_copies
 from .i18n import ENGLISH, normalize, notebook_language, translate
 from .keyed import batch_salt, probe_indices, student_seed
 from .limits import judge_submission
@@ -49,8 +50,9 @@ from .review import apply_reviews, read_reviews
 from .runner import DEFAULTS as RUN_DEFAULTS
 from .runner import sweep_state
 from .sandbox import check_kernel_dynlib
-from .spec import public_spec
+from .spec import public_spec, student_choices
 from .status import Status
+from .variants import student_key
 
 PROBES = 8
 
@@ -329,9 +331,12 @@ class Batch:
         questions = self.spec["questions"]
         params = {}
         if run["status"] == Status.OK:
+            choices = student_choices(self.spec.get("params", {}), self.spec["id"], student)
+            key = student_key(self.key, choices)  # the references of this student's variant
             verdicts, params = judge_submission(
-                self.key, run["payload"], student, student_seed(self.key, student, self.seed), probes, self.limits
+                key, run["payload"], student, student_seed(self.key, student, self.seed), probes, self.limits
             )
+            params = {**params, **choices}
             status = Status.GRADED
         else:
             verdicts = [
@@ -347,7 +352,7 @@ class Batch:
             ]
             status = run["status"]
         verdicts = [_explain_unanswered(v, run.get("cells", [])) for v in verdicts]
-        verdicts = keep_answers(verdicts, run.get("payload"), self.key)  # for the report
+        verdicts = keep_answers(verdicts, run.get("payload"), self.key)  # for the copy pass and the report
         notes = []
         claimed = (run.get("payload") or {}).get("student_id") if isinstance(run.get("payload"), dict) else None
         if self.spec.get("params") and claimed != student:
@@ -397,6 +402,13 @@ class Batch:
         results = [
             r for r in load_results(os.path.join(self.out, "submissions")) if r.get("key_sha256") == self.key_sha
         ]
+        try:
+            flagged = flag_copies(self.key, results, self.limits)
+        except Exception as err:  # noqa: BLE001 - the copy pass is a hint: it must never cost the gradebook
+            self.log(printable(f"warning: the copy pass failed ({type(err).__name__}: {err}); no copy flags this run"))
+            flagged = []
+        for changed in flagged:
+            write_json(self.result_path(changed["student"]), changed)
         names = [q["name"] for q in self.spec["questions"]]
         write_atomic(os.path.join(self.out, "gradebook.csv"), gradebook_csv(results, names))
 

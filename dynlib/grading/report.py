@@ -69,6 +69,12 @@ code { overflow-wrap: anywhere; }
 """
 
 
+def has_form(entry: Mapping) -> bool:
+    """Whether a question's entry holds an answer with a form to show (a function's answer is
+    its values on hidden inputs)."""
+    return "answer" in entry and entry.get("kind") != "function"
+
+
 def bars(counts: Mapping[float, int]) -> list[tuple[float, int]]:
     """(value, count) pairs in the order of the values."""
     return sorted(counts.items())
@@ -144,7 +150,7 @@ class Report:
         groups = {}
         for result, entry in self.entries(name):
             entry = judged(entry)
-            if entry["status"] not in WRONG or "mistake" in entry or "answer" not in entry:
+            if entry["status"] not in WRONG or "mistake" in entry or not has_form(entry):
                 continue
             key = self.typeset(entry["answer"])["key"]  # the same key: the same wrong form
             groups.setdefault(key, {"students": []})["students"].append((result["student"], entry["answer"]))
@@ -267,9 +273,7 @@ class Report:
     def formless(self, name: str, authored: bool) -> str:
         """A sentence on the wrong answers to ``name`` that have no form to group, or ''."""
         count = sum(
-            1
-            for _, e in self.entries(name)
-            if judged(e)["status"] in WRONG and "answer" not in e and "mistake" not in e
+            1 for _, e in self.entries(name) if judged(e)["status"] in WRONG and not has_form(e) and "mistake" not in e
         )
         if authored or not count:
             return ""
