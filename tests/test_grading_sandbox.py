@@ -1,6 +1,7 @@
 """The kernel's box, seen from inside: scrubbed environment, a folder of its own holding only
 the public spec, limits; and the fallback when the machine allows no user switch or namespaces."""
 
+import fcntl
 import os
 import sys
 
@@ -65,7 +66,7 @@ pipes = _sp.Symbol(" ".join(link[6:-1] for link in _links if link.startswith("pi
 BOX_NAMES = ["scratch_private", "processes", "sees_solutions", "unprivileged", "environ_clean", "stdin_null"]
 
 
-def run_probe(folder, box=False):
+def run_probe(folder, box=False, keep_starter=False):
     path = folder / "probe.ipynb"
     cells = [nbformat.v4.new_code_cell(PROBE + (BOX_PROBE if box else ""))]
     nbformat.write(nbformat.v4.new_notebook(cells=cells), str(path))
@@ -77,13 +78,13 @@ def run_probe(folder, box=False):
         "limits": {"memory_mb": 1536, "file_mb": 8},
     }
     os.environ["DYNLIB_TEST_SECRET"] = "do-not-leak"
-    runner.stop_zygote()  # so that the zygote, too, starts while the grader holds the secret
+    if not keep_starter:
+        runner.close_starter()  # so that the zygote, too, starts while the grader holds the secret
     try:
         result = runner.run(job)
+        zygote = getattr(runner.current_starter(), "zygote", None)
         zygote_pipes = (
-            {str(os.fstat(f.fileno()).st_ino) for f in (runner._ZYGOTE[0].proc.stdin, runner._ZYGOTE[0].proc.stdout)}
-            if runner._ZYGOTE
-            else set()
+            {str(os.fstat(f.fileno()).st_ino) for f in (zygote.proc.stdin, zygote.proc.stdout)} if zygote else set()
         )
     finally:
         del os.environ["DYNLIB_TEST_SECRET"]
@@ -129,9 +130,12 @@ def test_kernel_forked_from_the_zygote_holds_no_privilege_nor_any_of_its_files(p
 
 
 @pytest.mark.skipif(not BOXED, reason="needs root and bubblewrap (bwrap)")
-def test_without_a_zygote_the_kernel_is_boxed_all_the_same(tmp_path, monkeypatch):
-    monkeypatch.setattr(runner, "_zygote", lambda: None)
-    result, seen = run_probe(tmp_path, box=True)
+def test_a_kernel_started_by_exec_is_boxed_all_the_same(tmp_path):
+    runner.use_starter("exec")
+    try:
+        result, seen = run_probe(tmp_path, box=True, keep_starter=True)
+    finally:
+        runner.close_starter()
     assert result["sandbox"]["warm"] is False and result["sandbox"]["namespaces"] is True
     assert seen["scratch_private"] == 1 and seen["sees_solutions"] == 0 and seen["unprivileged"] == 1
 
@@ -194,3 +198,47 @@ def test_each_kernel_forked_from_one_zygote_draws_its_own_random_numbers(tmp_pat
         assert result["status"] == "ok" and result["sandbox"]["warm"] is True, result
         seen.append(result["payload"]["answers"]["draws"][1].split())
     assert all(first != second for first, second in zip(*seen)), seen  # Python's, SymPy's, NumPy's
+
+
+OWN_USER = sandbox.capabilities()["own_user"]
+
+
+@pytest.mark.skipif(not OWN_USER, reason="sandbox user ids are claimed as root only")
+def test_a_released_uid_leaves_no_claim_file():
+    uid = sandbox.pick_uid()
+    path = os.path.join(sandbox._claims_folder(), str(uid))
+    assert os.path.exists(path)  # claimed: its file is locked
+    sandbox.release_uid(uid)
+    assert not os.path.exists(path)
+
+
+def test_a_lock_on_a_claim_file_its_holder_removed_is_no_claim(tmp_path, monkeypatch):
+    """A runner opens a uid's claim file just before its holder releases it (removes the file,
+    then unlocks) and a third runner claims the uid by a new file of that name; the late
+    runner's lock then works, on a file no one else sees: it must not count as a claim."""
+    folder, uid = str(tmp_path), 61234
+    held = sandbox.claim(folder, uid)
+    third = []
+    real = fcntl.flock
+
+    def flock_after_a_release(fd, operation):
+        if not third:  # between the late runner's open and its lock
+            third.append(None)
+            sandbox._unclaim(folder, uid, held)
+            third[0] = sandbox.claim(folder, uid)
+        return real(fd, operation)
+
+    monkeypatch.setattr(sandbox.fcntl, "flock", flock_after_a_release)
+    assert sandbox.claim(folder, uid) is None  # the third runner holds the id
+    assert third[0] is not None and os.listdir(folder) == [str(uid)]
+    sandbox._unclaim(folder, uid, third[0])
+
+
+@pytest.mark.skipif(not OWN_USER, reason="sandbox user ids are claimed as root only")
+def test_a_sweep_removes_the_claim_files_no_one_holds(tmp_path, monkeypatch):
+    monkeypatch.setattr(sandbox, "_claims_folder", lambda: str(tmp_path))
+    (tmp_path / "61300").write_text("")  # what a runner killed by SIGKILL leaves
+    held = sandbox.claim(str(tmp_path), 61301)  # another runner's, in use
+    assert sandbox.sweep_claims() == 1
+    assert sorted(os.listdir(tmp_path)) == ["61301"]
+    sandbox._unclaim(str(tmp_path), 61301, held)

@@ -21,6 +21,7 @@ naming them: the grader never picks one.
 import datetime
 import hashlib
 import json
+import multiprocessing.connection
 import os
 import signal
 import subprocess
@@ -45,8 +46,9 @@ from .results import (
 )
 from .runner import DEFAULTS as RUN_DEFAULTS
 from .runner import sweep_state
-from .sandbox import check_kernel_dynlib
+from .sandbox import check_kernel_dynlib, sweep_claims
 from .spec import public_spec
+from .starter import choose
 from .status import Status
 
 PROBES = 8
@@ -97,7 +99,9 @@ def file_hash(path):
 
 
 class Batch:
-    def __init__(self, key_path, submissions, out, jobs=2, limits=None, seed=None, log=print, language=None):
+    def __init__(
+        self, key_path, submissions, out, jobs=2, limits=None, seed=None, log=print, language=None, start=None
+    ):
         with open(key_path, encoding="utf-8") as handle:
             self.key = json.load(handle)
         self.key_path = os.path.abspath(key_path)
@@ -108,6 +112,7 @@ class Batch:
         self.limits = Limits.of(limits).overrides()  # a limit of a name that does not exist is an error
         self.seed = batch_salt(self.key, seed)  # refuses a key without a secret
         self.log = log
+        self.start = start  # how kernels start (dynlib.grading.starter); None: choose() decides
         self.spec = self.key["spec"]
         # the feedback's language when a notebook carries no marker: --language, else the key's option
         self.language = normalize(language) or normalize(self.key.get("language")) or ENGLISH
@@ -144,7 +149,6 @@ class Batch:
             "files": {f"{self.spec['id']}.public.json": public},
             "limits": self.limits,
             "hide": hide,
-            "out": os.path.join(work, f"{_work_name(student)}.run.json"),
             "state": os.path.join(work, f"{_work_name(student)}.state.json"),
         }, probes
 
@@ -189,7 +193,9 @@ class Batch:
         for student, paths in [t for t in todo if len(t[1]) != 1]:
             self.log(self.report(self.unrunnable(student, paths)))
         todo = [(s, p[0]) for s, p in todo if len(p) == 1]
-        slots = [_Worker(os.path.join(self.out, ".work")) for _ in range(min(self.jobs, len(todo)))]
+        runners = min(self.jobs, len(todo))
+        start = self.start or choose(len(todo), runners)
+        slots = [_Worker(os.path.join(self.out, ".work"), start) for _ in range(runners)]
         with _signals_raise(Interrupted):
             try:
                 while todo or any(w.busy for w in slots):
@@ -197,17 +203,12 @@ class Batch:
                         if not worker.busy and todo:
                             student, path = todo.pop(0)
                             job, probes = self.job(student, path)
-                            job_path = job["out"][: -len(".run.json")] + ".job.json"
-                            write_atomic(job_path, json.dumps(job))
-                            worker.submit(job_path, (student, path, job, probes))
-                    finished = [w for w in slots if w.busy and w.finished(limits["total_seconds"] + 60)]
-                    if not finished:
-                        time.sleep(0.02)
-                        continue
-                    for worker in finished:
-                        (student, path, job, probes), elapsed = worker.take()
+                            worker.submit(job, (student, path, job, probes))
+                    _Worker.wait([w for w in slots if w.busy], limits["total_seconds"] + 60)
+                    for worker in [w for w in slots if w.busy and w.finished(limits["total_seconds"] + 60)]:
+                        (student, path, job, probes), elapsed, run = worker.take()
                         timing["runner"] += elapsed
-                        result = self.finish_safely(student, path, job, probes)
+                        result = self.finish_safely(student, path, job, probes, run)
                         for part in ("start", "execute", "judge"):
                             timing[part] += result["timings"].get(part, 0.0)
                         self.log(self.report(result))
@@ -224,11 +225,11 @@ class Batch:
     def report(result):
         return printable(f"{result['student']}: {result['score']}/{result['max_score']} ({result['status']})")
 
-    def finish_safely(self, student, path, job, probes):
+    def finish_safely(self, student, path, job, probes, run=None):
         """:meth:`finish`, and when that fails (nothing a submission sends may stop the batch),
         the student's result with status ``not graded`` naming the student and the failure."""
         try:
-            return self.finish(student, path, job, probes)
+            return self.finish(student, path, job, probes, run)
         except Exception as err:  # noqa: BLE001 - one student's failure is that student's status
             message = (
                 f"the grader could not grade or record the submission of {printable(student)!r} "
@@ -247,17 +248,14 @@ class Batch:
                     "status": Status.NOT_GRADED,
                     "timings": {},
                 }
-            finally:
-                try:
-                    self.drop_job_files(job)
-                except OSError:
-                    pass
 
     def sweep(self):
-        """End and remove what runners killed earlier left behind (their state files say what),
-        and drop stale job files; results are never touched. Never raises: what cannot be
+        """End and remove what runners killed earlier left behind (their state files say what,
+        and sandbox user ids' claim files no one holds), and drop stale job files (of graders
+        before 1.0.0's connection); results are never touched. Never raises: what cannot be
         removed now is left for the next sweep, and the batch goes on."""
         work = os.path.join(self.out, ".work")
+        sweep_claims()
         for name in os.listdir(work):
             path = os.path.join(work, name)
             try:
@@ -292,7 +290,7 @@ class Batch:
 
     def finish(self, student, path, job, probes, run=None):
         if run is None:
-            run = read_json(job["out"]) or {
+            run = {  # the runner gave no result: it died, or overran its time
                 "status": Status.RUNNER_FAILED,
                 "message": "the runner stopped unexpectedly",
                 "payload": None,
@@ -358,14 +356,7 @@ class Batch:
         }
         write_json(self.result_path(student), result)
         write_json(os.path.join(self.out, "gradescope", f"{student}.json"), gradescope(result))
-        self.drop_job_files(job)
         return result
-
-    @staticmethod
-    def drop_job_files(job):
-        for leftover in (job["out"], job["out"][: -len(".run.json")] + ".job.json") if job else ():
-            if os.path.exists(leftover):
-                os.remove(leftover)
 
     def write_summaries(self):
         results = [
@@ -427,21 +418,24 @@ class _signals_raise:
 
 
 class _Worker:
-    """One runner process (``runner --serve FD``) kept for many submissions, replaced when it dies
-    or overruns; ``submit`` hands it a job file, ``finished`` says when the job is over.
+    """One runner process (``runner --serve FD --start NAME``) kept for many submissions,
+    replaced when it dies or overruns; ``submit`` sends it a job, :meth:`wait` sleeps until a
+    worker has news, ``finished`` says when the job is over and ``take`` gives its result.
 
-    The runner answers on a pipe of its own (FD), and its stdout and stderr are /dev/null, so no
-    output of a kernel can be mistaken for an answer. It runs in a session of its own, so a
-    Ctrl-C in the terminal reaches the batch only; ``close`` ends it with SIGTERM (it then ends
-    its kernel and removes its folder), or SIGKILL after a grace period (the batch then sweeps
-    what its state file names).
+    The runner answers on a :mod:`multiprocessing.connection` of its own (FD, a socket pair),
+    and its stdin, stdout and stderr are /dev/null, so no output of a kernel can be mistaken
+    for an answer. Its end is seen at once by a pidfd, as readable as the connection. It runs
+    in a session of its own, so a Ctrl-C in the terminal reaches the batch only; ``close`` ends
+    it with SIGTERM (it then ends its kernel and removes its folder), or SIGKILL after a grace
+    period (the batch then sweeps what its state file names).
     """
 
     GRACE_SECONDS = 10
     _alive = {}
 
-    def __init__(self, work):
-        self.work, self.proc, self.item, self.reply, self.buffer = work, None, None, None, b""
+    def __init__(self, work, start):
+        self.work, self.start, self.proc, self.item = work, start, None, None
+        self.conn, self.pidfd, self.result, self.started = None, None, None, 0.0
 
     @classmethod
     def live(cls, work):
@@ -451,46 +445,51 @@ class _Worker:
     def busy(self):
         return self.item is not None
 
-    def submit(self, job_path, item):
+    def submit(self, job, item):
         if self.proc is None or self.proc.poll() is not None:
             self.close()
-            read_fd, write_fd = os.pipe()
+            ours, theirs = multiprocessing.connection.Pipe()
             try:
                 self.proc = subprocess.Popen(
-                    [sys.executable, "-m", "dynlib.grading.runner", "--serve", str(write_fd)],
-                    stdin=subprocess.PIPE,
+                    [sys.executable, "-m", "dynlib.grading.runner", "--serve", str(theirs.fileno())]
+                    + ["--start", self.start],
+                    stdin=subprocess.DEVNULL,
                     stdout=subprocess.DEVNULL,
                     stderr=subprocess.DEVNULL,
-                    pass_fds=(write_fd,),
-                    text=True,
+                    pass_fds=(theirs.fileno(),),
                     start_new_session=True,
                 )
+            except BaseException:
+                ours.close()
+                raise
             finally:
-                os.close(write_fd)
-            self.reply, self.buffer = read_fd, b""
-            os.set_blocking(read_fd, False)
+                theirs.close()
+            self.conn, self.pidfd = ours, os.pidfd_open(self.proc.pid)
             self._alive.setdefault(self.work, set()).add(self)
-        self.item, self.started, self.job_path = item, time.monotonic(), job_path
+        self.item, self.started, self.result = item, time.monotonic(), None
         try:
-            self.proc.stdin.write(job_path + "\n")
-            self.proc.stdin.flush()
+            self.conn.send_bytes(json.dumps(job).encode("ascii"))
         except OSError:
             pass  # the runner died just now: finished() sees it and the job gets its status
 
+    @staticmethod
+    def wait(workers, limit):
+        """Sleep until one of ``workers`` has an answer, or its runner ended, or its job has run
+        for ``limit`` seconds."""
+        if not workers:
+            return
+        left = min(w.started + limit - time.monotonic() for w in workers)
+        multiprocessing.connection.wait([x for w in workers for x in (w.conn, w.pidfd)], max(0.0, left))
+
     def finished(self, limit):
-        try:
-            chunk = os.read(self.reply, 4096)
-        except BlockingIOError:
-            chunk = None
-        if chunk:
-            self.buffer += chunk
-        if f"done {self.job_path}\n".encode() in self.buffer:
-            self.buffer = b""
-            return True
-        if self.proc.poll() is not None or chunk == b"":
-            self.close()
-            return True
-        if time.monotonic() - self.started > limit:
+        if self.conn.poll(0):
+            try:
+                self.result = json.loads(self.conn.recv_bytes())
+                return True
+            except (EOFError, OSError, ValueError):
+                self.close()  # the runner ended mid-answer: the job has no result
+                return True
+        if self.proc.poll() is not None or time.monotonic() - self.started > limit:
             self.close()
             return True
         return False
@@ -501,24 +500,22 @@ class _Worker:
             self.proc.terminate()
 
     def take(self):
+        """(the job's item, seconds since it was sent, the runner's result or None)."""
         item, self.item = self.item, None
-        return item, time.monotonic() - self.started
+        return item, time.monotonic() - self.started, self.result
 
     def close(self):
-        if self.proc is not None:
-            if self.proc.poll() is None:
-                self.proc.terminate()
-                try:
-                    self.proc.wait(self.GRACE_SECONDS)
-                except subprocess.TimeoutExpired:
-                    self.proc.kill()
-                    self.proc.wait()
-            if self.proc.stdin:
-                try:
-                    self.proc.stdin.close()
-                except OSError:
-                    pass
-        if self.reply is not None:
-            os.close(self.reply)
-        self.proc, self.reply = None, None
+        if self.proc is not None and self.proc.poll() is None:
+            self.proc.terminate()
+            try:
+                self.proc.wait(self.GRACE_SECONDS)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+        for closing in (self.conn, self.pidfd):
+            if isinstance(closing, int):
+                os.close(closing)
+            elif closing is not None:
+                closing.close()
+        self.proc, self.conn, self.pidfd = None, None, None
         self._alive.get(self.work, set()).discard(self)

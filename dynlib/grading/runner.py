@@ -1,14 +1,16 @@
 """Execute one submitted notebook in a sandboxed kernel and collect its answers as data.
 
-    python -m dynlib.grading.runner JOB.json
-    python -m dynlib.grading.runner --serve      (job file paths on stdin, one per line)
+    python -m dynlib.grading.runner --serve FD [--start exec|zygote]
 
-The job names the notebook, the public spec to place beside it, the answer names,
-the probe calls for function questions and the limits; the runner writes a result
-JSON (``status``, untrusted ``payload``, per-cell statuses, timings) to ``job["out"]``.
-It runs as a separate process (the batch keeps one per kernel slot and replaces it if it
-dies) so that nothing a submission does, not even a flood that exhausts the runner's
-memory, can stop a batch.
+The batch sends a job on the connection FD (a :mod:`multiprocessing.connection` over a socket
+pair, one JSON message a job); the runner answers each with one result message (``status``,
+untrusted ``payload``, per-cell statuses, timings), and ends when the batch closes its end. The
+job names the notebook, the public spec to place beside it, the answer names, the probe calls
+for function questions, the limits, and the state file that lets a later batch sweep after the
+runner if it is killed (:func:`sweep_state`). ``--start`` names how its kernels start
+(:mod:`dynlib.grading.starter`), chosen once per batch. It runs as a separate process (the batch
+keeps one per kernel slot and replaces it if it dies) so that nothing a submission does, not
+even a flood that exhausts the runner's memory, can stop a batch.
 
 Only the code cells' source is taken from the submission: outputs, metadata and
 attachments are dropped, so a malformed or doctored file cannot smuggle anything in.
@@ -19,6 +21,7 @@ submission's total wall-clock time is spent; outputs beyond a cap are dropped.
 import asyncio
 import hashlib
 import json
+import multiprocessing.connection
 import os
 import re
 import resource
@@ -36,8 +39,8 @@ sys.modules.setdefault("rfc3987_syntax", None)
 
 from .budget import RUN, Limits  # noqa: E402
 from .results import printable, read_json  # noqa: E402
+from .starter import ZYGOTE, Box, KernelStarter, starter  # noqa: E402
 from .status import Status  # noqa: E402
-from .zygote import WarmStart, Zygote, ZygoteError, holder_command  # noqa: E402
 
 DEFAULTS = Limits().part(RUN)
 
@@ -139,21 +142,19 @@ def _execute(job, limits, sources, result):
     box_limits = {**sandbox.DEFAULTS, **job.get("limits", {})}
     # bwrap, its init and the holder are in the group too: a few processes more than the kernel's
     groups = cgroup.create(uid, box_limits["memory_mb"], box_limits["processes"] + 4) if boxed else None
-    filtered = boxed and syscalls.available()
-    zygote = _zygote() if boxed else None
     _ACTIVE.update(uid=uid, folder=None, pgid=None, groups=groups)
     folder, home = sandbox.make_folder(uid, boxed, job.get("limits"))
     _ACTIVE["folder"] = folder
-    result["sandbox"] = {
-        **sandbox.capabilities(),
-        "own_user": uid is not None,
-        "namespaces": boxed,
-        "warm": zygote is not None,
-        "groups": groups is not None,
-        "seccomp": filtered,
-        "folder_mb": box_limits["folder_mb"] if os.path.ismount(folder) else None,
-        "uid": uid,  # whose processes and keys were this kernel's (an instructor's audit, the tests)
-    }
+    box = Box(
+        uid=uid,
+        place=(folder, home),
+        connection_file=os.path.join(home, "kernel.json"),
+        hide=tuple(job.get("hide", [])),
+        limits=dict(job.get("limits", {})),
+        groups=tuple(groups) if groups else None,
+        boxed=boxed,
+        seccomp=boxed and syscalls.available(),
+    )
     _write_state(job.get("state"))
     nb = nbformat.v4.new_notebook()
     nb.cells = [nbformat.v4.new_code_cell(s) for s in sources]
@@ -167,26 +168,18 @@ def _execute(job, limits, sources, result):
     # descriptors (its I/O threads' event fds) that the default shared one never gives back.
     context = zmq.asyncio.Context()
     km = _box_manager_class()(kernel_name="python3", context=context)
-    km.connection_file = os.path.join(home, "kernel.json")
-    warm = zygote and WarmStart()
-    box_fd, filter_fd, pass_fds, stdin = None, None, (), subprocess.DEVNULL
-    if boxed:
-        filter_fd = syscalls.bpf_pipe() if filtered else None
-        words = sandbox.box_command(uid, (folder, home), job.get("hide", []), filter_fd)
-        km.box, box_fd = sandbox.options_through_pipe(warm.box_words(words) if warm else words)
-        pass_fds = tuple(fd for fd in (box_fd, filter_fd, *(warm.pass_fds if warm else ())) if fd is not None)
-    if warm:
-        km.command, stdin = holder_command(warm.ready_w), warm.hold_r
-        request = {
-            "uid": uid,
-            "folder": home,
-            "connection_file": km.connection_file,
-            "limits": job.get("limits", {}),
-            "groups": groups,
-            "seccomp": filtered,
-        }
-        km.after_launch = lambda: warm.launched(zygote, request)
-        km.kernel_gone = warm.kernel_gone
+    km.connection_file = box.connection_file
+    launch = km.launch = current_starter().start(box)
+    result["sandbox"] = {
+        **sandbox.capabilities(),
+        "own_user": uid is not None,
+        "namespaces": boxed,
+        "warm": launch.warm,
+        "groups": groups is not None,
+        "seccomp": box.seccomp,
+        "folder_mb": box_limits["folder_mb"] if os.path.ismount(folder) else None,
+        "uid": uid,  # whose processes and keys were this kernel's (an instructor's audit, the tests)
+    }
     if boxed:  # no network in the box: talk over Unix sockets in its folder
         km.transport = "ipc"
         km.ip = os.path.join(home, "ipc")
@@ -224,13 +217,12 @@ def _execute(job, limits, sources, result):
             cwd=home,
             env=sandbox.kernel_env(home),
             cleanup_kc=True,
-            stdin=stdin,
+            stdin=launch.stdin,
             stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL,
-            pass_fds=pass_fds,
-            preexec_fn=sandbox.preexec(uid, job.get("limits", {}), km.connection_file, groups),
+            pass_fds=launch.pass_fds,
+            preexec_fn=launch.preexec,
         ):
-            box_fd, filter_fd = _close(box_fd), _close(filter_fd)
             _ACTIVE["pgid"] = km.provisioner.pgid if km.provisioner else None
             _write_state(job.get("state"))
             guard.start()
@@ -263,11 +255,8 @@ def _execute(job, limits, sources, result):
             result["status"] = Status.KERNEL_FAILED
             result["message"] = f"{type(err).__name__}: {str(err)[:200]}"
     finally:
-        _close(box_fd)
-        _close(filter_fd)
         km.unpin_sockets()
-        if warm:
-            warm.close()
+        launch.close()
         stop.set()
         _end_active()
         context.destroy(linger=0)
@@ -278,11 +267,6 @@ def _execute(job, limits, sources, result):
             result["status"], result["message"] = Status.NO_ANSWERS, problem
     result["timings"]["total"] = round(time.monotonic() - started, 3)
     return result
-
-
-def _close(fd):
-    if fd is not None:
-        os.close(fd)
 
 
 def first_line(source):
@@ -330,31 +314,20 @@ def _box_manager_class():
     from jupyter_client.manager import AsyncKernelManager
 
     class BoxManager(AsyncKernelManager):
-        """A kernel manager that starts :mod:`dynlib.grading.kernel` (ipykernel without its
-        debugger and history) with ``box`` (the ``bwrap`` words) before its command.
+        """A kernel manager that runs its :class:`dynlib.grading.starter.Launch`: the command,
+        then the starter's step once it runs (the zygote's fork into the box), and whose test
+        of "alive" asks the starter too (a forked kernel is not the process it started)."""
 
-        In the box's PID namespace the kernel's parent is the box's init, never the runner,
-        so ipykernel's watch on its parent (which would end it at once) is turned off:
-        ``bwrap --die-with-parent`` does that job.
-        """
-
-        box = []
-        command = None  # the box's command when the zygote starts the kernel: its holder
-        after_launch = None  # then called once bwrap runs
-        kernel_gone = None  # then a test of the kernel's own end (its holder may be stopped)
+        launch = None
         socket_owner = None  # boxed: the sandbox uid that must own the kernel's ipc sockets
         socket_fds = None
 
         def format_kernel_cmd(self, extra_arguments=None):
-            if self.command:
-                return [*self.box, *self.command]
-            command = [sys.executable, "-m", "dynlib.grading.kernel", "-f", self.connection_file]
-            return [*self.box, *command, "--IPKernelApp.parent_handle=0"] if self.box else command
+            return list(self.launch.command)
 
         async def _async_launch_kernel(self, kernel_cmd, **kw):
             await super()._async_launch_kernel(kernel_cmd, **kw)
-            if self.after_launch:
-                self.after_launch()
+            self.launch.launched()
             if self.socket_owner is not None:
                 await self._pin_sockets()
 
@@ -401,7 +374,7 @@ def _box_manager_class():
             return kc
 
         async def _async_is_alive(self):
-            if self.kernel_gone is not None and self.kernel_gone():
+            if self.launch.gone is not None and self.launch.gone():
                 return False
             return await super()._async_is_alive()
 
@@ -410,26 +383,27 @@ def _box_manager_class():
     return BoxManager
 
 
-_ZYGOTE = []
+_STARTER: list[KernelStarter] = []
 
 
-def _zygote():
-    """This runner's zygote (started at its first boxed kernel, again if it died), or None when
-    it cannot start: kernels are then started by exec, as without it."""
-    if _ZYGOTE and _ZYGOTE[0].alive():
-        return _ZYGOTE[0]
-    _ZYGOTE.clear()
-    try:
-        _ZYGOTE.append(Zygote())
-    except (ZygoteError, OSError):
-        return None
-    return _ZYGOTE[0]
+def use_starter(name: str) -> None:
+    """Start this runner's kernels the way ``name`` says (:mod:`dynlib.grading.starter`), from
+    now on; the starter used so far is closed."""
+    close_starter()
+    _STARTER.append(starter(name))
 
 
-def stop_zygote():
-    """End this runner's zygote, if it has one (the next boxed kernel starts a new one)."""
-    while _ZYGOTE:
-        _ZYGOTE.pop().close()
+def current_starter() -> KernelStarter:
+    """This runner's starter (the zygote's way unless :func:`use_starter` said otherwise)."""
+    if not _STARTER:
+        _STARTER.append(starter(ZYGOTE))
+    return _STARTER[0]
+
+
+def close_starter() -> None:
+    """End what this runner's starter keeps (its zygote); the next kernel starts a new one."""
+    while _STARTER:
+        _STARTER.pop().close()
 
 
 # The kernel being run now ({"uid", "folder", "pgid"}), so that a SIGTERM to the runner, or a
@@ -522,20 +496,26 @@ def _read_payload(cell, mime, limits):
 _JOBS = [0]
 
 
-def run_job_file(path):
-    """Run the job in the JSON file ``path``; write its result atomically to ``job["out"]``.
-
-    The result also says which runner ran it, its how-manieth job that was, and how many file
+def run_job(job: dict) -> dict:
+    """:func:`run`, and which runner ran it, its how-manieth job that was, and how many file
     descriptors the runner holds after it (a number that must not grow from job to job)."""
-    with open(path, encoding="utf-8") as handle:
-        job = json.load(handle)
     result = run(job)
     _JOBS[0] += 1
     result["runner"] = {"pid": os.getpid(), "job": _JOBS[0], "open_files": len(os.listdir("/proc/self/fd"))}
-    tmp = job["out"] + ".tmp"
-    with open(tmp, "w", encoding="utf-8") as handle:
-        json.dump(result, handle)
-    os.replace(tmp, job["out"])
+    return result
+
+
+def serve(connection: multiprocessing.connection.Connection) -> None:
+    """Answer each job message on ``connection`` with its result message, until the other end
+    closes. The connection never shares a stream with anything a kernel can write to, and no
+    kernel holds it (Popen closes every descriptor it is not given)."""
+    while True:
+        try:
+            job = json.loads(connection.recv_bytes())
+        except (EOFError, OSError):
+            return
+        # ensure_ascii: a lone surrogate a kernel sent travels as its escape
+        connection.send_bytes(json.dumps(run_job(job)).encode("ascii"))
 
 
 def _on_sigterm(signum, frame):
@@ -543,12 +523,12 @@ def _on_sigterm(signum, frame):
     os._exit(128 + signum)
 
 
-def main(argv=None):
-    """``runner JOB.json`` runs one job; ``runner --serve FD`` runs one job per line of stdin
-    (a job file's path), answering ``done <path>`` on file descriptor FD after each, until
-    stdin closes. The replies never share a stream with anything a kernel can write to.
+def main(argv: list[str] | None = None) -> int:
+    """``runner --serve FD [--start NAME]``: serve jobs on the connection FD (:func:`serve`).
     SIGTERM ends the kernel being run, removes its folder, and exits."""
     argv = sys.argv[1:] if argv is None else argv
+    if len(argv) not in (2, 4) or argv[0] != "--serve" or not argv[1].isdigit() or argv[2:3] not in ([], ["--start"]):
+        raise ValueError(f"argv: expected --serve FD [--start exec|zygote], got {argv}")
     cap = DEFAULTS["runner_memory_mb"] * 2**20
     resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
     if os.geteuid() == 0:
@@ -556,13 +536,13 @@ def main(argv=None):
 
         sandbox.private_mounts()  # the kernels' tmpfs folders then end with this runner, even killed
     signal.signal(signal.SIGTERM, _on_sigterm)
-    if argv[:1] != ["--serve"]:
-        run_job_file(argv[0])
-        return 0
-    reply = int(argv[1])
-    for line in sys.stdin:
-        run_job_file(line.strip())
-        os.write(reply, f"done {line.strip()}\n".encode())
+    use_starter(argv[3] if len(argv) == 4 else ZYGOTE)
+    fd = int(argv[1])
+    os.set_inheritable(fd, False)
+    try:
+        serve(multiprocessing.connection.Connection(fd))
+    finally:
+        close_starter()
     return 0
 
 

@@ -39,7 +39,7 @@ import subprocess
 import sys
 import tempfile
 
-from . import cgroup
+from . import cgroup, privileges
 from .budget import BOX, Limits
 
 DEFAULTS = Limits().part(BOX)
@@ -79,7 +79,7 @@ _support = {}
 def capabilities():
     """What this machine lets the sandbox do: {"own_user", "namespaces", "bwrap"}.
 
-    ``namespaces`` (the ``bwrap`` box) needs root, ``bwrap`` and ``setpriv`` on the PATH,
+    ``namespaces`` (the ``bwrap`` box) needs root and ``bwrap`` on the PATH,
     and a kernel that allows namespaces (some containers do not): a trial box is started
     once to find out. Without namespaces the kernel can run as its own user only if that
     user can reach the Python installation (pyenv under root's 0700 home cannot be
@@ -87,7 +87,7 @@ def capabilities():
     """
     if not _support:
         tool = shutil.which("bwrap")
-        namespaces = os.geteuid() == 0 and tool is not None and shutil.which("setpriv") is not None
+        namespaces = os.geteuid() == 0 and tool is not None
         if namespaces:
             trial = [
                 tool,
@@ -169,18 +169,85 @@ def pick_uid() -> int | None:
             continue
         except KeyError:
             pass
-        fd = os.open(os.path.join(folder, str(uid)), os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW | os.O_CLOEXEC, 0o600)
-        try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            os.close(fd)
+        fd = claim(folder, uid)
+        if fd is None:
             continue
         if any(_owner(pid) == uid for pid in os.listdir("/proc")):  # started while we looked
-            os.close(fd)
+            _unclaim(folder, uid, fd)
             continue
         _claims[uid] = fd
         return uid
     return None
+
+
+def claim(folder: str, uid: int) -> int | None:
+    """The descriptor of ``uid``'s claim file in ``folder``, locked (``flock``) by us, or None
+    when another holds it.
+
+    The file is created when missing and removed by its holder (:func:`release_uid`) before it
+    lets go of the lock, so a claim is only good if the name still leads to the very file we
+    locked: a process that opened the file just before its holder removed it, and locked it
+    just after, holds a lock on a file no one else can see, while a third may claim the id by
+    a new file of that name. Such a lock is dropped and the claim tried again.
+
+    >>> folder = tempfile.mkdtemp()
+    >>> fd = claim(folder, 61000)
+    >>> claim(folder, 61000) is None  # held
+    True
+    >>> _unclaim(folder, 61000, fd)
+    >>> os.listdir(folder)  # released: no file left behind
+    []
+    >>> os.rmdir(folder)
+    """
+    path = os.path.join(folder, str(uid))
+    while True:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW | os.O_CLOEXEC, 0o600)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(fd)
+            return None
+        if _names(path, fd):
+            return fd
+        os.close(fd)  # a removed claim file: its name may already be someone else's, try again
+
+
+def _names(path, fd):
+    try:
+        there = os.stat(path, follow_symlinks=False)
+    except FileNotFoundError:
+        return False
+    here = os.fstat(fd)
+    return (there.st_dev, there.st_ino) == (here.st_dev, here.st_ino)
+
+
+def _unclaim(folder, uid, fd):
+    """Remove ``uid``'s claim file, then let go of its lock (in that order: see :func:`claim`)."""
+    try:
+        os.remove(os.path.join(folder, str(uid)))
+    except FileNotFoundError:
+        pass
+    os.close(fd)
+
+
+def sweep_claims() -> int:
+    """Remove the claim files no one holds (a runner killed by SIGKILL lets go of its locks but
+    leaves the files); return how many. Never raises."""
+    try:
+        folder = _claims_folder()
+        names = [n for n in os.listdir(folder) if n.isdigit()]
+    except OSError:
+        return 0
+    removed = 0
+    for uid in {int(n) for n in names} - set(_claims):
+        try:
+            fd = claim(folder, uid)
+        except OSError:
+            continue
+        if fd is not None:
+            _unclaim(folder, uid, fd)
+            removed += 1
+    return removed
 
 
 def _owner(pid):
@@ -191,10 +258,11 @@ def _owner(pid):
 
 
 def release_uid(uid: int | None) -> None:
-    """End this runner's claim on ``uid`` (after every process of it has ended)."""
+    """End this runner's claim on ``uid`` (after every process of it has ended), removing its
+    claim file."""
     fd = _claims.pop(uid, None)
     if fd is not None:
-        os.close(fd)
+        _unclaim(_claims_folder(), uid, fd)
 
 
 def make_folder(uid: int | None, boxed: bool = False, limits: dict | None = None) -> tuple[str, str]:
@@ -329,7 +397,8 @@ def needed_paths(folder):
 
 
 def box_command(uid: int, place: tuple[str, str], hide=(), seccomp_fd: int | None = None) -> list[str]:
-    """The ``bwrap`` + ``setpriv`` words put before the kernel's command line.
+    """The ``bwrap`` words, then :func:`dynlib.grading.privileges.command`'s, put before the
+    kernel's command line.
 
     ``place`` is :func:`make_folder`'s pair (F, F/home). Mounts are made in order, a later one
     over an earlier one: system folders read-only, the scratch folders (F's own), the needed
@@ -337,8 +406,8 @@ def box_command(uid: int, place: tuple[str, str], hide=(), seccomp_fd: int | Non
     (the others are not in the box at all, so their names are not either), then the needed
     paths that lie inside a hidden folder once more. ``seccomp_fd`` (a pipe holding
     :func:`dynlib.grading.syscalls.bpf`) makes ``bwrap`` install the system call filter.
-    ``setpriv`` then drops to ``uid`` with no groups, no capabilities and no way to regain
-    privileges.
+    :mod:`dynlib.grading.privileges` then drops to ``uid`` with no groups, no capabilities and
+    no way to regain privileges, and runs what follows the words as that user.
     """
     folder, home = place
     words = [
@@ -390,14 +459,7 @@ def box_command(uid: int, place: tuple[str, str], hide=(), seccomp_fd: int | Non
         "--chdir",
         own,
         "--",
-        shutil.which("setpriv") or "setpriv",
-        f"--reuid={uid}",
-        f"--regid={uid}",
-        "--clear-groups",
-        "--no-new-privs",
-        "--inh-caps=-all",
-        "--bounding-set=-all",
-        "--",
+        *privileges.command(uid),
     ]
     return words
 
@@ -500,9 +562,11 @@ def apply_limits(uid, limits):
         resource.setrlimit(which, (value, value))
 
 
-def preexec(uid, limits, connection_file, groups=None):
+def preexec(uid: int | None, limits: dict, connection_file: str, groups: list[str] | None = None):
     """The function Popen runs in the kernel's process (or its ``bwrap``) just before exec:
-    join the box's control groups, a new empty session keyring, and apply the limits."""
+    join the box's control groups, a new empty session keyring, apply the limits, and hand the
+    connection file to ``uid``. (Who the process then becomes is the command's business: it
+    starts with :func:`dynlib.grading.privileges.command` whenever ``uid`` is set.)"""
 
     def apply():
         cgroup.join(groups)
@@ -510,10 +574,6 @@ def preexec(uid, limits, connection_file, groups=None):
         apply_limits(uid, limits)
         if uid is not None:
             os.chown(connection_file, uid, uid)
-            if not capabilities()["namespaces"]:  # else setpriv, inside the box, drops to uid
-                os.setgroups([])
-                os.setgid(uid)
-                os.setuid(uid)
 
     return apply
 

@@ -9,7 +9,8 @@ a fork of it, so it starts with them in memory. The box is still made by ``bwrap
 for a kernel started by exec (:func:`dynlib.grading.sandbox.box_command`); only the last
 step differs. For one submission:
 
-1. The runner starts ``bwrap`` with :data:`HOLDER` (run by ``setpriv`` as the sandbox user)
+1. The runner starts ``bwrap`` with :data:`HOLDER` (run as the sandbox user by
+   :mod:`dynlib.grading.privileges`)
    as the box's command, in place of the kernel. ``bwrap`` reports the box's first process
    (``--info-fd``); once the box is made, the holder reports the box's namespaces, then waits
    for the kernel's PID on its stdin and lives exactly as long as the kernel, so that the box,
@@ -21,7 +22,8 @@ step differs. For one submission:
    the box's PID namespace, and waits for it.
 3. The kernel (:func:`_become_kernel`) puts /dev/null on its standard streams, closes every
    other file descriptor, applies the limits, drops to the sandbox user with no groups, no
-   capabilities (bounding, ambient and inheritable sets empty) and no way to gain privileges,
+   capabilities (bounding, ambient and inheritable sets empty) and no way to gain privileges
+   (:func:`dynlib.grading.privileges.drop_privileges`, as every sandboxed process does),
    checks in /proc/self/status that it has, takes the kernel's scrubbed environment and
    folder, and starts ipykernel as :mod:`dynlib.grading.kernel` does.
 
@@ -40,6 +42,8 @@ import subprocess
 import sys
 import tempfile
 import threading
+
+from .privileges import drop_privileges
 
 # What every kernel of a grading run imports: the kernel itself, and the exercises' first cell,
 # whose `sp.init_printing()` imports IPython's terminal shell (to ask whether it runs in one).
@@ -83,8 +87,7 @@ select.select([kernel], [], [])
 """
 TIMEOUT = 30  # seconds for each step of a start: the box's report, the kernel's PID
 
-_PR_SET_PDEATHSIG, _PR_SET_DUMPABLE, _PR_CAPBSET_DROP, _PR_SET_NO_NEW_PRIVS = 1, 4, 24, 38
-_PR_CAP_AMBIENT, _PR_CAP_AMBIENT_CLEAR_ALL = 47, 4
+_PR_SET_PDEATHSIG = 1
 _libc = ctypes.CDLL(None, use_errno=True)
 
 
@@ -403,7 +406,7 @@ def _become_kernel(request, report_fd):
         if not sandbox.new_session_keyring():
             raise PermissionError("the kernel could not leave the zygote's keyring")
         sandbox.apply_limits(uid, request.get("limits", {}))
-        drop_privileges(uid)
+        drop_privileges(uid)  # the one routine every sandboxed process drops by
         if request.get("seccomp"):
             from . import syscalls
 
@@ -433,29 +436,6 @@ def fresh_random_state() -> None:
         sys.modules["sympy.core.random"].seed()
     if "numpy.random" in sys.modules:
         sys.modules["numpy.random"].seed()
-
-
-def drop_privileges(uid):
-    """Become ``uid`` (also as group, no supplementary groups) with no capabilities in any
-    set and ``no_new_privs``, as ``setpriv --reuid --regid --clear-groups --no-new-privs
-    --inh-caps=-all --bounding-set=-all`` does; then check /proc/self/status, else raise."""
-    _call("prctl", _PR_SET_NO_NEW_PRIVS, 1, 0, 0, 0)
-    with open("/proc/sys/kernel/cap_last_cap", encoding="ascii") as handle:
-        last = int(handle.read())
-    for cap in range(last + 1):
-        _call("prctl", _PR_CAPBSET_DROP, cap, 0, 0, 0)
-    _call("prctl", _PR_CAP_AMBIENT, _PR_CAP_AMBIENT_CLEAR_ALL, 0, 0, 0)
-    os.setgroups([])
-    os.setresgid(uid, uid, uid)
-    os.setresuid(uid, uid, uid)
-    # A change of user leaves a process undumpable, which would make its own /proc entries
-    # root's; an exec'd kernel is dumpable, and this one holds nothing the user may not read.
-    _call("prctl", _PR_SET_DUMPABLE, 1, 0, 0, 0)
-    status = dict(line.split(":", 1) for line in open("/proc/self/status", encoding="ascii") if ":" in line)
-    ids = [int(x) for x in status["Uid"].split() + status["Gid"].split()]
-    caps = [int(status[name], 16) for name in ("CapInh", "CapPrm", "CapEff", "CapBnd", "CapAmb")]
-    if ids != [uid] * 8 or status["Groups"].split() or any(caps) or status["NoNewPrivs"].strip() != "1":
-        raise PermissionError("the kernel could not drop its privileges")
 
 
 if __name__ == "__main__":
