@@ -253,7 +253,11 @@ def test_the_box_held_its_totals(graded):
 def test_nothing_is_left_behind(graded, sandbox_processes_left, batch_uids):
     uids = batch_uids(graded["results"])
     assert not sandbox_processes_left(uids)
-    folders = {n for n in os.listdir(tempfile.gettempdir()) if n.startswith(FOLDER_PREFIX)}
+    for _ in range(50):  # another batch on this machine (pytest -n 2, another checkout) has folders in flight
+        folders = {n for n in os.listdir(tempfile.gettempdir()) if n.startswith(FOLDER_PREFIX)}
+        if not folders - graded["folders_before"]:
+            break
+        time.sleep(0.2)
     assert not folders - graded["folders_before"]
     for top, _, files in os.walk(graded["out"]):
         assert not [f for f in files if f.endswith(".tmp")], top

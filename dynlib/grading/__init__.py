@@ -8,6 +8,7 @@ What students run (dynlib's base dependencies only):
   validates, evaluates and rebuilds that untrusted data
 - :mod:`~dynlib.grading.spec`      the spec's schema as frozen dataclasses; per-student parameters;
   :mod:`~dynlib.grading.domain` what a symbol's domain means, in one place
+- :mod:`~dynlib.grading.i18n`      the student's language, and the grader's sentences in it (gettext)
 
 The judging side (typed values, pure functions):
 
@@ -21,6 +22,11 @@ The instructor's side (the ``grading`` extra):
 
 - :mod:`~dynlib.grading.build`     sources -> student notebooks + grading key
 - :mod:`~dynlib.grading.runner`    runs a submission in a sandboxed kernel, collects answers as data
+- :mod:`~dynlib.grading.starter`   how a kernel starts (by exec or from the
+  :mod:`~dynlib.grading.zygote`), one interface chosen once per batch, in the box of
+  :mod:`~dynlib.grading.sandbox` (with :mod:`~dynlib.grading.cgroup` and
+  :mod:`~dynlib.grading.syscalls`); :mod:`~dynlib.grading.privileges` the one privilege drop;
+  :mod:`~dynlib.grading.kernel` the kernel itself
 - :mod:`~dynlib.grading.limits`    runs the judge killably, one forked process per question
 - :mod:`~dynlib.grading.batch`     grades a folder; :mod:`~dynlib.grading.results` writes what it found
 - :mod:`~dynlib.grading.cli`       the ``dynlib-grade`` command
