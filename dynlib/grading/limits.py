@@ -17,9 +17,9 @@ requires proof); no verdict at all scores 0 with status ``timeout``.
 """
 
 import json
+import multiprocessing
 import os
 import resource
-import select
 import signal
 import time
 
@@ -32,24 +32,19 @@ from .verdict import Verdict
 DEFAULTS = Limits().part(JUDGE)
 
 
-def run_limited(generator, args, first_seconds, then_seconds, memory_mb=4096):
-    """Run ``generator(*args)`` in a forked child; return (items received, timed_out)."""
-    read_fd, write_fd = os.pipe()
+def run_limited(generator, args, first_seconds: float, then_seconds: float, memory_mb: int = 4096):
+    """Run ``generator(*args)`` in a child forked by :func:`os.fork` (the grading process as it
+    is: nothing pickled), its items sent back as JSON messages on a :mod:`multiprocessing` pipe;
+    return (items received, timed_out). The child is killed once ``first_seconds`` pass without
+    a first item, or ``then_seconds`` without a next one, or when it has sent all. (A
+    :class:`multiprocessing.Process` would do the same at about 10 ms more a question.)"""
+    receive, send = multiprocessing.Pipe(duplex=False)
     pid = os.fork()
-    if pid == 0:  # child: never return into the caller's code
-        os.close(read_fd)
-        code = 0
-        try:
-            limit = memory_mb * 2**20
-            resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
-            for item in generator(*args):
-                _write_all(write_fd, (json.dumps(item) + "\n").encode())
-        except BaseException as err:  # report any failure as data; the parent decides
-            _write_all(write_fd, (json.dumps({"__error__": f"{type(err).__name__}"}) + "\n").encode())
-            code = 1
-        os._exit(code)
-    os.close(write_fd)
-    items, buffer, timed_out = [], b"", False
+    if pid == 0:
+        receive.close()
+        _produce(send, generator, args, memory_mb)  # never returns
+    send.close()
+    items, timed_out = [], False
     deadline = time.monotonic() + first_seconds
     try:
         while True:
@@ -57,19 +52,15 @@ def run_limited(generator, args, first_seconds, then_seconds, memory_mb=4096):
             if left <= 0:
                 timed_out = True
                 break
-            ready, _, _ = select.select([read_fd], [], [], left)
-            if not ready:
+            if not receive.poll(left):
                 continue
-            chunk = os.read(read_fd, 65536)
-            if not chunk:
+            try:
+                items.append(json.loads(receive.recv_bytes()))
+            except EOFError:
                 break
-            buffer += chunk
-            while b"\n" in buffer:
-                line, buffer = buffer.split(b"\n", 1)
-                items.append(json.loads(line))
-                deadline = time.monotonic() + then_seconds
+            deadline = time.monotonic() + then_seconds
     finally:
-        os.close(read_fd)
+        receive.close()
         try:
             os.kill(pid, signal.SIGKILL)
         except ProcessLookupError:
@@ -78,9 +69,22 @@ def run_limited(generator, args, first_seconds, then_seconds, memory_mb=4096):
     return items, timed_out
 
 
-def _write_all(fd, data):
-    while data:
-        data = data[os.write(fd, data) :]
+def _produce(send, generator, args, memory_mb):
+    """The child's work: send each item, or a failure as data (the parent decides), then exit
+    at once (never return into the caller's code, nor run its clean-up)."""
+    code = 0
+    try:
+        limit = memory_mb * 2**20
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+        for item in generator(*args):
+            send.send_bytes(json.dumps(item).encode())
+    except BaseException as err:  # noqa: BLE001 - report any failure as data
+        code = 1
+        try:
+            send.send_bytes(json.dumps({"__error__": f"{type(err).__name__}"}).encode())
+        except BaseException:  # noqa: BLE001 - e.g. no memory left even for that
+            pass
+    os._exit(code)
 
 
 def judge_submission(key, payload, student_id, seed, probes, limits=None):
