@@ -13,6 +13,7 @@ import yaml
 from dynlib.grading import batch, limits
 from dynlib.grading.build import answer_notebook, build_key, student_notebook, write_private
 from dynlib.grading.cli import main
+from dynlib.grading.sandbox import capabilities
 from dynlib.grading.spec import parse_spec
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -56,6 +57,15 @@ def test_result_records_scores_versions_hash_and_seed(setup):
     assert set(alice["params"]) == {"l_mine"}
     bob = result(setup, "bob")  # a student folder with any notebook name inside
     assert bob["questions"][0]["points"] == 1 and bob["score"] == 1
+
+
+@pytest.mark.skipif(not capabilities()["namespaces"], reason="kernels are forked from a zygote only in a box")
+def test_a_batch_of_two_starts_its_kernels_by_exec(setup):
+    """Two submissions on two runners: a zygote would cost each runner more CPU than it saves
+    (starter.choose), so both kernels are new interpreters, each with a hash seed of its own."""
+    for student in ("alice", "bob"):
+        box = result(setup, student)["sandbox"]
+        assert box["namespaces"] is True and box["warm"] is False, box
 
 
 def sp_version():

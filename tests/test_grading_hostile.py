@@ -248,6 +248,7 @@ def test_the_box_held_its_totals(graded):
     for name in ("honest_a", "plain_wrong"):
         box = graded["results"][name]["sandbox"]
         assert box["seccomp"] and box["folder_mb"] == 64 and box["groups"] == (trial is not None), box
+        assert box["warm"] is True, box  # a class on two runners: kernels forked from each one's zygote
 
 
 def test_nothing_is_left_behind(graded, sandbox_processes_left, batch_uids):

@@ -100,8 +100,17 @@ def file_hash(path):
 
 class Batch:
     def __init__(
-        self, key_path, submissions, out, jobs=2, limits=None, seed=None, log=print, language=None, start=None
-    ):
+        self,
+        key_path: str,
+        submissions: str,
+        out: str,
+        jobs: int = 2,
+        limits: dict | None = None,
+        seed: int | None = None,
+        log=print,
+        language: str | None = None,
+        start: str | None = None,
+    ) -> None:
         with open(key_path, encoding="utf-8") as handle:
             self.key = json.load(handle)
         self.key_path = os.path.abspath(key_path)
@@ -225,7 +234,7 @@ class Batch:
     def report(result):
         return printable(f"{result['student']}: {result['score']}/{result['max_score']} ({result['status']})")
 
-    def finish_safely(self, student, path, job, probes, run=None):
+    def finish_safely(self, student: str, path: str, job: dict | None, probes: dict, run: dict | None = None) -> dict:
         """:meth:`finish`, and when that fails (nothing a submission sends may stop the batch),
         the student's result with status ``not graded`` naming the student and the failure."""
         try:
@@ -249,7 +258,7 @@ class Batch:
                     "timings": {},
                 }
 
-    def sweep(self):
+    def sweep(self) -> None:
         """End and remove what runners killed earlier left behind (their state files say what,
         and sandbox user ids' claim files no one holds), and drop stale job files (of graders
         before 1.0.0's connection); results are never touched. Never raises: what cannot be

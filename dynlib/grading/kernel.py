@@ -11,8 +11,9 @@ quarter of the CPU time a kernel takes to start, on every submission:
   is not installed; a submission that imports ``debugpy`` gets an ``ImportError``;
 - the command history: IPython's SQLite history file is not created.
 
-Student code sees no other difference. The runner starts this module in place of
-``ipykernel_launcher`` (:mod:`dynlib.grading.runner`).
+Student code sees no other difference. A kernel started by exec runs this module in place of
+``ipykernel_launcher``, and one forked from the zygote calls :func:`main`
+(:mod:`dynlib.grading.starter`).
 """
 
 import sys
