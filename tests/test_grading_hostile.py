@@ -254,16 +254,21 @@ def test_the_box_held_its_totals(graded):
 def test_nothing_is_left_behind(graded, sandbox_processes_left, batch_uids):
     uids = batch_uids(graded["results"])
     assert not sandbox_processes_left(uids)
-    for _ in range(50):  # another batch on this machine (pytest -n 2, another checkout) has folders in flight
-        folders = {n for n in os.listdir(tempfile.gettempdir()) if n.startswith(FOLDER_PREFIX)}
-        if not folders - graded["folders_before"]:
+    # Another batch on this machine (pytest -n 2, another checkout) has kernels' folders in flight,
+    # each for a few seconds: a folder left behind is one that is there in every look for 10 s.
+    left = {n for n in os.listdir(tempfile.gettempdir()) if n.startswith(FOLDER_PREFIX)} - graded["folders_before"]
+    for _ in range(50):
+        if not left:
             break
         time.sleep(0.2)
-    assert not folders - graded["folders_before"]
+        left &= set(os.listdir(tempfile.gettempdir()))
+    assert not left
     for top, _, files in os.walk(graded["out"]):
         assert not [f for f in files if f.endswith(".tmp")], top
     assert not [f for f in os.listdir(graded["subs"]) if not f.endswith(".ipynb")]
     assert not _leftover_groups(uids)
+    claims = "/run/dynlib-grade-uids"  # each uid's claim file goes with its claim
+    assert not [u for u in uids if os.path.exists(os.path.join(claims, str(u)))]
     more = {u: n for u, n in _sandbox_keys().items() if u in uids and n > graded["keys_before"].get(u, 0)}
     assert not more  # no kernel made a key, nor a keyring
 
