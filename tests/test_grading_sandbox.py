@@ -58,10 +58,11 @@ for _fd in os.listdir("/proc/self/fd"):
         _links.append(os.readlink("/proc/self/fd/" + _fd))
     except OSError:  # the listing's own descriptor, closed by now
         pass
-# (ipykernel puts pipes of its own on 1 and 2, to capture what is written there)
+# (ipykernel puts pipes of its own on 1 and 2, to capture what is written there; its sockets are its own)
 stdin_null = int(os.readlink("/proc/self/fd/0") == "/dev/null")
 import sympy as _sp
-pipes = _sp.Symbol(" ".join(link[6:-1] for link in _links if link.startswith("pipe:")) or "none")
+_held = [link.split("[")[1][:-1] for link in _links if link.startswith(("pipe:", "socket:"))]
+pipes = _sp.Symbol(" ".join(_held) or "none")
 """
 BOX_NAMES = ["scratch_private", "processes", "sees_solutions", "unprivileged", "environ_clean", "stdin_null"]
 
@@ -83,9 +84,7 @@ def run_probe(folder, box=False, keep_starter=False):
     try:
         result = runner.run(job)
         zygote = getattr(runner.current_starter(), "zygote", None)
-        zygote_pipes = (
-            {str(os.fstat(f.fileno()).st_ino) for f in (zygote.proc.stdin, zygote.proc.stdout)} if zygote else set()
-        )
+        zygote_pipes = {str(inode) for inode in zygote.inodes} if zygote else set()
     finally:
         del os.environ["DYNLIB_TEST_SECRET"]
     assert result["status"] == "ok", result

@@ -1,6 +1,6 @@
 """Start each boxed kernel by forking a process that has already imported what kernels import.
 
-    python -P -m dynlib.grading.zygote      (one JSON request a line on stdin, one reply a line on stdout)
+    python -P -m dynlib.grading.zygote FD   (one JSON request a message, one reply a message, on FD)
 
 A kernel spends about a second of CPU importing ipykernel, SymPy, NumPy and dynlib before
 it runs a student's first line, and a quarter of a second printing its first SymPy answer.
@@ -35,6 +35,7 @@ PID and namespaces, the sandbox user id, the kernel's folder and connection file
 
 import ctypes
 import json
+import multiprocessing.connection
 import os
 import select
 import signal
@@ -148,32 +149,41 @@ class Zygote:
         # -> 3, the kernel's PID in the box
     """
 
-    def __init__(self):
+    def __init__(self) -> None:
         from .sandbox import kernel_env
 
-        self.proc = subprocess.Popen(
-            [sys.executable, "-P", "-m", "dynlib.grading.zygote"],
-            stdin=subprocess.PIPE,
-            stdout=subprocess.PIPE,
-            stderr=subprocess.DEVNULL,
-            env=kernel_env(tempfile.gettempdir()),
-            cwd="/",
-        )
+        self.conn, theirs = multiprocessing.connection.Pipe()  # a socket pair: the runner's end, the zygote's
+        # both ends' inodes, which no kernel may hold (what tests/test_grading_sandbox.py looks for)
+        self.inodes = {os.fstat(end.fileno()).st_ino for end in (self.conn, theirs)}
+        try:
+            self.proc = subprocess.Popen(
+                [sys.executable, "-P", "-m", "dynlib.grading.zygote", str(theirs.fileno())],
+                stdin=subprocess.DEVNULL,
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+                pass_fds=(theirs.fileno(),),
+                env=kernel_env(tempfile.gettempdir()),
+                cwd="/",
+            )
+        except BaseException:
+            self.conn.close()
+            raise
+        finally:
+            theirs.close()
         hello = self._reply(timeout=120)
         here = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
         if hello.get("dynlib") != here:
             self.close()
             raise ZygoteError(f"the zygote imported dynlib from {hello.get('dynlib')}, not {here}")
 
-    def alive(self):
+    def alive(self) -> bool:
         return self.proc.poll() is None
 
-    def start_kernel(self, request):
+    def start_kernel(self, request: dict) -> tuple[int, int]:
         """Ask for a kernel in the box described by ``request``; return its PID in the box and
         on the machine."""
         try:
-            self.proc.stdin.write((json.dumps(request) + "\n").encode())
-            self.proc.stdin.flush()
+            self.conn.send_bytes(json.dumps(request).encode("ascii"))
         except OSError:
             raise ZygoteError("the zygote is not running") from None
         reply = self._reply(timeout=TIMEOUT)
@@ -182,26 +192,20 @@ class Zygote:
         return reply["pid"], reply["host_pid"]
 
     def _reply(self, timeout):
-        fd = self.proc.stdout.fileno()
-        if not select.select([fd], [], [], timeout)[0]:
+        if not self.conn.poll(timeout):
             self.close()
             raise ZygoteError("the zygote did not answer in time")
-        line = self.proc.stdout.readline()
         try:
-            return json.loads(line)
-        except ValueError:
+            return json.loads(self.conn.recv_bytes())
+        except (EOFError, OSError, ValueError):
             self.close()
             raise ZygoteError("the zygote ended") from None
 
-    def close(self):
+    def close(self) -> None:
         if self.proc.poll() is None:
             self.proc.kill()
         self.proc.wait()
-        for stream in (self.proc.stdin, self.proc.stdout):
-            try:
-                stream.close()
-            except OSError:
-                pass
+        self.conn.close()
 
 
 class WarmStart:
@@ -256,7 +260,10 @@ class WarmStart:
 
 
 def _serve():
-    """The zygote's loop: preload, say hello, then start one kernel per request line."""
+    """The zygote's loop: preload, say hello, then start one kernel per request message."""
+    fd = int(sys.argv[1])
+    os.set_inheritable(fd, False)
+    _CONN.append(multiprocessing.connection.Connection(fd))
     _call("prctl", _PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)  # the runner gone, so are we
     sys.modules["debugpy"] = None  # as in dynlib.grading.kernel: no debugger in a grading kernel
     for module in PRELOAD:
@@ -273,7 +280,11 @@ def _serve():
 
     root = os.stat("/")
     _say({"dynlib": os.path.dirname(os.path.realpath(dynlib.__file__))})
-    for line in sys.stdin:
+    while True:
+        try:
+            line = _CONN[0].recv_bytes()
+        except EOFError:
+            return 0
         while _reap():
             pass
         try:
@@ -282,7 +293,6 @@ def _serve():
             _say({"pid": pid, "host_pid": host_pid})
         except (ZygoteError, OSError, ValueError, KeyError, TypeError) as err:
             _say({"error": f"{type(err).__name__}: {err}"[:300]})
-    return 0
 
 
 def _warm_printing():
@@ -297,9 +307,11 @@ def _warm_printing():
     sympy.latex(shown)
 
 
+_CONN: list[multiprocessing.connection.Connection] = []  # the zygote's end of its runner's connection
+
+
 def _say(message):
-    sys.stdout.write(json.dumps(message) + "\n")
-    sys.stdout.flush()
+    _CONN[0].send_bytes(json.dumps(message).encode("ascii"))
 
 
 def _reap():
@@ -319,6 +331,7 @@ def _spawn(request, host_root):
         code = 1
         try:
             os.close(read_fd)
+            os.close(_CONN[0].fileno())  # the runner's connection is no business of the box's
             from . import cgroup
 
             cgroup.join(request.get("groups"))  # before the box: its /sys is read-only
