@@ -35,9 +35,9 @@ from . import privileges, sandbox, syscalls
 
 EXEC, ZYGOTE = "exec", "zygote"
 STARTERS = (EXEC, ZYGOTE)
-# A runner's zygote costs about two kernels' worth of CPU to start and saves about 0.8 s of CPU a
-# kernel: it pays for itself from a runner's third kernel.
-ZYGOTE_FROM = 3
+# A runner's zygote costs about 0.9 s of CPU to start and saves about 0.86 s of CPU a kernel
+# (GRADING.md, "How kernels start"): it pays for itself from a runner's second kernel.
+ZYGOTE_FROM = 2
 
 
 @dataclasses.dataclass(frozen=True)
