@@ -260,9 +260,9 @@ class Batch:
 
     def sweep(self) -> None:
         """End and remove what runners killed earlier left behind (their state files say what,
-        and sandbox user ids' claim files no one holds), and drop stale job files (of graders
-        before 1.0.0's connection); results are never touched. Never raises: what cannot be
-        removed now is left for the next sweep, and the batch goes on."""
+        and sandbox user ids' claim files no one holds), and drop the job and result files that
+        graders before the runners' connection left; results are never touched. Never raises:
+        what cannot be removed now is left for the next sweep, and the batch goes on."""
         work = os.path.join(self.out, ".work")
         sweep_claims()
         for name in os.listdir(work):
@@ -376,7 +376,7 @@ class Batch:
 
 
 def _work_name(student):
-    """The name of a student's job files: ASCII whatever the student id is, and one of its own
+    """The name of a student's state file: ASCII whatever the student id is, and one of its own
     for each student.
 
     >>> _work_name("alice")

@@ -225,9 +225,10 @@ def _unclaim(folder, uid, fd):
     """Remove ``uid``'s claim file, then let go of its lock (in that order: see :func:`claim`)."""
     try:
         os.remove(os.path.join(folder, str(uid)))
-    except FileNotFoundError:
-        pass
-    os.close(fd)
+    except OSError:
+        pass  # gone already, or cannot be removed: a file left is harmless (the lock is the claim)
+    finally:
+        os.close(fd)
 
 
 def sweep_claims() -> int:
