@@ -1,6 +1,6 @@
 """Start each boxed kernel by forking a process that has already imported what kernels import.
 
-    python -P -m dynlib.grading.zygote      (one JSON request a line on stdin, one reply a line on stdout)
+    python -P -m dynlib.grading.zygote FD   (one JSON request a message, one reply a message, on FD)
 
 A kernel spends about a second of CPU importing ipykernel, SymPy, NumPy and dynlib before
 it runs a student's first line, and a quarter of a second printing its first SymPy answer.
@@ -9,7 +9,8 @@ a fork of it, so it starts with them in memory. The box is still made by ``bwrap
 for a kernel started by exec (:func:`dynlib.grading.sandbox.box_command`); only the last
 step differs. For one submission:
 
-1. The runner starts ``bwrap`` with :data:`HOLDER` (run by ``setpriv`` as the sandbox user)
+1. The runner starts ``bwrap`` with :data:`HOLDER` (run as the sandbox user by
+   :mod:`dynlib.grading.privileges`)
    as the box's command, in place of the kernel. ``bwrap`` reports the box's first process
    (``--info-fd``); once the box is made, the holder reports the box's namespaces, then waits
    for the kernel's PID on its stdin and lives exactly as long as the kernel, so that the box,
@@ -21,7 +22,8 @@ step differs. For one submission:
    the box's PID namespace, and waits for it.
 3. The kernel (:func:`_become_kernel`) puts /dev/null on its standard streams, closes every
    other file descriptor, applies the limits, drops to the sandbox user with no groups, no
-   capabilities (bounding, ambient and inheritable sets empty) and no way to gain privileges,
+   capabilities (bounding, ambient and inheritable sets empty) and no way to gain privileges
+   (:func:`dynlib.grading.privileges.drop_privileges`, as every sandboxed process does),
    checks in /proc/self/status that it has, takes the kernel's scrubbed environment and
    folder, and starts ipykernel as :mod:`dynlib.grading.kernel` does.
 
@@ -33,6 +35,7 @@ PID and namespaces, the sandbox user id, the kernel's folder and connection file
 
 import ctypes
 import json
+import multiprocessing.connection
 import os
 import select
 import signal
@@ -40,6 +43,8 @@ import subprocess
 import sys
 import tempfile
 import threading
+
+from .privileges import drop_privileges
 
 # What every kernel of a grading run imports: the kernel itself, and the exercises' first cell,
 # whose `sp.init_printing()` imports IPython's terminal shell (to ask whether it runs in one).
@@ -83,8 +88,7 @@ select.select([kernel], [], [])
 """
 TIMEOUT = 30  # seconds for each step of a start: the box's report, the kernel's PID
 
-_PR_SET_PDEATHSIG, _PR_SET_DUMPABLE, _PR_CAPBSET_DROP, _PR_SET_NO_NEW_PRIVS = 1, 4, 24, 38
-_PR_CAP_AMBIENT, _PR_CAP_AMBIENT_CLEAR_ALL = 47, 4
+_PR_SET_PDEATHSIG = 1
 _libc = ctypes.CDLL(None, use_errno=True)
 
 
@@ -145,32 +149,41 @@ class Zygote:
         # -> 3, the kernel's PID in the box
     """
 
-    def __init__(self):
+    def __init__(self) -> None:
         from .sandbox import kernel_env
 
-        self.proc = subprocess.Popen(
-            [sys.executable, "-P", "-m", "dynlib.grading.zygote"],
-            stdin=subprocess.PIPE,
-            stdout=subprocess.PIPE,
-            stderr=subprocess.DEVNULL,
-            env=kernel_env(tempfile.gettempdir()),
-            cwd="/",
-        )
+        self.conn, theirs = multiprocessing.connection.Pipe()  # a socket pair: the runner's end, the zygote's
+        # both ends' inodes, which no kernel may hold (what tests/test_grading_sandbox.py looks for)
+        self.inodes = {os.fstat(end.fileno()).st_ino for end in (self.conn, theirs)}
+        try:
+            self.proc = subprocess.Popen(
+                [sys.executable, "-P", "-m", "dynlib.grading.zygote", str(theirs.fileno())],
+                stdin=subprocess.DEVNULL,
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+                pass_fds=(theirs.fileno(),),
+                env=kernel_env(tempfile.gettempdir()),
+                cwd="/",
+            )
+        except BaseException:
+            self.conn.close()
+            raise
+        finally:
+            theirs.close()
         hello = self._reply(timeout=120)
         here = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
         if hello.get("dynlib") != here:
             self.close()
             raise ZygoteError(f"the zygote imported dynlib from {hello.get('dynlib')}, not {here}")
 
-    def alive(self):
+    def alive(self) -> bool:
         return self.proc.poll() is None
 
-    def start_kernel(self, request):
+    def start_kernel(self, request: dict) -> tuple[int, int]:
         """Ask for a kernel in the box described by ``request``; return its PID in the box and
         on the machine."""
         try:
-            self.proc.stdin.write((json.dumps(request) + "\n").encode())
-            self.proc.stdin.flush()
+            self.conn.send_bytes(json.dumps(request).encode("ascii"))
         except OSError:
             raise ZygoteError("the zygote is not running") from None
         reply = self._reply(timeout=TIMEOUT)
@@ -179,26 +192,20 @@ class Zygote:
         return reply["pid"], reply["host_pid"]
 
     def _reply(self, timeout):
-        fd = self.proc.stdout.fileno()
-        if not select.select([fd], [], [], timeout)[0]:
+        if not self.conn.poll(timeout):
             self.close()
             raise ZygoteError("the zygote did not answer in time")
-        line = self.proc.stdout.readline()
         try:
-            return json.loads(line)
-        except ValueError:
+            return json.loads(self.conn.recv_bytes())
+        except (EOFError, OSError, ValueError):
             self.close()
             raise ZygoteError("the zygote ended") from None
 
-    def close(self):
+    def close(self) -> None:
         if self.proc.poll() is None:
             self.proc.kill()
         self.proc.wait()
-        for stream in (self.proc.stdin, self.proc.stdout):
-            try:
-                stream.close()
-            except OSError:
-                pass
+        self.conn.close()
 
 
 class WarmStart:
@@ -253,7 +260,10 @@ class WarmStart:
 
 
 def _serve():
-    """The zygote's loop: preload, say hello, then start one kernel per request line."""
+    """The zygote's loop: preload, say hello, then start one kernel per request message."""
+    fd = int(sys.argv[1])
+    os.set_inheritable(fd, False)
+    _CONN.append(multiprocessing.connection.Connection(fd))
     _call("prctl", _PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)  # the runner gone, so are we
     sys.modules["debugpy"] = None  # as in dynlib.grading.kernel: no debugger in a grading kernel
     for module in PRELOAD:
@@ -270,7 +280,11 @@ def _serve():
 
     root = os.stat("/")
     _say({"dynlib": os.path.dirname(os.path.realpath(dynlib.__file__))})
-    for line in sys.stdin:
+    while True:
+        try:
+            line = _CONN[0].recv_bytes()
+        except EOFError:
+            return 0
         while _reap():
             pass
         try:
@@ -279,7 +293,6 @@ def _serve():
             _say({"pid": pid, "host_pid": host_pid})
         except (ZygoteError, OSError, ValueError, KeyError, TypeError) as err:
             _say({"error": f"{type(err).__name__}: {err}"[:300]})
-    return 0
 
 
 def _warm_printing():
@@ -294,9 +307,11 @@ def _warm_printing():
     sympy.latex(shown)
 
 
+_CONN: list[multiprocessing.connection.Connection] = []  # the zygote's end of its runner's connection
+
+
 def _say(message):
-    sys.stdout.write(json.dumps(message) + "\n")
-    sys.stdout.flush()
+    _CONN[0].send_bytes(json.dumps(message).encode("ascii"))
 
 
 def _reap():
@@ -316,6 +331,7 @@ def _spawn(request, host_root):
         code = 1
         try:
             os.close(read_fd)
+            os.close(_CONN[0].fileno())  # the runner's connection is no business of the box's
             from . import cgroup
 
             cgroup.join(request.get("groups"))  # before the box: its /sys is read-only
@@ -403,7 +419,7 @@ def _become_kernel(request, report_fd):
         if not sandbox.new_session_keyring():
             raise PermissionError("the kernel could not leave the zygote's keyring")
         sandbox.apply_limits(uid, request.get("limits", {}))
-        drop_privileges(uid)
+        drop_privileges(uid)  # the one routine every sandboxed process drops by
         if request.get("seccomp"):
             from . import syscalls
 
@@ -433,29 +449,6 @@ def fresh_random_state() -> None:
         sys.modules["sympy.core.random"].seed()
     if "numpy.random" in sys.modules:
         sys.modules["numpy.random"].seed()
-
-
-def drop_privileges(uid):
-    """Become ``uid`` (also as group, no supplementary groups) with no capabilities in any
-    set and ``no_new_privs``, as ``setpriv --reuid --regid --clear-groups --no-new-privs
-    --inh-caps=-all --bounding-set=-all`` does; then check /proc/self/status, else raise."""
-    _call("prctl", _PR_SET_NO_NEW_PRIVS, 1, 0, 0, 0)
-    with open("/proc/sys/kernel/cap_last_cap", encoding="ascii") as handle:
-        last = int(handle.read())
-    for cap in range(last + 1):
-        _call("prctl", _PR_CAPBSET_DROP, cap, 0, 0, 0)
-    _call("prctl", _PR_CAP_AMBIENT, _PR_CAP_AMBIENT_CLEAR_ALL, 0, 0, 0)
-    os.setgroups([])
-    os.setresgid(uid, uid, uid)
-    os.setresuid(uid, uid, uid)
-    # A change of user leaves a process undumpable, which would make its own /proc entries
-    # root's; an exec'd kernel is dumpable, and this one holds nothing the user may not read.
-    _call("prctl", _PR_SET_DUMPABLE, 1, 0, 0, 0)
-    status = dict(line.split(":", 1) for line in open("/proc/self/status", encoding="ascii") if ":" in line)
-    ids = [int(x) for x in status["Uid"].split() + status["Gid"].split()]
-    caps = [int(status[name], 16) for name in ("CapInh", "CapPrm", "CapEff", "CapBnd", "CapAmb")]
-    if ids != [uid] * 8 or status["Groups"].split() or any(caps) or status["NoNewPrivs"].strip() != "1":
-        raise PermissionError("the kernel could not drop its privileges")
 
 
 if __name__ == "__main__":
