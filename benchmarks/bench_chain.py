@@ -1,4 +1,4 @@
-"""Speed of dynlib.chain on the PUMA 560, with Pinocchio and sympy.physics.mechanics beside it.
+"""Speed of dynlib's chain algorithms on the PUMA 560, with Pinocchio and sympy.physics.mechanics beside it.
 
     python benchmarks/bench_chain.py
 
@@ -26,7 +26,7 @@ import time
 
 import numpy as np
 
-from dynlib import fast, robots, simulate
+from dynlib import codegen, fast, newton_euler, robots, simulate, trace_form
 from dynlib.codegen import count_operations
 from dynlib.crosscheck import pinocchio_model
 from dynlib.generated import GeneratedModel
@@ -41,7 +41,7 @@ import time
 import numpy as np
 import sympy as sp
 from sympy.physics import mechanics as me
-from dynlib import robots
+from dynlib import newton_euler, robots
 
 start = time.perf_counter()
 chain = robots.puma560()
@@ -73,7 +73,8 @@ built = time.perf_counter()
 functions = sp.lambdify((q, u), [kane.mass_matrix, kane.forcing], cse=True)
 compiled = time.perf_counter()
 M, _ = functions(np.linspace(0.1, 0.6, n), np.zeros(n))
-ours = chain.mass_matrix(np.linspace(0.1, 0.6, n)) - np.diag([float(l.actuator_inertia) for l in chain.links])
+actuators = np.diag([float(l.actuator_inertia) for l in chain.links])
+ours = newton_euler.mass_matrix(chain, np.linspace(0.1, 0.6, n)) - actuators
 print(f"{built - start:.2f} {compiled - built:.2f} {np.max(np.abs(np.array(M, dtype=float) - ours)):.1e}")
 """
 
@@ -95,10 +96,10 @@ def median_time(function, repeats=REPEATS, at_least=0.2):
 def closed_form_build():
     start = time.perf_counter()
     puma = robots.puma560()
-    puma.closed_form()
-    puma.closed_form_torques()
+    codegen.closed_form(puma)
+    codegen.closed_form_torques(puma)
     built = time.perf_counter()
-    puma.compile()
+    codegen.compile_chain(puma)
     return puma, built - start, time.perf_counter() - built
 
 
@@ -137,14 +138,20 @@ def main():
     # dynlib.fast, compiled on its first call (timed apart from the steady state below)
     fast_arm = fast.fast_chain(puma, cache=False) if fast.numba_available() else None
     methods = {
-        "dynlib closed form, compiled, batched": (lambda: puma.inverse_dynamics(q, qd, qdd, "closed_form"), STATES),
+        "dynlib closed form, compiled, batched": (
+            lambda: codegen.compile_chain(puma).inverse_dynamics(q, qd, qdd),
+            STATES,
+        ),
         FAST_ID: (
             fast_arm and (lambda: fast_arm.inverse_dynamics(q, qd, qdd)),
             STATES,
         ),
-        "dynlib Newton-Euler, vectorized over states": (lambda: puma.inverse_dynamics(q, qd, qdd), STATES),
+        "dynlib Newton-Euler, vectorized over states": (
+            lambda: newton_euler.inverse_dynamics(puma, q, qd, qdd),
+            STATES,
+        ),
         "dynlib trace form (1,000 states)": (
-            lambda: puma.inverse_dynamics(q[:1000], qd[:1000], qdd[:1000], "trace"),
+            lambda: trace_form.inverse_dynamics(puma, q[:1000], qd[:1000], qdd[:1000]),
             1000,
         ),
         "Pinocchio rnea, one call per state": (pinocchio_loop, STATES),  # the reference itself
@@ -170,7 +177,7 @@ def main():
 
     times = np.linspace(0.0, 1.0, 101)
     start_pose = np.array([0.0, np.pi / 4, np.pi, 0.0, np.pi / 4, 0.0])  # the Toolbox's "qn"
-    compiled = puma.compile()
+    compiled = codegen.compile_chain(puma)
 
     class PinocchioArm(simulate.MatrixModel):
         n = 6
@@ -236,7 +243,7 @@ def main():
         ours_id, theirs_id = (per_state[name] * 1e6 for name in (FAST_ID, "Pinocchio rnea, one call per state"))
         print(f"   batched inverse dynamics, dynlib.fast {ours_id:.2f} us/state against Pinocchio's {theirs_id:.2f}.")
     (ours, calls, per_call), (theirs, _, their_call) = results["dynlib compiled closed form"], results["Pinocchio aba"]
-    form = puma.closed_form()
+    form = codegen.closed_form(puma)
     mults, adds = count_operations([expr for _, expr in form.steps] + list(form.D) + list(form.h) + list(form.c))
     overhead = (theirs - calls * their_call) / calls * 1e6
     print(f"   ratio {ours / theirs:.1f}x. Floor: both integrate with the same LSODA calls ({calls}); the rest")

@@ -7,14 +7,14 @@ One module per job; import the one you need, e.g. ``from dynlib import inertia``
 - ``dynlib.models``       section 3.2: the spring-mass-damper, the pendulum, the two-link arm
 - ``dynlib.generated``    the numeric-model protocol and the one class of compiled models
 - ``dynlib.simulate``     forward and inverse dynamics, numerically, for any model
-- ``dynlib.description``  section 3.3: links and the frozen description of a serial chain
+- ``dynlib.description``  section 3.3: ``Link`` and ``SerialChain``, the frozen description of a chain
+- ``dynlib.formulas``     each chain formula once (DH matrix, joint variable, potential energy)
 - ``dynlib.kinematics``   the 4x4 transforms of a chain, below every algorithm
 - ``dynlib.trace_form``   the chapter's five steps and trace terms (one-based indices)
 - ``dynlib.newton_euler`` the chain-level Newton-Euler algorithms (mass matrix, bias, gravity)
 - ``dynlib.rnea``         recursive Newton-Euler, for NumPy batches of states and for SymPy
 - ``dynlib.codegen``      closed forms, compiled chains, operation counts
 - ``dynlib.crosscheck``   the same chain in Pinocchio
-- ``dynlib.chain``        ``SerialChain``: one face over the above
 - ``dynlib.robots``       published arms (PUMA 560, Stanford arm, ...) with cited parameters
 - ``dynlib.checks``       argument checks, one message style
 - ``dynlib.draw``         figures: bodies, Fig 3-5, chains from DH tables; the box explorer

@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
-from dynlib import checks, rnea
-from dynlib.description import ChainDescription, Link  # noqa: F401  (Link: for the doctests)
+from dynlib import checks, formulas, rnea
+from dynlib.description import Link, SerialChain  # noqa: F401  (Link: for the doctests)
 from dynlib.generated import GeneratedModel, needed_steps
 
 
@@ -69,7 +69,7 @@ class ClosedForm:
     the energies in the same names. :meth:`explicit` substitutes the steps back.
 
     >>> m, l, g = sp.symbols("m l g")
-    >>> form = closed_form(ChainDescription.build([Link(dh=(0, 0, l, 0), mass=m)], gravity=(g, 0, 0)))
+    >>> form = closed_form(SerialChain([Link(dh=(0, 0, l, 0), mass=m)], gravity=(g, 0, 0)))
     >>> form.D.shape, form.h.shape, form.c.shape
     ((1, 1), (1, 1), (1, 1))
     """
@@ -87,7 +87,7 @@ class ClosedForm:
         """``(D, h, c)`` with every step substituted: plain expressions in ``q, qd`` (small chains only).
 
         >>> m, l, g = sp.symbols("m l g")
-        >>> form = closed_form(ChainDescription.build([Link(dh=(0, 0, l, 0), mass=m)], gravity=(g, 0, 0)))
+        >>> form = closed_form(SerialChain([Link(dh=(0, 0, l, 0), mass=m)], gravity=(g, 0, 0)))
         >>> [sp.simplify(e) for e in form.explicit()]
         [Matrix([[l**2*m]]), Matrix([[0]]), Matrix([[g*l*m*sin(q_1)]])]
         """
@@ -98,23 +98,17 @@ class ClosedForm:
 
 
 def _potential(p, q, gravity, tape):
-    """``P = -sum_i m_i g^T T_i r_i`` with every entry of the frames named on the tape."""
-    T = sp.eye(4)
-    total = 0
+    """``P = -sum_i m_i g^T T_i r_i`` (:func:`dynlib.formulas.potential_energy`), every entry of the frames named."""
+    T, frames = sp.eye(4), []
     for i in range(len(p.mass)):
-        theta = p.theta[i] + q[i] if p.revolute[i] else p.theta[i]
-        d = p.d[i] if p.revolute[i] else p.d[i] + q[i]
-        c, s, ca, sa = tape(sp.cos(theta)), tape(sp.sin(theta)), p.cos_alpha[i], p.sin_alpha[i]
-        A = sp.Matrix(
-            [[c, -s * ca, s * sa, p.a[i] * c], [s, c * ca, -c * sa, p.a[i] * s], [0, sa, ca, d], [0, 0, 0, 1]]
-        )
-        T = (T * A).applyfunc(tape)
-        r = sp.Matrix([*p.com[i], 1])
-        total += p.mass[i] * (sp.Matrix([[*gravity, 0]]) * T * r)[0]
-    return tape(-total)
+        theta, d = formulas.joint_values(p.revolute[i], p.theta[i], p.d[i], q[i])
+        A = formulas.dh_matrix(tape(sp.cos(theta)), tape(sp.sin(theta)), p.cos_alpha[i], p.sin_alpha[i], p.a[i], d)
+        T = (T * sp.Matrix(A)).applyfunc(tape)
+        frames.append(T.tolist())
+    return tape(formulas.potential_energy(p.mass, p.com, gravity, frames))
 
 
-def closed_form(chain: ChainDescription) -> ClosedForm:
+def closed_form(chain: SerialChain) -> ClosedForm:
     """``D(q)``, ``h(q, qd)``, ``c(q)`` and the energies for symbolic joint variables.
 
     Built by the Newton-Euler recursion on symbols (``c``: ``qd = qdd = 0``; ``h``: no
@@ -141,7 +135,7 @@ def closed_form(chain: ChainDescription) -> ClosedForm:
     return chain.remember("closed form", build)
 
 
-def closed_form_torques(chain: ChainDescription) -> tuple[sp.Matrix, list]:
+def closed_form_torques(chain: SerialChain) -> tuple[sp.Matrix, list]:
     """``tau(q, qd, qdd)`` in closed form: one Newton-Euler pass on symbols, intermediate results named.
 
     Returns ``(tau, steps)``: an n x 1 matrix in ``q, qd, qdd`` and the names of ``steps``,
@@ -149,7 +143,7 @@ def closed_form_torques(chain: ChainDescription) -> tuple[sp.Matrix, list]:
     fold as the recursion runs (a zero offset, a right-angle twist).
 
     >>> m, l, g = sp.symbols("m l g")
-    >>> chain = ChainDescription.build([Link(dh=(0, 0, l, 0), mass=m)], gravity=(g, 0, 0))
+    >>> chain = SerialChain([Link(dh=(0, 0, l, 0), mass=m)], gravity=(g, 0, 0))
     >>> tau, steps = closed_form_torques(chain)
     >>> values = {}
     >>> for name, expr in steps:
@@ -197,7 +191,7 @@ def count_operations(expressions: Iterable) -> tuple[int, int]:
     )
 
 
-def operation_count(chain: ChainDescription) -> tuple[int, int]:
+def operation_count(chain: SerialChain) -> tuple[int, int]:
     """``(multiplications, additions)`` of one inverse-dynamics evaluation in closed form.
 
     Counts the arithmetic of :func:`closed_form_torques` with :func:`count_operations`:
@@ -206,7 +200,7 @@ def operation_count(chain: ChainDescription) -> tuple[int, int]:
     count with the published ones.
 
     >>> m, l, g = sp.symbols("m l g")
-    >>> operation_count(ChainDescription.build([Link(dh=(0, 0, l, 0), mass=m)], gravity=(g, 0, 0)))
+    >>> operation_count(SerialChain([Link(dh=(0, 0, l, 0), mass=m)], gravity=(g, 0, 0)))
     (4, 1)
     """
     tau, steps = closed_form_torques(chain)
@@ -253,14 +247,14 @@ class CompiledChain(GeneratedModel):
     state is one generated function, the closed form followed by :func:`solve_on_tape`.
     Needs numeric parameters.
 
-    >>> pendulum = compile_chain(ChainDescription.build([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(9.81, 0, 0)))
+    >>> pendulum = compile_chain(SerialChain([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(9.81, 0, 0)))
     >>> pendulum.terms([np.pi / 2], [1.0])
     (array([[0.5]]), array([0.]), array([9.81]))
     >>> pendulum.acceleration([np.pi / 2], [0.0], [9.81])
     array([0.])
     """
 
-    def __init__(self, chain: ChainDescription) -> None:
+    def __init__(self, chain: SerialChain) -> None:
         _ = chain.numeric_parameters  # fail early, naming the link, if a parameter is still symbolic
         form = closed_form(chain)
         super().__init__(form.q, form.qd, form.D, form.h, form.c, form.kinetic, form.potential, steps=form.steps)
@@ -289,7 +283,7 @@ class CompiledChain(GeneratedModel):
     def inverse_dynamics(self, q: object, qd: object, qdd: object) -> np.ndarray:
         """``tau`` from the closed-form Newton-Euler pass, for ``(n,)`` or ``(N, n)`` states.
 
-        >>> pendulum = compile_chain(ChainDescription.build([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(9.81, 0, 0)))
+        >>> pendulum = compile_chain(SerialChain([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(9.81, 0, 0)))
         >>> pendulum.inverse_dynamics([np.pi / 2], [0.0], [1.0])
         array([10.31])
         """
@@ -309,10 +303,10 @@ def _flat_function(exprs, args, steps):
     return evaluate
 
 
-def compile_chain(chain: ChainDescription) -> CompiledChain:
+def compile_chain(chain: SerialChain) -> CompiledChain:
     """The chain's closed form as fast numeric functions, generated once per chain description.
 
-    >>> compile_chain(ChainDescription.build([Link(dh=(0, 0, 0.5, 0), mass=2.0)])).mass_matrix([0.0])
+    >>> compile_chain(SerialChain([Link(dh=(0, 0, 0.5, 0), mass=2.0)])).mass_matrix([0.0])
     array([[0.5]])
     """
     return chain.remember("compiled", lambda: CompiledChain(chain))

@@ -6,12 +6,12 @@ only when called.
 
 import numpy as np
 
-from dynlib.description import ChainDescription
+from dynlib.description import SerialChain
 from dynlib.rnea import Parameters
 
 
-def pinocchio_model(chain: ChainDescription) -> "pinocchio.Model":  # noqa: F821
-    """The chain as a ``pinocchio.Model`` (a :class:`dynlib.chain.SerialChain` or its description).
+def pinocchio_model(chain: SerialChain) -> "pinocchio.Model":  # noqa: F821
+    """The chain (a :class:`dynlib.description.SerialChain`) as a ``pinocchio.Model``.
 
     Each ``A_i`` is split at its joint motion, ``A_i = pre_i M_i(q_i) post_i`` with ``M_i`` =
     Rot(z, q_i) (revolute) or Trans(0, 0, q_i) (prismatic): joint i is placed at
@@ -21,14 +21,14 @@ def pinocchio_model(chain: ChainDescription) -> "pinocchio.Model":  # noqa: F821
 
     >>> import pytest
     >>> pinocchio = pytest.importorskip("pinocchio")
-    >>> from dynlib.chain import Link, SerialChain
+    >>> from dynlib.description import Link, SerialChain
     >>> model = pinocchio_model(SerialChain([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(0, -9.81, 0)))
     >>> pinocchio.rnea(model, model.createData(), np.zeros(1), np.zeros(1), np.zeros(1)).round(6)
     array([9.81])
     """
     import pinocchio as pin
 
-    p, gravity = getattr(chain, "description", chain).numeric_parameters
+    p, gravity = chain.numeric_parameters
     model = pin.Model()
     parent, previous = 0, pin.SE3.Identity()
     for i in range(len(p.mass)):
@@ -47,8 +47,8 @@ def split_at_joint(p: Parameters, i: int) -> tuple:
 
     >>> import pytest
     >>> pinocchio = pytest.importorskip("pinocchio")
-    >>> from dynlib.chain import Link, SerialChain
-    >>> p, _ = SerialChain([Link(dh=(0, 0.2, 0.5, 0))]).description.numeric_parameters
+    >>> from dynlib.description import Link, SerialChain
+    >>> p, _ = SerialChain([Link(dh=(0, 0.2, 0.5, 0))]).numeric_parameters
     >>> pre, post = split_at_joint(p, 0)
     >>> post.translation
     array([0.5, 0. , 0.2])

@@ -12,11 +12,11 @@ Conventions (``book/notation.md``):
 - ``gravity`` is the gravitational acceleration vector g in base coordinates, e.g.
   ``(0, 0, -9.81)``; the chapter's row vector is ``g^T = [g_x, g_y, g_z, 0]``.
 
-A :class:`ChainDescription` is immutable, like Pinocchio's ``Model``: the algorithms of
+A :class:`SerialChain` is immutable, like Pinocchio's ``Model``: the algorithms of
 :mod:`dynlib.kinematics`, :mod:`dynlib.trace_form`, :mod:`dynlib.newton_euler` and
 :mod:`dynlib.codegen` take it as their first argument and may remember results on it
-(:meth:`ChainDescription.remember`), which can never go stale. To change a parameter, build a
-new description (:meth:`ChainDescription.subs`).
+(:meth:`SerialChain.remember`), which can never go stale. To change a parameter, build a
+new description (:meth:`SerialChain.subs`).
 """
 
 import dataclasses
@@ -119,37 +119,43 @@ class Link:
         return sp.ImmutableMatrix(pseudo_inertia(self.mass, self.com, self.inertia, triangle=self.physical))
 
 
-@dataclass(frozen=True, eq=False)
-class ChainDescription:
-    """A serial chain's links, base to tip, and gravity: frozen, checked once.
+@dataclass(frozen=True, eq=False, init=False, repr=False)
+class SerialChain:
+    """A serial chain's links, base to tip, and gravity: checked once, then frozen.
 
-    Attributes ``links`` (a tuple of :class:`Link`, each named), ``gravity`` (the vector g,
-    a 3x1 ImmutableMatrix, m/s^2, base coordinates), ``n`` and the joint symbols ``q``,
-    ``qd``, ``qdd`` (``q_1 ... q_n`` and their derivatives). Assigning to any of them
-    raises ``dataclasses.FrozenInstanceError``.
+    Parameters
+    ----------
+    links : sequence of :class:`Link`, base to tip
+    gravity : 3-vector, the gravitational acceleration g in base coordinates, m/s^2
 
-    >>> chain = ChainDescription.build([Link(dh=(0, 0, 1, 0))], gravity=(9.81, 0, 0))
-    >>> chain.n, chain.links[0].name, chain.q
-    (1, '1', (q_1,))
+    Attributes ``links`` (a tuple of :class:`Link`, each named: ``"1"``, ``"2"``, ... unless
+    named), ``gravity`` (the vector g, a 3x1 ImmutableMatrix), ``n`` and the joint symbols
+    ``q``, ``qd``, ``qdd`` (``q_1 ... q_n`` and their derivatives). Assigning to any of them
+    raises ``dataclasses.FrozenInstanceError``. Like Pinocchio's ``Model``, a chain only
+    describes: the algorithms are free functions that take it first
+    (``newton_euler.mass_matrix(chain, q)``, ``trace_form.U(chain, 3, 1)``).
+
+    Raises ValueError for no links, an entry that is not a :class:`Link`, or a gravity that
+    is not a 3-vector.
+
+    >>> chain = SerialChain([Link(dh=(0, 0, 1, 0))], gravity=(9.81, 0, 0))
+    >>> chain, chain.n, chain.links[0].name, chain.q
+    (SerialChain(1 links, joints R), 1, '1', (q_1,))
     >>> chain.gravity = (0, 0, 0)
     Traceback (most recent call last):
     ...
     dataclasses.FrozenInstanceError: cannot assign to field 'gravity'
+    >>> SerialChain([])
+    Traceback (most recent call last):
+    ...
+    ValueError: links: a chain needs at least one Link
     """
 
     links: tuple
     gravity: sp.ImmutableMatrix
-    _memo: dict = field(default_factory=dict, repr=False)
+    _memo: dict = field(repr=False)
 
-    @classmethod
-    def build(cls, links: Sequence[Link], gravity: Sequence = (0, 0, -9.81)) -> "ChainDescription":
-        """Check and name the links and the gravity vector; see the class docstring.
-
-        >>> ChainDescription.build([])
-        Traceback (most recent call last):
-        ...
-        ValueError: links: a chain needs at least one Link
-        """
+    def __init__(self, links: Sequence[Link], gravity: Sequence = (0, 0, -9.81)) -> None:
         links = list(links)
         if not links:
             raise ValueError("links: a chain needs at least one Link")
@@ -163,13 +169,19 @@ class ChainDescription:
             g = sp.ImmutableMatrix(gravity).reshape(3, 1)
         except (ValueError, TypeError, sp.SympifyError):
             raise ValueError(f"gravity: expected a 3-vector (m/s^2, base coordinates), got {gravity!r}") from None
-        return cls(named, sp.ImmutableMatrix(checks.vector3("gravity", g)))
+        object.__setattr__(self, "links", named)
+        object.__setattr__(self, "gravity", sp.ImmutableMatrix(checks.vector3("gravity", g)))
+        object.__setattr__(self, "_memo", {})
+
+    def __repr__(self) -> str:
+        joints = "".join("R" if link.revolute else "P" for link in self.links)
+        return f"SerialChain({self.n} links, joints {joints})"
 
     @property
     def n(self) -> int:
         """The number of joints.
 
-        >>> ChainDescription.build([Link(dh=(0, 0, 1, 0))] * 2).n
+        >>> SerialChain([Link(dh=(0, 0, 1, 0))] * 2).n
         2
         """
         return len(self.links)
@@ -178,7 +190,7 @@ class ChainDescription:
     def q(self) -> tuple:
         """The joint symbols ``q_1 ... q_n``.
 
-        >>> ChainDescription.build([Link(dh=(0, 0, 1, 0))] * 2).q
+        >>> SerialChain([Link(dh=(0, 0, 1, 0))] * 2).q
         (q_1, q_2)
         """
         return sp.symbols(f"q_1:{self.n + 1}")
@@ -187,7 +199,7 @@ class ChainDescription:
     def qd(self) -> tuple:
         """The joint velocity symbols ``qdot_1 ... qdot_n``.
 
-        >>> ChainDescription.build([Link(dh=(0, 0, 1, 0))]).qd
+        >>> SerialChain([Link(dh=(0, 0, 1, 0))]).qd
         (qdot_1,)
         """
         return sp.symbols(f"qdot_1:{self.n + 1}")
@@ -196,7 +208,7 @@ class ChainDescription:
     def qdd(self) -> tuple:
         """The joint acceleration symbols ``qddot_1 ... qddot_n``.
 
-        >>> ChainDescription.build([Link(dh=(0, 0, 1, 0))]).qdd
+        >>> SerialChain([Link(dh=(0, 0, 1, 0))]).qdd
         (qddot_1,)
         """
         return sp.symbols(f"qddot_1:{self.n + 1}")
@@ -204,7 +216,7 @@ class ChainDescription:
     def remember(self, key: object, build: Callable[[], object]) -> object:
         """``build()``, computed once per key for this (immutable) description.
 
-        >>> chain = ChainDescription.build([Link(dh=(0, 0, 1, 0))])
+        >>> chain = SerialChain([Link(dh=(0, 0, 1, 0))])
         >>> chain.remember("answer", lambda: 42), chain.remember("answer", lambda: 0)
         (42, 42)
         """
@@ -212,11 +224,11 @@ class ChainDescription:
             self._memo[key] = build()
         return self._memo[key]
 
-    def subs(self, values: Mapping) -> "ChainDescription":
+    def subs(self, values: Mapping) -> "SerialChain":
         """A new description with parameters replaced, e.g. numbers for symbols.
 
         >>> m = sp.Symbol("m")
-        >>> ChainDescription.build([Link(dh=(0, 0, 1, 0), mass=m)]).subs({m: 2.0}).links[0].mass
+        >>> SerialChain([Link(dh=(0, 0, 1, 0), mass=m)]).subs({m: 2.0}).links[0].mass
         2.00000000000000
         """
 
@@ -234,13 +246,13 @@ class ChainDescription:
             )
             for link in self.links
         ]
-        return ChainDescription.build(links, put(self.gravity))
+        return SerialChain(links, put(self.gravity))
 
     @cached_property
     def symbolic_parameters(self) -> Parameters:
         """The constants as :class:`dynlib.rnea.Parameters`, SymPy expressions (for code generation).
 
-        >>> ChainDescription.build([Link(dh=(0, 0, 1, 0))]).symbolic_parameters.a
+        >>> SerialChain([Link(dh=(0, 0, 1, 0))]).symbolic_parameters.a
         (1,)
         """
         return _parameters(self.links, lambda x, what, link: x)
@@ -251,10 +263,10 @@ class ChainDescription:
 
         Raises ValueError naming the link and the parameter if one is still symbolic.
 
-        >>> p, g = ChainDescription.build([Link(dh=(0, 0, 0.5, 0))], gravity=(0, 0, -9.81)).numeric_parameters
+        >>> p, g = SerialChain([Link(dh=(0, 0, 0.5, 0))], gravity=(0, 0, -9.81)).numeric_parameters
         >>> p.a, g
         ((0.5,), (0.0, 0.0, -9.81))
-        >>> ChainDescription.build([Link(dh=(0, 0, sp.Symbol("l"), 0))]).numeric_parameters
+        >>> SerialChain([Link(dh=(0, 0, sp.Symbol("l"), 0))]).numeric_parameters
         Traceback (most recent call last):
         ...
         ValueError: link 1: a depends on the symbol(s) l; substitute numbers first with chain.subs({...})

@@ -22,7 +22,7 @@ import numpy as np
 import sympy as sp
 from matplotlib.patches import Circle, Wedge
 
-from dynlib import checks, inertia
+from dynlib import checks, inertia, kinematics
 from dynlib.notebook import use_cjk_font
 
 use_cjk_font()
@@ -303,7 +303,7 @@ def _frames(chain, q):
     q = np.asarray(q, dtype=float)
     if q.shape != (chain.n,):
         raise ValueError(f"q must be {chain.n} joint values, one per joint of the chain, got shape {q.shape}")
-    return chain.transforms(q)
+    return kinematics.transforms(chain, q)
 
 
 def chain_figure(chain, q, point=None, title=None):
@@ -311,18 +311,18 @@ def chain_figure(chain, q, point=None, title=None):
 
     Parameters
     ----------
-    chain : :class:`dynlib.chain.SerialChain` with numeric DH entries (masses do not matter)
+    chain : :class:`dynlib.description.SerialChain` with numeric DH entries (masses do not matter)
     q : the n joint values of the pose drawn (rad, or m for a prismatic joint)
     point : optional ``(i, r)``: a point ``r`` (3 values, frame i) of link i, marked ``P``
     title : optional title
 
-    Frame i sits at the far end of link i (standard DH, :mod:`dynlib.chain`), so the links are
+    Frame i sits at the far end of link i (standard DH, :mod:`dynlib.description`), so the links are
     the segments between successive frame origins; a short dashed line along ``z_{i-1}`` marks the
     axis of joint i. Lines carry gids: ``"links"`` (through the origins of frames 0 ... n),
     ``"frame-i-x"`` (and ``-y``, ``-z``) for the axes of frame i, ``"joint-i"`` for joint i's axis,
     ``"point"`` for ``P``.
 
-    >>> from dynlib.chain import Link, SerialChain
+    >>> from dynlib.description import Link, SerialChain
     >>> arm = SerialChain([Link(dh=(0, 0.5, 0, np.pi / 2)), Link(dh=(0, 0, 0.4, 0))])
     >>> fig = chain_figure(arm, [0.0, 0.0])
     >>> line = next(l for l in fig.axes[0].lines if l.get_gid() == "links")
@@ -384,7 +384,7 @@ def planar_chain_figure(chain, q, gravity=True, title=None):
     ``x_{i-1}`` into ``x_i``. With ``gravity`` an arrow shows the direction of the chain's gravity
     vector. Gids: ``"links"``, ``"frame-i-x"``, ``"frame-i-y"`` and ``"gravity"`` (an annotation).
 
-    >>> from dynlib.chain import Link, SerialChain
+    >>> from dynlib.description import Link, SerialChain
     >>> arm = SerialChain([Link(dh=(0, 0, 1, 0))], gravity=(0, -9.81, 0))
     >>> fig = planar_chain_figure(arm, [np.pi / 2])
     >>> line = next(l for l in fig.axes[0].lines if l.get_gid() == "links")

@@ -31,7 +31,7 @@ from sympy.printing.pycode import PythonCodePrinter
 
 from dynlib import checks
 from dynlib.codegen import CompiledChain, Tape, closed_form, closed_form_torques, solve_on_tape
-from dynlib.description import ChainDescription, Link  # noqa: F401  (Link: for the doctests)
+from dynlib.description import Link, SerialChain  # noqa: F401  (Link: for the doctests)
 from dynlib.generated import needed_steps
 
 __all__ = ["FastChain", "cache_directory", "fast_chain", "numba_available"]
@@ -154,14 +154,14 @@ class FastChain(CompiledChain):
 
     >>> import pytest
     >>> _ = pytest.importorskip("numba")
-    >>> pendulum = fast_chain(ChainDescription.build([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(9.81, 0, 0)))
+    >>> pendulum = fast_chain(SerialChain([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(9.81, 0, 0)))
     >>> pendulum.inverse_dynamics([np.pi / 2], [0.0], [1.0])
     array([10.31])
     >>> pendulum.acceleration([np.pi / 2], [0.0], [9.81])
     array([0.])
     """
 
-    def __init__(self, chain: ChainDescription, cache: bool = True) -> None:
+    def __init__(self, chain: SerialChain, cache: bool = True) -> None:
         super().__init__(chain)
         start = time.perf_counter()
         n, form = chain.n, closed_form(chain)
@@ -187,7 +187,7 @@ class FastChain(CompiledChain):
 
         >>> import pytest
         >>> _ = pytest.importorskip("numba")
-        >>> arm = fast_chain(ChainDescription.build([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(9.81, 0, 0)))
+        >>> arm = fast_chain(SerialChain([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(9.81, 0, 0)))
         >>> arm.inverse_dynamics([[np.pi / 2], [0.0]], [[0.0], [0.0]], [[1.0], [1.0]])
         array([[10.31],
                [ 0.5 ]])
@@ -201,7 +201,7 @@ class FastChain(CompiledChain):
 
         >>> import pytest
         >>> _ = pytest.importorskip("numba")
-        >>> arm = fast_chain(ChainDescription.build([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(9.81, 0, 0)))
+        >>> arm = fast_chain(SerialChain([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(9.81, 0, 0)))
         >>> arm.acceleration([0.0], [0.0], [1.0])
         array([2.])
         """
@@ -220,7 +220,7 @@ class FastChain(CompiledChain):
 
         >>> import pytest
         >>> _ = pytest.importorskip("numba")
-        >>> arm = fast_chain(ChainDescription.build([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(9.81, 0, 0)))
+        >>> arm = fast_chain(SerialChain([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(9.81, 0, 0)))
         >>> arm.state_rate(lambda time, q, qd: [1.0])(np.array([0.0, 3.0]), 0.0)
         array([3., 2.])
         """
@@ -234,24 +234,22 @@ class FastChain(CompiledChain):
         return rate
 
 
-def fast_chain(chain: object, *, cache: bool = True) -> FastChain:
+def fast_chain(chain: SerialChain, *, cache: bool = True) -> FastChain:
     """The chain's closed form compiled to machine code by Numba (the ``fast`` extra), once per chain.
 
-    ``chain`` is a :class:`dynlib.chain.SerialChain` or its :class:`dynlib.description.ChainDescription`,
-    with numeric parameters. With ``cache`` (the default) the machine code is kept in
-    :func:`cache_directory` and later processes load it instead of compiling again; ``cache=False``
-    always compiles (as the benchmark does, to time it). Raises ImportError, saying how to install
-    Numba, without it.
+    ``chain`` is a :class:`dynlib.description.SerialChain` with numeric parameters. With ``cache``
+    (the default) the machine code is kept in :func:`cache_directory` and later processes load it
+    instead of compiling again; ``cache=False`` always compiles (as the benchmark does, to time it).
+    Raises ImportError, saying how to install Numba, without it.
 
     >>> import pytest
     >>> _ = pytest.importorskip("numba")
-    >>> pendulum = ChainDescription.build([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(9.81, 0, 0))
+    >>> pendulum = SerialChain([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(9.81, 0, 0))
     >>> arm = fast_chain(pendulum)
     >>> arm.inverse_dynamics([0.0], [0.0], [2.0]), arm is fast_chain(pendulum)
     (array([1.]), True)
     """
-    description = getattr(chain, "description", chain)
-    if not isinstance(description, ChainDescription):
-        raise ValueError(f"chain: expected a SerialChain or a ChainDescription, got {type(chain).__name__}")
+    if not isinstance(chain, SerialChain):
+        raise ValueError(f"chain: expected a SerialChain, got {type(chain).__name__}")
     _numba()
-    return description.remember(f"compiled, fast, cache={bool(cache)}", lambda: FastChain(description, bool(cache)))
+    return chain.remember(f"compiled, fast, cache={bool(cache)}", lambda: FastChain(chain, bool(cache)))

@@ -1,6 +1,6 @@
 """Chain-level dynamics by the recursive Newton-Euler algorithm (:mod:`dynlib.rnea`), for batches.
 
-Every function takes a :class:`dynlib.description.ChainDescription` with numeric parameters
+Every function takes a :class:`dynlib.description.SerialChain` with numeric parameters
 and states of shape ``(n,)`` (one state) or ``(N, n)`` (zero-based columns, one row per
 state), and returns arrays of the matching shape. In the chapter's notation
 ``tau = D(q) qdd + h(q, qd) + c(q)``; in section 3.2's ``M = D``, ``C qd = h``, ``G = c``.
@@ -9,14 +9,14 @@ state), and returns arrays of the matching shape. In the chapter's notation
 - :func:`mass_matrix`: ``D(q)``, column k from the recursion with only ``qdd_k = 1``, no
   velocity and no gravity;
 - :func:`velocity_terms` (``h``), :func:`gravity_terms` (``c``), :func:`bias` (``h + c``);
-- :func:`acceleration`: ``qdd`` solving ``D qdd = tau - h - c`` (forward dynamics);
+- :func:`forward_dynamics`: ``qdd`` solving ``D qdd = tau - h - c`` (forward dynamics);
 - :func:`torque_split`, and the energies.
 """
 
 import numpy as np
 
-from dynlib import checks, rnea
-from dynlib.description import ChainDescription, Link  # noqa: F401  (Link: for the doctests)
+from dynlib import checks, formulas, rnea
+from dynlib.description import Link, SerialChain  # noqa: F401  (Link: for the doctests)
 from dynlib.kinematics import batch_transforms
 
 _NO_GRAVITY = (0.0, 0.0, 0.0)
@@ -26,10 +26,10 @@ def _one(result, one):
     return result[0] if one else result
 
 
-def inverse_dynamics(chain: ChainDescription, q: object, qd: object, qdd: object) -> np.ndarray:
+def inverse_dynamics(chain: SerialChain, q: object, qd: object, qdd: object) -> np.ndarray:
     """Joint torques (forces for prismatic joints) ``tau = D qdd + h + c``, N m or N.
 
-    >>> pendulum = ChainDescription.build([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(9.81, 0, 0))
+    >>> pendulum = SerialChain([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(9.81, 0, 0))
     >>> inverse_dynamics(pendulum, [np.pi / 2], [0.0], [1.0])
     array([10.31])
     """
@@ -38,10 +38,10 @@ def inverse_dynamics(chain: ChainDescription, q: object, qd: object, qdd: object
     return _one(rnea.rnea(p, q, qd, qdd, g), one)
 
 
-def mass_matrix(chain: ChainDescription, q: object) -> np.ndarray:
+def mass_matrix(chain: SerialChain, q: object) -> np.ndarray:
     """``D(q)``, shape (n, n) or (N, n, n), by Newton-Euler with unit accelerations.
 
-    >>> two = ChainDescription.build([Link(dh=(0, 0, 1, 0)), Link(dh=(0, 0, 1, 0))])
+    >>> two = SerialChain([Link(dh=(0, 0, 1, 0)), Link(dh=(0, 0, 1, 0))])
     >>> mass_matrix(two, [0.0, np.pi / 2]).round(12)
     array([[3., 1.],
            [1., 1.]])
@@ -54,13 +54,13 @@ def mass_matrix(chain: ChainDescription, q: object) -> np.ndarray:
     return _one(D, one)
 
 
-def velocity_terms(chain: ChainDescription, q: object, qd: object) -> np.ndarray:
+def velocity_terms(chain: SerialChain, q: object, qd: object) -> np.ndarray:
     """``h(q, qd) = C(q, qd) qd``, the centripetal and Coriolis torques; (n,) or (N, n).
 
     Two unit point masses on unit links, elbow at a right angle, shoulder turning at
     1 rad/s: the elbow feels ``m_2 d_1 d_2 sin(q_2) qd_1**2 = 1`` N m (section 3.2.2).
 
-    >>> two = ChainDescription.build([Link(dh=(0, 0, 1, 0), mass=1.0), Link(dh=(0, 0, 1, 0), mass=1.0)])
+    >>> two = SerialChain([Link(dh=(0, 0, 1, 0), mass=1.0), Link(dh=(0, 0, 1, 0), mass=1.0)])
     >>> velocity_terms(two, [0.0, np.pi / 2], [1.0, 0.0]).round(12) + 0.0
     array([0., 1.])
     """
@@ -69,10 +69,10 @@ def velocity_terms(chain: ChainDescription, q: object, qd: object) -> np.ndarray
     return _one(rnea.rnea(p, q, qd, np.zeros_like(q), _NO_GRAVITY), one)
 
 
-def gravity_terms(chain: ChainDescription, q: object) -> np.ndarray:
+def gravity_terms(chain: SerialChain, q: object) -> np.ndarray:
     """``c(q) = G(q)``, the torques that hold the chain still against gravity; (n,) or (N, n).
 
-    >>> pendulum = ChainDescription.build([Link(dh=(0, 0, 1, 0), mass=2.0)], gravity=(9.81, 0, 0))
+    >>> pendulum = SerialChain([Link(dh=(0, 0, 1, 0), mass=2.0)], gravity=(9.81, 0, 0))
     >>> gravity_terms(pendulum, [np.pi / 2])
     array([19.62])
     """
@@ -82,10 +82,10 @@ def gravity_terms(chain: ChainDescription, q: object) -> np.ndarray:
     return _one(rnea.rnea(p, q, zero, zero, g), one)
 
 
-def bias(chain: ChainDescription, q: object, qd: object) -> np.ndarray:
+def bias(chain: SerialChain, q: object, qd: object) -> np.ndarray:
     """``h(q, qd) + c(q)``: everything in ``tau`` but ``D qdd``.
 
-    >>> pendulum = ChainDescription.build([Link(dh=(0, 0, 1, 0), mass=2.0)], gravity=(9.81, 0, 0))
+    >>> pendulum = SerialChain([Link(dh=(0, 0, 1, 0), mass=2.0)], gravity=(9.81, 0, 0))
     >>> bias(pendulum, [np.pi / 2], [1.0])
     array([19.62])
     """
@@ -94,13 +94,13 @@ def bias(chain: ChainDescription, q: object, qd: object) -> np.ndarray:
     return _one(rnea.rnea(p, q, qd, np.zeros_like(q), g), one)
 
 
-def acceleration(chain: ChainDescription, q: object, qd: object, tau: object) -> np.ndarray:
+def forward_dynamics(chain: SerialChain, q: object, qd: object, tau: object) -> np.ndarray:
     """Forward dynamics: ``qdd`` solving ``D(q) qdd = tau - h - c``; (n,) or (N, n).
 
     Let go horizontally, a point-mass pendulum falls at ``g / l``:
 
-    >>> pendulum = ChainDescription.build([Link(dh=(0, 0, 1, 0), mass=2.0)], gravity=(9.81, 0, 0))
-    >>> acceleration(pendulum, [np.pi / 2], [0.0], [0.0])
+    >>> pendulum = SerialChain([Link(dh=(0, 0, 1, 0), mass=2.0)], gravity=(9.81, 0, 0))
+    >>> forward_dynamics(pendulum, [np.pi / 2], [0.0], [0.0])
     array([-9.81])
     """
     (q, qd, tau), one = checks.states(chain.n, q=q, qd=qd, tau=tau)
@@ -108,14 +108,14 @@ def acceleration(chain: ChainDescription, q: object, qd: object, tau: object) ->
     return _one(qdd, one)
 
 
-def torque_split(chain: ChainDescription, q: object, qd: object, qdd: object) -> tuple[np.ndarray, ...]:
+def torque_split(chain: SerialChain, q: object, qd: object, qdd: object) -> tuple[np.ndarray, ...]:
     """``tau`` in its three parts: inertia terms ``D(q) qdd``, velocity terms ``h``, gravity terms ``c``.
 
     Returns three arrays shaped like ``q`` whose sum is :func:`inverse_dynamics`.
 
     A pendulum held horizontal and swung up at 1 rad/s^2 from rest:
 
-    >>> pendulum = ChainDescription.build([Link(dh=(0, 0, 1, 0), mass=2.0)], gravity=(9.81, 0, 0))
+    >>> pendulum = SerialChain([Link(dh=(0, 0, 1, 0), mass=2.0)], gravity=(9.81, 0, 0))
     >>> torque_split(pendulum, [np.pi / 2], [0.0], [1.0])
     (array([2.]), array([0.]), array([19.62]))
     """
@@ -124,10 +124,10 @@ def torque_split(chain: ChainDescription, q: object, qd: object, qdd: object) ->
     return tuple(_one(part, one) for part in parts)
 
 
-def kinetic_energy(chain: ChainDescription, q: object, qd: object) -> np.ndarray:
+def kinetic_energy(chain: SerialChain, q: object, qd: object) -> np.ndarray:
     """``K_t = qd^T D(q) qd / 2``, links and actuators; shape () or (N,).
 
-    >>> pendulum = ChainDescription.build([Link(dh=(0, 0, 1, 0), mass=2.0)])
+    >>> pendulum = SerialChain([Link(dh=(0, 0, 1, 0), mass=2.0)])
     >>> float(kinetic_energy(pendulum, [0.0], [2.0]))  # m l**2 qd**2 / 2
     4.0
     """
@@ -135,26 +135,26 @@ def kinetic_energy(chain: ChainDescription, q: object, qd: object) -> np.ndarray
     return _one(0.5 * np.einsum("ni,nik,nk->n", qd, mass_matrix(chain, q), qd), one)
 
 
-def potential_energy(chain: ChainDescription, q: object) -> np.ndarray:
+def potential_energy(chain: SerialChain, q: object) -> np.ndarray:
     """``P = -sum_i m_i g^T T_i r_i``, zero with every centre of mass at the base origin; () or (N,).
 
     Hanging straight down (along gravity, base x), the pendulum's mass is 1 m below the origin:
 
-    >>> pendulum = ChainDescription.build([Link(dh=(0, 0, 1, 0), mass=2.0)], gravity=(9.81, 0, 0))
+    >>> pendulum = SerialChain([Link(dh=(0, 0, 1, 0), mass=2.0)], gravity=(9.81, 0, 0))
     >>> round(float(potential_energy(pendulum, [0.0])), 6)
     -19.62
     """
     (q,), one = checks.states(chain.n, q=q)
     p, g = chain.numeric_parameters
-    T = batch_transforms(chain, q)[:, 1:]
-    moments = np.array([[*(p.mass[i] * np.array(p.com[i])), p.mass[i]] for i in range(chain.n)])
-    return _one(-np.einsum("a,njab,jb->n", np.append(g, 0.0), T, moments), one)
+    frames = np.moveaxis(batch_transforms(chain, q)[:, 1:], 0, -1)  # frames[i][r][k]: an array over the states
+    P = formulas.potential_energy(p.mass, p.com, g, frames)
+    return _one(np.broadcast_to(np.asarray(P, dtype=float), q.shape[:1]), one)
 
 
-def energy(chain: ChainDescription, q: object, qd: object) -> np.ndarray:
+def energy(chain: SerialChain, q: object, qd: object) -> np.ndarray:
     """Total energy ``K_t + P``; conserved when no torques act.
 
-    >>> pendulum = ChainDescription.build([Link(dh=(0, 0, 1, 0), mass=2.0)], gravity=(9.81, 0, 0))
+    >>> pendulum = SerialChain([Link(dh=(0, 0, 1, 0), mass=2.0)], gravity=(9.81, 0, 0))
     >>> round(float(energy(pendulum, [0.0], [2.0])), 6)
     -15.62
     """

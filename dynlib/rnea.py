@@ -16,7 +16,7 @@ Gravity enters as an upward acceleration of the base, ``vd_0 = -g``.
 
 Each vector is a tuple of three components, and each component is an array over all
 states at once (shape ``(N,)``), so one pass of the recursion serves a whole batch. The
-same code runs on SymPy expressions: :mod:`dynlib.chain` calls :func:`recursion` with
+same code runs on SymPy expressions: :mod:`dynlib.codegen` calls :func:`recursion` with
 symbols to build the closed-form equations, passing a ``let`` hook that names every
 intermediate component (shared subexpressions, as a compiler would keep them).
 """
@@ -25,6 +25,8 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+
+from dynlib.formulas import _minus, _mul, _plus, joint_values
 
 
 @dataclass(frozen=True)
@@ -48,43 +50,6 @@ class Parameters:
     com: tuple
     inertia: tuple
     actuator: tuple
-
-
-# The helpers below skip multiplications by 0 and 1 and additions of 0 when these are plain
-# constants (a zero DH offset, a right-angle twist, an unset centre of mass), so that the
-# numeric recursion does no work the chain's geometry makes unnecessary, as SymPy does on symbols.
-
-
-def _constant(x, value):
-    return not isinstance(x, np.ndarray) and x == value
-
-
-def _mul(a, b):
-    if _constant(a, 0) or _constant(b, 0):
-        return 0
-    if _constant(a, 1):
-        return b
-    if _constant(b, 1):
-        return a
-    return a * b
-
-
-def _plus(*terms):
-    kept = [t for t in terms if not _constant(t, 0)]
-    if not kept:
-        return 0
-    total = kept[0]
-    for term in kept[1:]:
-        total = total + term
-    return total
-
-
-def _minus(a, b):
-    if _constant(b, 0):
-        return a
-    if _constant(a, 0):
-        return -b
-    return a - b
 
 
 def _cross(u, v):
@@ -160,8 +125,7 @@ def recursion(
     vd = tuple(-gk for gk in gravity)
     rotations, offsets, forces, moments = [], [], [], []
     for i in range(n):
-        theta = _plus(p.theta[i], q[i]) if p.revolute[i] else p.theta[i]
-        d = p.d[i] if p.revolute[i] else _plus(p.d[i], q[i])
+        theta, d = joint_values(p.revolute[i], p.theta[i], p.d[i], q[i])
         c, s = let(cos(theta)), let(sin(theta))
         ca, sa = p.cos_alpha[i], p.sin_alpha[i]
         rotation = (c, s, ca, sa)

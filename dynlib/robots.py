@@ -1,4 +1,4 @@
-"""Published arms as :class:`dynlib.chain.SerialChain` models, with the source of every number.
+"""Published arms as :class:`dynlib.description.SerialChain` descriptions, with the source of every number.
 
 - :func:`puma560`: the Unimation PUMA 560, kinematic and dynamic parameters as in the
   Robotics Toolbox (``roboticstoolbox/models/DH/Puma560.py`` of P. Corke's Robotics Toolbox
@@ -27,7 +27,7 @@ import numpy as np
 import sympy as sp
 
 from dynlib import checks
-from dynlib.chain import Link, SerialChain
+from dynlib.description import Link, SerialChain
 
 GRAVITY = (0, 0, -9.81)
 
@@ -156,8 +156,8 @@ def two_link_chain() -> SerialChain:
     ``(d1 sin theta1 + d2 sin(theta1 + theta2), -d1 cos theta1 - d2 cos(theta1 + theta2))``
     in the chapter's (right, up) coordinates; gravity is ``(g, 0, 0)`` in base coordinates.
 
-    >>> arm = two_link_chain()
-    >>> sp.trigsimp(arm.D()[1, 1])
+    >>> from dynlib import trace_form
+    >>> sp.trigsimp(trace_form.mass_matrix(two_link_chain())[1, 1])
     d2**2*m2
     """
     m1, m2, d1, d2, g = sp.symbols("m1 m2 d1 d2 g")

@@ -13,7 +13,7 @@ The two problems the chapter opens with, named as in the Modern Robotics library
 A *model* is anything with the attributes of
 :class:`dynlib.generated.NumericModelProtocol` (``n``, ``mass_matrix``, ``bias``,
 ``acceleration``, ``inverse_dynamics``, ``energy``): the models of
-:func:`dynlib.lagrange.numeric_model`, a chain's :meth:`dynlib.chain.SerialChain.compile`,
+:func:`dynlib.lagrange.numeric_model`, a chain's :func:`dynlib.codegen.compile_chain`,
 or a subclass of :class:`dynlib.generated.MatrixModel`. Units are SI, angles in radians.
 """
 
@@ -251,7 +251,7 @@ def torque_split(model: TorqueSplitModel, q: object, qd: object, qdd: object) ->
     model : TorqueSplitModel
         A numeric model with ``velocity_terms(q, qd)`` (``C qd``) and ``gravity_terms(q)``
         (``G``), vectorized over ``(N, n)`` arrays, as the models of
-        :func:`dynlib.lagrange.numeric_model` and :meth:`dynlib.chain.SerialChain.compile` are.
+        :func:`dynlib.lagrange.numeric_model` and :func:`dynlib.codegen.compile_chain` are.
     q, qd, qdd : array_like, shape (N, n) (or (n,) for one sample)
         Coordinates, velocities, accelerations.
 

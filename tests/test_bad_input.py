@@ -30,7 +30,7 @@ import pytest
 import sympy as sp
 
 import dynlib
-from dynlib import description, fast, generated, lagrange, models, robots
+from dynlib import codegen, description, fast, generated, lagrange, models, robots
 
 # Modules that are not physics, and why they are left to their own tests.
 NOT_PHYSICS = {
@@ -48,6 +48,11 @@ NOT_PHYSICS = {
 NOT_PROBED = {
     "rnea.recursion": "the Newton-Euler kernel on checked Parameters, run on floats, arrays and SymPy alike; "
     "its callers (newton_euler, codegen) check the states first",
+    **dict.fromkeys(
+        ("formulas.joint_values", "formulas.dh_matrix", "formulas.potential_energy"),
+        "a formula on values its callers checked (Links, states), run on floats, arrays and SymPy alike "
+        "(tests/test_formulas.py holds each to a derivation by hand)",
+    ),
     "rnea.rnea": "the batched kernel behind newton_euler.inverse_dynamics, which checks its states",
     "kinematics.batch_transforms": "transforms without the checks, for algorithms with checked states "
     "(kinematics.transforms is the checked door)",
@@ -70,10 +75,9 @@ NOT_PROBED = {
     "lagrange.ManipulatorForm": "a result record, made by manipulator_form",
     "lagrange.NumericModel": "made by numeric_model, whose params are probed",
     "simulate.Trajectory": "a result record, made by forward_dynamics_trajectory",
-    "rnea.Parameters": "a record made by ChainDescription from checked Links",
-    "description.ChainDescription": "made by ChainDescription.build, which is probed",
-    "description.ChainDescription.remember": "a memo keyed by the algorithms' own keys",
-    "description.ChainDescription.subs": "substitutes a mapping into checked Links, which check the result",
+    "rnea.Parameters": "a record made by SerialChain from checked Links",
+    "description.SerialChain.remember": "a memo keyed by the algorithms' own keys",
+    "description.SerialChain.subs": "substitutes a mapping into checked Links, which check the result",
 }
 
 LABELS = ("nan", "inf", "negative", "zero", "text", "complex", "shape")
@@ -122,7 +126,7 @@ N = 2  # the chain and the models below have two joints
 # Built once: descriptions and models are immutable, and building the symbolic model takes seconds.
 @functools.cache
 def _chain():
-    return robots.random_arm(N, seed=3).description
+    return robots.random_arm(N, seed=3)
 
 
 @functools.cache
@@ -156,7 +160,7 @@ ARGUMENTS = {
 
 # Arguments given good values but not probed, and why.
 GIVEN = {
-    "chain": (_chain, "a ChainDescription, built only by ChainDescription.build from checked Links (probed)"),
+    "chain": (_chain, "a SerialChain, built from checked Links (its constructor is probed)"),
     "model": (_model, "a numeric model, made by numeric_model (params probed) or compile_chain"),
     "form": (lambda: lagrange.manipulator_form(models.simple_pendulum()), "made by manipulator_form"),
     "result": (models.simple_pendulum, "a LagrangeResult, made by lagrange_equations"),
@@ -190,7 +194,7 @@ GIVEN = {
     "position": (lambda: None, "SymPy expressions of the integration variables"),
     "components": (lambda: None, "a mapping of SymPy integrals, each a real_scalar check"),
     "J": (lambda: None, "a 4x4 pseudo-inertia; made by pseudo_inertia"),
-    "p": (lambda: _chain().numeric_parameters[0], "Parameters, made by ChainDescription"),
+    "p": (lambda: _chain().numeric_parameters[0], "Parameters, made by SerialChain"),
 }
 
 # Per callable: arguments whose kind or good value differ from ARGUMENTS and GIVEN.
@@ -206,11 +210,8 @@ OVERRIDES = {
     "inertia.check_inertia": {"name": (None, "tensor")},
     "inertia.check_rotation": {"name": (None, "rotation")},
     "kinematics.frame_transform": {"i": (FRAME_INDEX, 1)},
-    "chain.SerialChain.T": {"i": (FRAME_INDEX, 1)},
     "trace_form.U": {"i": (INDEX, 2)},
     "trace_form.U2": {"i": (INDEX, 2)},
-    "chain.SerialChain.U": {"i": (INDEX, 2)},
-    "chain.SerialChain.U2": {"i": (INDEX, 2)},
     "crosscheck.split_at_joint": {"i": (Kind(ALL - {"zero"}), 1)},  # zero-based, for Pinocchio's joints
     "lagrange.linear_form": {"result": (None, models.spring_mass_damper)},
     "lagrange.coordinates": {"names": (None, "x")},
@@ -240,12 +241,11 @@ OVERRIDES = {
 }
 
 INSTANCES = {
-    "chain.SerialChain": functools.cache(lambda: robots.random_arm(N, seed=3)),
     "description.Link": lambda: description.Link(dh=(0, 0, 1, 0)),
     "generated.GeneratedModel": _model,
     "generated.MatrixModel": functools.cache(lambda: _TwoSprings()),
     "lagrange.NumericModel": _model,
-    "codegen.CompiledChain": functools.cache(lambda: robots.random_arm(N, seed=3).compile()),
+    "codegen.CompiledChain": functools.cache(lambda: codegen.compile_chain(robots.random_arm(N, seed=3))),
     # Numba compiles it once (tens of seconds) and keeps it in its cache for later runs.
     "fast.FastChain": functools.cache(lambda: fast.fast_chain(robots.random_arm(N, seed=3))),
 }
@@ -413,9 +413,12 @@ def test_the_probe_knows_every_argument_of_the_physics():
     problems += [f"NOT_PHYSICS names {name}, not a module of dynlib" for name in NOT_PHYSICS if name not in _modules()]
     assert not problems, "\n".join(problems)
     # The introspection finds the doors of the issue's examples (a link's mass and DH length, the moments).
-    assert {"description.Link", "inertia.rod_moment", "inertia.disc_moment", "chain.SerialChain.simulate"} <= set(
-        PROBED
-    )
+    assert {
+        "description.Link",
+        "inertia.rod_moment",
+        "inertia.disc_moment",
+        "simulate.forward_dynamics_trajectory",
+    } <= set(PROBED)
 
 
 def _names(message, name):

@@ -1,4 +1,4 @@
-"""dynlib.chain: the trace form against Newton-Euler, against section 3.2.2, and physical properties."""
+"""Serial chains: the trace form against Newton-Euler, against section 3.2.2, and physical properties."""
 
 import dataclasses
 
@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from dynlib import lagrange, models, robots
-from dynlib.chain import Link, SerialChain
+from dynlib import codegen, kinematics, lagrange, models, newton_euler, robots, simulate, trace_form
+from dynlib.description import Link, SerialChain
 from dynlib.kinematics import dh_transform
 
 CHAINS = [(0, 5, (2,)), (1, 6, ()), (2, 4, (0, 3)), (3, 3, (1,)), (4, 7, (6,))]
@@ -20,8 +20,8 @@ CHAINS = [(0, 5, (2,)), (1, 6, ()), (2, 4, (0, 3)), (3, 3, (1,)), (4, 7, (6,))]
 def test_trace_form_agrees_with_newton_euler(seed, n, prismatic, random_chain, random_states):
     chain = random_chain(seed, n, prismatic)
     q, qd, qdd = random_states(seed + 100, n)
-    by_rnea = chain.inverse_dynamics(q, qd, qdd, method="rnea")
-    by_trace = chain.inverse_dynamics(q, qd, qdd, method="trace")
+    by_rnea = newton_euler.inverse_dynamics(chain, q, qd, qdd)
+    by_trace = trace_form.inverse_dynamics(chain, q, qd, qdd)
     assert np.max(np.abs(by_rnea - by_trace)) < 1e-10
     assert np.max(np.abs(by_rnea)) > 1.0  # the comparison is not between zeros
 
@@ -30,16 +30,16 @@ def test_trace_form_agrees_with_newton_euler(seed, n, prismatic, random_chain, r
 def test_mass_matrix_trace_agrees_with_newton_euler(seed, n, prismatic, random_chain, random_states):
     chain = random_chain(seed, n, prismatic)
     q, _, _ = random_states(seed, n)
-    assert np.max(np.abs(chain.mass_matrix(q) - chain.mass_matrix(q, method="trace"))) < 1e-10
+    assert np.max(np.abs(newton_euler.mass_matrix(chain, q) - trace_form.mass_matrix(chain, q))) < 1e-10
 
 
 @pytest.mark.parametrize("seed, n, prismatic", CHAINS[:2])
 def test_compiled_closed_form_agrees_with_newton_euler(seed, n, prismatic, random_chain, random_states):
     chain = random_chain(seed, n, prismatic)
     q, qd, qdd = random_states(seed + 7, n)
-    tau = chain.inverse_dynamics(q, qd, qdd)
-    assert np.max(np.abs(chain.inverse_dynamics(q, qd, qdd, method="closed_form") - tau)) < 1e-10
-    compiled = chain.compile()
+    tau = newton_euler.inverse_dynamics(chain, q, qd, qdd)
+    assert np.max(np.abs(codegen.compile_chain(chain).inverse_dynamics(q, qd, qdd) - tau)) < 1e-10
+    compiled = codegen.compile_chain(chain)
     one = compiled.mass_matrix(q[0]) @ qdd[0] + compiled.bias(q[0], qd[0])
     assert np.max(np.abs(one - tau[0])) < 1e-10
 
@@ -48,10 +48,10 @@ def test_symbolic_steps_agree_with_numeric_trace_form(random_chain, random_state
     chain = random_chain(5, n=3, prismatic=(1,))
     q, qd, _ = random_states(5, 3, N=1)
     at = dict(zip(chain.q, q[0])) | dict(zip(chain.qd, qd[0]))
-    D, H, c = chain.trace_terms(q)
-    assert np.allclose(np.array(chain.D().subs(at), dtype=float), D[0], atol=1e-12)
-    assert np.allclose(np.array(chain.c().subs(at), dtype=float)[:, 0], c[0], atol=1e-12)
-    for i, Hi in enumerate(chain.H()):
+    D, H, c = trace_form.trace_terms(chain, q)
+    assert np.allclose(np.array(trace_form.mass_matrix(chain).subs(at), dtype=float), D[0], atol=1e-12)
+    assert np.allclose(np.array(trace_form.gravity_terms(chain).subs(at), dtype=float)[:, 0], c[0], atol=1e-12)
+    for i, Hi in enumerate(trace_form.velocity_coefficients(chain)):
         assert np.allclose(np.array(Hi.subs(at), dtype=float), H[0, i], atol=1e-12)
 
 
@@ -60,19 +60,23 @@ def test_U_through_Q_matrices_equals_derivative_of_T(random_chain):
     at = dict(zip(chain.q, (0.3, -0.7, 1.1)))
     for i in range(1, 4):
         for j in range(1, 4):
-            direct = chain.T(i).diff(chain.q[j - 1])
-            assert np.allclose(np.array((chain.U(i, j) - direct).subs(at), dtype=float), 0, atol=1e-12)
+            direct = kinematics.frame_transform(chain, i).diff(chain.q[j - 1])
+            assert np.allclose(np.array((trace_form.U(chain, i, j) - direct).subs(at), dtype=float), 0, atol=1e-12)
             for k in range(1, 4):
                 second = direct.diff(chain.q[k - 1])
-                assert np.allclose(np.array((chain.U2(i, j, k) - second).subs(at), dtype=float), 0, atol=1e-12)
+                assert np.allclose(
+                    np.array((trace_form.U2(chain, i, j, k) - second).subs(at), dtype=float), 0, atol=1e-12
+                )
 
 
 def test_lagrange_route_gives_the_trace_form_equations(random_chain):
     """Differentiating L literally (step 5) gives tau = D qdd + h + c."""
     chain = random_chain(8, n=2, prismatic=(1,))
     values = dict(zip(chain.q + chain.qd + chain.qdd, (0.4, 0.2, -1.0, 0.5, 0.3, -2.0)))
-    literal = np.array(chain.lagrange_equations().subs(values), dtype=float)[:, 0]
-    assert np.allclose(literal, np.array(chain.equations().subs(values), dtype=float)[:, 0], atol=1e-12)
+    literal = np.array(trace_form.lagrange_equations(chain).subs(values), dtype=float)[:, 0]
+    assert np.allclose(
+        literal, np.array(trace_form.inverse_dynamics(chain).subs(values), dtype=float)[:, 0], atol=1e-12
+    )
 
 
 def test_dh_transform_is_the_chapter_product():
@@ -95,10 +99,10 @@ def test_two_link_chain_reproduces_section_3_2_2_exactly():
     form = lagrange.manipulator_form(models.two_link_arm())
     theta = dict(zip(chain.q, form.q)) | dict(zip(chain.qd, form.qd))
     qd = sp.Matrix(form.qd)
-    velocity = sp.Matrix([(qd.T * Hi * qd)[0] for Hi in chain.H()])
-    assert sp.simplify(chain.D().xreplace(theta) - form.M) == sp.zeros(2)
+    velocity = sp.Matrix([(qd.T * Hi * qd)[0] for Hi in trace_form.velocity_coefficients(chain)])
+    assert sp.simplify(trace_form.mass_matrix(chain).xreplace(theta) - form.M) == sp.zeros(2)
     assert sp.simplify(velocity.xreplace(theta) - form.C * qd) == sp.zeros(2, 1)
-    assert sp.simplify(chain.c().xreplace(theta) - form.G) == sp.zeros(2, 1)
+    assert sp.simplify(trace_form.gravity_terms(chain).xreplace(theta) - form.G) == sp.zeros(2, 1)
 
 
 def test_two_link_chain_against_the_printed_coefficients():
@@ -107,7 +111,7 @@ def test_two_link_chain_against_the_printed_coefficients():
     m1, m2, d1, d2, g = sp.symbols("m1 m2 d1 d2 g")
     _, q2 = chain.q
     q1 = chain.q[0]
-    D, H, c = chain.D(), chain.H(), chain.c()
+    D, H, c = trace_form.mass_matrix(chain), trace_form.velocity_coefficients(chain), trace_form.gravity_terms(chain)
     assert sp.simplify(D[0, 0] - ((m1 + m2) * d1**2 + m2 * d2**2 + 2 * m2 * d1 * d2 * sp.cos(q2))) == 0
     assert sp.simplify(D[0, 1] - m2 * (d2**2 + d1 * d2 * sp.cos(q2))) == 0
     assert sp.simplify(H[0][1, 1] + m2 * d1 * d2 * sp.sin(q2)) == 0
@@ -123,7 +127,7 @@ def test_two_link_chain_against_the_printed_coefficients():
 def test_mass_matrix_symmetric_positive_definite(seed, n, prismatic, random_chain, random_states):
     chain = random_chain(seed, n, prismatic)
     q, _, _ = random_states(seed, n, N=20)
-    M = chain.mass_matrix(q)
+    M = newton_euler.mass_matrix(chain, q)
     assert np.max(np.abs(M - np.swapaxes(M, 1, 2))) < 1e-12
     assert np.all(np.linalg.eigvalsh(M) > 0)
 
@@ -135,11 +139,14 @@ def test_mdot_minus_2c_is_skew_symmetric(seed, n, prismatic, random_chain, rando
     (q,), (qd,), _ = random_states(seed + 1, n, N=1)
     step = 1e-6
     dM = np.array(
-        [(chain.mass_matrix(q + step * e) - chain.mass_matrix(q - step * e)) / (2 * step) for e in np.eye(n)]
+        [
+            (newton_euler.mass_matrix(chain, q + step * e) - newton_euler.mass_matrix(chain, q - step * e)) / (2 * step)
+            for e in np.eye(n)
+        ]
     )  # dM[m, i, k] = dM_ik/dq_m
     gamma = 0.5 * (np.einsum("mik->ikm", dM) + np.einsum("kim->ikm", dM) - np.einsum("ikm->ikm", dM))
     C = np.einsum("ikm,m->ik", gamma, qd)
-    assert np.allclose(C @ qd, chain.velocity_terms(q, qd), atol=1e-6)
+    assert np.allclose(C @ qd, newton_euler.velocity_terms(chain, q, qd), atol=1e-6)
     Mdot = np.einsum("mik,m->ik", dM, qd)
     assert np.max(np.abs((Mdot - 2 * C) + (Mdot - 2 * C).T)) < 1e-6
     assert np.max(np.abs(Mdot - 2 * C)) > 1e-2
@@ -149,8 +156,10 @@ def test_mdot_minus_2c_is_skew_symmetric(seed, n, prismatic, random_chain, rando
 def test_energy_conserved_in_free_simulation(arm):
     chain = arm()
     q0 = np.linspace(0.2, 0.9, chain.n)
-    path = chain.simulate(q0, np.zeros(chain.n), np.linspace(0.0, 1.0, 51))
-    energy = chain.energy(path.q, path.qd)
+    path = simulate.forward_dynamics_trajectory(
+        codegen.compile_chain(chain), q0, np.zeros(chain.n), np.linspace(0.0, 1.0, 51)
+    )
+    energy = newton_euler.energy(chain, path.q, path.qd)
     assert np.ptp(path.q) > 0.05  # it did move
     assert np.ptp(energy) < 1e-6 * max(1.0, np.max(np.abs(energy)))
 
@@ -162,7 +171,9 @@ def test_puma_link1_mass_does_not_enter_the_equations(random_states):
         gravity=puma.gravity,
     )
     q, qd, qdd = random_states(3, 6)
-    assert np.allclose(puma.inverse_dynamics(q, qd, qdd), heavier.inverse_dynamics(q, qd, qdd), atol=1e-10)
+    assert np.allclose(
+        newton_euler.inverse_dynamics(puma, q, qd, qdd), newton_euler.inverse_dynamics(heavier, q, qd, qdd), atol=1e-10
+    )
 
 
 def test_stanford_arm_trace_and_rnea_agree(random_states):
@@ -170,7 +181,7 @@ def test_stanford_arm_trace_and_rnea_agree(random_states):
     q, qd, qdd = random_states(4, 6)
     q[:, 2] = np.abs(q[:, 2]) * 0.4 + 0.3  # boom extension within its travel
     assert np.allclose(
-        arm.inverse_dynamics(q, qd, qdd), arm.inverse_dynamics(q, qd, qdd, method="trace"), atol=1e-10, rtol=0
+        newton_euler.inverse_dynamics(arm, q, qd, qdd), trace_form.inverse_dynamics(arm, q, qd, qdd), atol=1e-10, rtol=0
     )
 
 
@@ -199,18 +210,18 @@ def test_bad_link_raises_naming_link(kwargs, message):
 def test_bad_states_raise(random_chain):
     chain = random_chain(0, 3, ())
     with pytest.raises(ValueError, match=r"q: expected shape \(3,\) or \(N, 3\)"):
-        chain.inverse_dynamics(np.zeros(4), np.zeros(4), np.zeros(4))
+        newton_euler.inverse_dynamics(chain, np.zeros(4), np.zeros(4), np.zeros(4))
     with pytest.raises(ValueError, match=r"qd: expected the shape \(2, 3\) of q, got \(3,\)"):
-        chain.inverse_dynamics(np.zeros((2, 3)), np.zeros(3), np.zeros((2, 3)))
-    with pytest.raises(ValueError, match="method: expected 'rnea', 'trace' or 'closed_form', got 'kane'"):
-        chain.inverse_dynamics(np.zeros(3), np.zeros(3), np.zeros(3), method="kane")
+        newton_euler.inverse_dynamics(chain, np.zeros((2, 3)), np.zeros(3), np.zeros((2, 3)))
+    with pytest.raises(ValueError, match=r"qd, qdd: expected states for q, qd and qdd together, or none"):
+        trace_form.inverse_dynamics(chain, np.zeros(3))
     with pytest.raises(ValueError, match="i: expected a link index from 0 to 3"):
-        chain.T(4)
+        kinematics.frame_transform(chain, 4)
 
 
 def test_symbolic_chain_refuses_numeric_call_naming_link():
     with pytest.raises(ValueError, match=r"link 2 \(forearm\): a depends on the symbol\(s\) d2"):
-        robots.two_link_chain().subs({"d1": 1.0}).inverse_dynamics([0.0, 0.0], [0.0, 0.0], [0.0, 0.0])
+        newton_euler.inverse_dynamics(robots.two_link_chain().subs({"d1": 1.0}), [0.0, 0.0], [0.0, 0.0], [0.0, 0.0])
 
 
 # --- torque split and operation counts (section 3.3.2, 3.3.3) ---------------------------
@@ -220,7 +231,7 @@ def test_torque_split_of_two_link_arm_is_the_hand_formula_of_section_3_2_2(rando
     m1, m2, d1, d2, g = 1.5, 0.8, 0.7, 0.5, 9.81
     arm = robots.two_link_chain().subs({"m1": m1, "m2": m2, "d1": d1, "d2": d2, "g": g})
     q, qd, qdd = random_states(4, 2, N=5)
-    inertia_part, velocity_part, gravity_part = arm.torque_split(q, qd, qdd)
+    inertia_part, velocity_part, gravity_part = newton_euler.torque_split(arm, q, qd, qdd)
     c2, s2 = np.cos(q[:, 1]), np.sin(q[:, 1])
     # Section 3.2.2: D11, D12, D22, the velocity terms D112 = D121 = D122 = -m2 d1 d2 s2, D211 = -D122.
     D11, D12, D22 = (m1 + m2) * d1**2 + m2 * d2**2 + 2 * m2 * d1 * d2 * c2, m2 * (d2**2 + d1 * d2 * c2), m2 * d2**2
@@ -240,8 +251,10 @@ def test_torque_split_of_two_link_arm_is_the_hand_formula_of_section_3_2_2(rando
 def test_torque_split_sums_to_the_trace_form_torques(random_chain, random_states):
     arm = random_chain(5, 4, (1,))
     q, qd, qdd = random_states(6, arm.n)
-    assert sum(arm.torque_split(q, qd, qdd)) == pytest.approx(arm.inverse_dynamics(q, qd, qdd, "trace"), abs=1e-10)
-    one = arm.torque_split(q[0], qd[0], qdd[0])
+    assert sum(newton_euler.torque_split(arm, q, qd, qdd)) == pytest.approx(
+        trace_form.inverse_dynamics(arm, q, qd, qdd), abs=1e-10
+    )
+    one = newton_euler.torque_split(arm, q[0], qd[0], qdd[0])
     assert [part.shape for part in one] == [(arm.n,)] * 3
 
 
@@ -260,8 +273,8 @@ def test_count_operations_counts_by_hand():
 def test_operation_count_of_a_pendulum_and_linear_growth():
     m, l, g = sp.symbols("m l g")
     # tau = l m (g sin q + l qdd): four products and one sum, however it is grouped.
-    assert SerialChain([Link(dh=(0, 0, l, 0), mass=m)], gravity=(g, 0, 0)).operation_count() == (4, 1)
-    counts = np.array([robots.random_arm(n, seed=n).operation_count() for n in range(2, 6)])
+    assert codegen.operation_count(SerialChain([Link(dh=(0, 0, l, 0), mass=m)], gravity=(g, 0, 0))) == (4, 1)
+    counts = np.array([codegen.operation_count(robots.random_arm(n, seed=n)) for n in range(2, 6)])
     assert np.all(np.diff(counts, 2, axis=0) == 0) and np.all(np.diff(counts, axis=0) > 0)
 
 
@@ -309,28 +322,26 @@ def test_parameter_table_lists_every_link_with_the_reflected_actuator_inertia():
 def test_changing_gravity_or_links_is_refused_and_a_new_chain_sees_the_change():
     """The reproduced stale cache: a one-link pendulum keeps G = 9.81 after gravity was 'set' to zero.
 
-    Assignment is refused; a chain built with the new gravity answers with it in every method.
+    Assignment is refused; a chain built with the new gravity answers with it in every algorithm.
     """
     pendulum = SerialChain([Link(dh=(0, 0, 1, 0), mass=1.0)], gravity=(9.81, 0, 0))
-    assert pendulum.gravity_terms([np.pi / 2]) == pytest.approx([9.81])
-    with pytest.raises(AttributeError, match="gravity: a SerialChain is immutable"):
+    assert newton_euler.gravity_terms(pendulum, [np.pi / 2]) == pytest.approx([9.81])
+    with pytest.raises(dataclasses.FrozenInstanceError, match="cannot assign to field 'gravity'"):
         pendulum.gravity = (0, 0, 0)
-    with pytest.raises(AttributeError, match="links: a SerialChain is immutable"):
+    with pytest.raises(dataclasses.FrozenInstanceError, match="cannot assign to field 'links'"):
         pendulum.links = ()
-    with pytest.raises(dataclasses.FrozenInstanceError):
-        pendulum.description.gravity = (0, 0, 0)
-    assert pendulum.gravity_terms([np.pi / 2]) == pytest.approx([9.81])
-    assert pendulum.c()[0].subs(pendulum.q[0], sp.pi / 2) == pytest.approx(9.81)
+    assert newton_euler.gravity_terms(pendulum, [np.pi / 2]) == pytest.approx([9.81])
+    assert trace_form.gravity_terms(pendulum)[0].subs(pendulum.q[0], sp.pi / 2) == pytest.approx(9.81)
     weightless = SerialChain(pendulum.links, gravity=(0, 0, 0))
     q = [np.pi / 2]
     answers = [
-        weightless.gravity_terms(q),
-        weightless.bias(q, [0.0]),
-        weightless.inverse_dynamics(q, [0.0], [0.0]),
-        weightless.inverse_dynamics(q, [0.0], [0.0], method="trace"),
-        weightless.inverse_dynamics(q, [0.0], [0.0], method="closed_form"),
-        weightless.compile().gravity_terms(q),
+        newton_euler.gravity_terms(weightless, q),
+        newton_euler.bias(weightless, q, [0.0]),
+        newton_euler.inverse_dynamics(weightless, q, [0.0], [0.0]),
+        trace_form.inverse_dynamics(weightless, q, [0.0], [0.0]),
+        codegen.compile_chain(weightless).inverse_dynamics(q, [0.0], [0.0]),
+        codegen.compile_chain(weightless).gravity_terms(q),
     ]
     assert [float(a[0]) for a in answers] == [0.0] * 6
-    assert weightless.c() == sp.zeros(1, 1)
-    assert float(weightless.potential_energy(q)) == 0.0
+    assert trace_form.gravity_terms(weightless) == sp.zeros(1, 1)
+    assert float(newton_euler.potential_energy(weightless, q)) == 0.0

@@ -1,7 +1,7 @@
 """Tests of the figures of sections 3.2.1 and 3.3 in dynlib.draw: they show the geometry they claim.
 
 Joint positions are checked against forward kinematics written out here with NumPy, independently
-of dynlib.chain; the spring-mass-damper's arrows against the signs of section 3.2.1.
+of dynlib.description; the spring-mass-damper's arrows against the signs of section 3.2.1.
 """
 
 import matplotlib
@@ -13,7 +13,7 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
 from dynlib import draw  # noqa: E402
-from dynlib.chain import Link, SerialChain  # noqa: E402
+from dynlib.description import Link, SerialChain  # noqa: E402
 
 
 def dh(theta, d, a, alpha):

@@ -11,9 +11,9 @@ import sys
 import numpy as np
 import pytest
 
-from dynlib import robots, simulate
+from dynlib import codegen, newton_euler, robots, simulate
 from dynlib.codegen import CompiledChain
-from dynlib.description import ChainDescription, Link
+from dynlib.description import Link, SerialChain
 
 pytest.importorskip(
     "numba", reason="the optional `fast` extra (Numba) is not installed: pip install 'robot-dynamics-executable[fast]'"
@@ -48,9 +48,9 @@ def _states(seed, n, N=200):
 def test_torques_agree_with_the_reference(name, arms):
     arm, fast = arms[name]
     q, qd, qdd = _states(1, arm.n)
-    reference = arm.compile().inverse_dynamics(q, qd, qdd)
+    reference = codegen.compile_chain(arm).inverse_dynamics(q, qd, qdd)
     assert _relative_error(fast.inverse_dynamics(q, qd, qdd), reference) < RELATIVE
-    assert _relative_error(fast.inverse_dynamics(q, qd, qdd), arm.inverse_dynamics(q, qd, qdd)) < 1e-10
+    assert _relative_error(fast.inverse_dynamics(q, qd, qdd), newton_euler.inverse_dynamics(arm, q, qd, qdd)) < 1e-10
     assert np.array_equal(fast.inverse_dynamics(q[3], qd[3], qdd[3]), fast.inverse_dynamics(q, qd, qdd)[3])
     assert np.min(np.max(np.abs(reference), axis=-1)) > 1.0  # the comparison is not between zeros
 
@@ -60,10 +60,10 @@ def test_accelerations_agree_with_the_reference(name, arms):
     arm, fast = arms[name]
     q, qd, tau = _states(2, arm.n, N=50)
     tau *= 20.0
-    compiled = arm.compile()
+    compiled = codegen.compile_chain(arm)
     ours = np.array([fast.acceleration(*state) for state in zip(q, qd, tau)])
     assert _relative_error(ours, np.array([compiled.acceleration(*state) for state in zip(q, qd, tau)])) < RELATIVE
-    solved = np.linalg.solve(arm.mass_matrix(q), (tau - arm.bias(q, qd))[..., None])[..., 0]
+    solved = np.linalg.solve(newton_euler.mass_matrix(arm, q), (tau - newton_euler.bias(arm, q, qd))[..., None])[..., 0]
     assert _relative_error(ours, solved) < 1e-10
     assert _relative_error(fast.acceleration(q, qd, tau), solved) < 1e-10  # a batch: the reference way
 
@@ -72,7 +72,7 @@ def test_simulation_agrees_with_the_reference(arms):
     arm, fast = arms["PUMA 560"]
     start = np.array([0.0, np.pi / 4, np.pi, 0.0, np.pi / 4, 0.0])
     times = np.linspace(0.0, 0.5, 11)
-    reference = simulate.forward_dynamics_trajectory(arm.compile(), start, np.zeros(6), times, damping=0.5)
+    reference = simulate.forward_dynamics_trajectory(codegen.compile_chain(arm), start, np.zeros(6), times, damping=0.5)
     path = simulate.forward_dynamics_trajectory(fast, start, np.zeros(6), times, damping=0.5)
     assert np.max(np.abs(path.q - reference.q)) < 1e-8
     assert np.max(np.abs(path.q[-1] - start)) > 0.1  # it moved
@@ -83,16 +83,16 @@ def test_a_perturbed_fast_path_fails_the_comparison():
     arm = robots.random_arm(3, seed=5, prismatic=(1,))
     links = list(arm.links)
     links[2] = dataclasses.replace(links[2], mass=float(links[2].mass) * (1 + 1e-9))
-    perturbed = fast_chain(ChainDescription.build(links, gravity=tuple(arm.gravity)))
+    perturbed = fast_chain(SerialChain(links, gravity=tuple(arm.gravity)))
     q, qd, qdd = _states(3, arm.n)
-    reference = arm.compile().inverse_dynamics(q, qd, qdd)
+    reference = codegen.compile_chain(arm).inverse_dynamics(q, qd, qdd)
     assert _relative_error(fast_chain(arm).inverse_dynamics(q, qd, qdd), reference) < RELATIVE
     assert _relative_error(perturbed.inverse_dynamics(q, qd, qdd), reference) > 10 * RELATIVE
 
 
 def test_the_default_path_stays_pure_python(arms):
     arm, fast = arms["PUMA 560"]
-    assert type(arm.compile()) is CompiledChain
+    assert type(codegen.compile_chain(arm)) is CompiledChain
     assert isinstance(fast, FastChain) and fast is fast_chain(arm)
     assert fast.compile_seconds > 0
 
@@ -101,8 +101,8 @@ def test_the_cache_gives_the_same_machine_code(tmp_path, monkeypatch):
     """A chain compiled with ``cache=False`` and one loaded from Numba's cache give the same torques."""
     monkeypatch.setenv("DYNLIB_FAST_CACHE", str(tmp_path))
     arm = robots.random_arm(2, seed=6)
-    compiled = FastChain(arm.description, cache=False)
-    written, loaded = FastChain(arm.description, cache=True), FastChain(arm.description, cache=True)
+    compiled = FastChain(arm, cache=False)
+    written, loaded = FastChain(arm, cache=True), FastChain(arm, cache=True)
     assert (compiled.from_cache, written.from_cache, loaded.from_cache) == (False, False, True)
     assert len(list(tmp_path.glob("chain_*.py"))) == 1
     q, qd, qdd = _states(4, arm.n)
@@ -111,20 +111,20 @@ def test_the_cache_gives_the_same_machine_code(tmp_path, monkeypatch):
     assert np.array_equal(loaded.acceleration(q[0], qd[0], qdd[0]), compiled.acceleration(q[0], qd[0], qdd[0]))
     (tmp_path / "a file").write_text("")
     monkeypatch.setenv("DYNLIB_FAST_CACHE", str(tmp_path / "a file" / "cache"))  # cannot be made
-    unwritable = FastChain(arm.description, cache=True)
+    unwritable = FastChain(arm, cache=True)
     assert not unwritable.from_cache and np.array_equal(unwritable.inverse_dynamics(q, qd, qdd), expected)
 
 
 def test_without_numba_the_error_says_how_to_install_it(monkeypatch):
     monkeypatch.setitem(sys.modules, "numba", None)  # import numba now raises ImportError
-    pendulum = ChainDescription.build([Link(dh=(0, 0, 0.5, 0), mass=2.0)])
+    pendulum = SerialChain([Link(dh=(0, 0, 0.5, 0), mass=2.0)])
     with pytest.raises(ImportError, match=r"robot-dynamics-executable\[fast\]"):
         fast_chain(pendulum)
 
 
 def test_bad_input_is_refused(arms):
     _, fast = arms["PUMA 560"]
-    with pytest.raises(ValueError, match="chain: expected a SerialChain or a ChainDescription"):
+    with pytest.raises(ValueError, match="chain: expected a SerialChain"):
         fast_chain("puma")
     with pytest.raises(ValueError, match="qd"):
         fast.inverse_dynamics(np.zeros(6), np.zeros(5), np.zeros(6))

@@ -1,4 +1,4 @@
-"""dynlib.chain against Pinocchio (rnea, crba) on random chains and on the published arms.
+"""dynlib's chain algorithms against Pinocchio (rnea, crba) on random chains and on the published arms.
 
 The Pinocchio model is made by :func:`dynlib.crosscheck.pinocchio_model`; its frames are checked
 against the chain's own ``T_i`` first, so the dynamics comparison is between like models.
@@ -7,7 +7,7 @@ against the chain's own ``T_i`` first, so the dynamics comparison is between lik
 import numpy as np
 import pytest
 
-from dynlib import robots
+from dynlib import kinematics, newton_euler, robots, trace_form
 from dynlib.crosscheck import pinocchio_model, split_at_joint
 
 pin = pytest.importorskip("pinocchio")
@@ -28,8 +28,11 @@ def test_rnea_and_crba_match_pinocchio(name, random_states):
     model = pinocchio_model(chain)
     data = model.createData()
     q, qd, qdd = random_states(21, chain.n, N=6)
-    ours_tau = {method: chain.inverse_dynamics(q, qd, qdd, method=method) for method in ("rnea", "trace")}
-    ours_M = chain.mass_matrix(q)
+    ours_tau = {
+        "rnea": newton_euler.inverse_dynamics(chain, q, qd, qdd),
+        "trace": trace_form.inverse_dynamics(chain, q, qd, qdd),
+    }
+    ours_M = newton_euler.mass_matrix(chain, q)
     for k in range(len(q)):
         tau = pin.rnea(model, data, q[k], qd[k], qdd[k])
         M = pin.crba(model, data, q[k])
@@ -46,8 +49,8 @@ def test_frames_match_pinocchio_forward_kinematics(random_chain, random_states):
     data = model.createData()
     q = random_states(5, chain.n, N=1)[0][0]
     pin.forwardKinematics(model, data, q)
-    T = chain.transforms(q)
+    T = kinematics.transforms(chain, q)
     for i in range(1, chain.n + 1):
-        _, post = split_at_joint(chain.description.numeric_parameters[0], i - 1)
+        _, post = split_at_joint(chain.numeric_parameters[0], i - 1)
         frame = data.oMi[i] * post
         assert np.allclose(frame.homogeneous, T[i], atol=1e-12)

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from dynlib import rnea
-from dynlib.chain import Link, SerialChain
+from dynlib import codegen, newton_euler, rnea, trace_form
+from dynlib.description import Link, SerialChain
 
 
 def test_pendulum_by_hand():
@@ -16,7 +16,7 @@ def test_pendulum_by_hand():
     qd = np.array([[0.5], [-1.0], [3.0]])
     qdd = np.array([[1.0], [0.0], [-0.4]])
     expected = m * l**2 * qdd + m * g * l * np.sin(q)
-    assert np.allclose(chain.inverse_dynamics(q, qd, qdd), expected, atol=1e-12)
+    assert np.allclose(newton_euler.inverse_dynamics(chain, q, qd, qdd), expected, atol=1e-12)
 
 
 def test_vertical_slider_by_hand():
@@ -35,7 +35,7 @@ def test_vertical_slider_by_hand():
         gravity=(0, 0, -9.81),
     )
     q, qd, qdd = np.array([[0.5], [1.5]]), np.array([[2.0], [-1.0]]), np.array([[1.0], [-3.0]])
-    assert np.allclose(chain.inverse_dynamics(q, qd, qdd), 3.5 * qdd + 3.0 * 9.81, atol=1e-12)
+    assert np.allclose(newton_euler.inverse_dynamics(chain, q, qd, qdd), 3.5 * qdd + 3.0 * 9.81, atol=1e-12)
 
 
 def test_two_link_arm_by_hand(random_states):
@@ -59,22 +59,22 @@ def test_two_link_arm_by_hand(random_states):
         + m2 * d1 * d2 * s2 * t1**2
         + m2 * g * d2 * s12
     )
-    assert np.allclose(chain.inverse_dynamics(q, qd, qdd), np.stack([tau1, tau2], axis=-1), atol=1e-12)
+    assert np.allclose(newton_euler.inverse_dynamics(chain, q, qd, qdd), np.stack([tau1, tau2], axis=-1), atol=1e-12)
 
 
 def test_batch_equals_one_state_at_a_time(random_chain, random_states):
     chain = random_chain(0)
     q, qd, qdd = random_states(1, chain.n)
-    batch = chain.inverse_dynamics(q, qd, qdd)
-    one_by_one = np.array([chain.inverse_dynamics(a, b, c) for a, b, c in zip(q, qd, qdd)])
+    batch = newton_euler.inverse_dynamics(chain, q, qd, qdd)
+    one_by_one = np.array([newton_euler.inverse_dynamics(chain, a, b, c) for a, b, c in zip(q, qd, qdd)])
     assert one_by_one.shape == batch.shape
     assert np.max(np.abs(batch - one_by_one)) < 1e-12
 
 
 def test_recursion_on_symbols_equals_numbers(random_chain):
     chain = random_chain(2, n=3, prismatic=(1,))
-    p_num, gravity = chain.description.numeric_parameters
-    p_sym = chain.description.symbolic_parameters
+    p_num, gravity = chain.numeric_parameters
+    p_sym = chain.symbolic_parameters
     q, qd, qdd = (sp.symbols(f"{name}0:3") for name in ("q", "v", "a"))
     tau = rnea.recursion(p_sym, q, qd, qdd, tuple(chain.gravity), sp.sin, sp.cos)
     values = dict(zip(q + qd + qdd, (0.1, -0.5, 0.9, 1.0, 2.0, -1.0, 0.3, 0.2, 0.1)))
@@ -89,27 +89,28 @@ def test_gravity_terms_are_the_gradient_of_the_potential_energy(random_chain, ra
     step = 1e-6
     gradient = np.stack(
         [
-            (chain.potential_energy(q + step * e) - chain.potential_energy(q - step * e)) / (2 * step)
+            (newton_euler.potential_energy(chain, q + step * e) - newton_euler.potential_energy(chain, q - step * e))
+            / (2 * step)
             for e in np.eye(chain.n)
         ],
         axis=-1,
     )
-    assert np.allclose(chain.gravity_terms(q), gradient, atol=1e-7)
+    assert np.allclose(newton_euler.gravity_terms(chain, q), gradient, atol=1e-7)
 
 
 def test_velocity_terms_are_the_trace_form_h_ikm_sums(random_chain, random_states):
     """h_i = sum_km h_ikm qd_k qd_m with the trace form's h_ikm; bias = h + c."""
     chain = random_chain(4)
     q, qd, _ = random_states(4, chain.n)
-    _, H, c = chain.trace_terms(q)
-    assert np.allclose(chain.velocity_terms(q, qd), np.einsum("nikm,nk,nm->ni", H, qd, qd), atol=1e-10)
-    assert np.allclose(chain.bias(q, qd), np.einsum("nikm,nk,nm->ni", H, qd, qd) + c, atol=1e-10)
+    _, H, c = trace_form.trace_terms(chain, q)
+    assert np.allclose(newton_euler.velocity_terms(chain, q, qd), np.einsum("nikm,nk,nm->ni", H, qd, qd), atol=1e-10)
+    assert np.allclose(newton_euler.bias(chain, q, qd), np.einsum("nikm,nk,nm->ni", H, qd, qd) + c, atol=1e-10)
 
 
 @pytest.mark.parametrize("seed", [4, 5])
 def test_forward_dynamics_inverts_inverse_dynamics(seed, random_chain, random_states):
     chain = random_chain(seed)
     q, qd, qdd = random_states(seed, chain.n)
-    tau = chain.inverse_dynamics(q, qd, qdd)
-    assert np.allclose(chain.acceleration(q, qd, tau), qdd, atol=1e-9)
-    assert np.allclose(chain.compile().acceleration(q, qd, tau), qdd, atol=1e-9)
+    tau = newton_euler.inverse_dynamics(chain, q, qd, qdd)
+    assert np.allclose(newton_euler.forward_dynamics(chain, q, qd, tau), qdd, atol=1e-9)
+    assert np.allclose(codegen.compile_chain(chain).acceleration(q, qd, tau), qdd, atol=1e-9)

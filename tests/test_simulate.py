@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy.special import ellipk
 
-from dynlib import lagrange, models, robots, simulate
+from dynlib import codegen, lagrange, models, robots, simulate
 
 PENDULUM = {"m": 1.5, "l": 0.8, "g": 9.81}
 ARM = {"m1": 1.0, "m2": 0.6, "d1": 0.7, "d2": 0.5, "g": 9.81}
@@ -194,7 +194,7 @@ def test_inverse_dynamics_shape_mismatch(arm):
     "make",
     [
         pytest.param(lambda: lagrange.numeric_model(models.two_link_arm(), ARM), id="two-link, symbolic qdd"),
-        pytest.param(lambda: robots.puma560_arm().compile(), id="PUMA arm, M and bias solved by NumPy"),
+        pytest.param(lambda: codegen.compile_chain(robots.puma560_arm()), id="PUMA arm, M and bias solved by NumPy"),
     ],
 )
 def test_generated_state_rate_integrates_as_the_checked_acceleration_does(make):
