@@ -16,7 +16,7 @@ matplotlib.use("Agg")
 import numpy as np  # noqa: E402
 from scipy.integrate import solve_ivp  # noqa: E402
 
-from dynlib import lagrange, models, simulate  # noqa: E402
+from dynlib import lagrange, models, numeric_models, simulate  # noqa: E402
 
 PARAMS = {"m1": 1.0, "m2": 1.0, "d1": 1.0, "d2": 1.0, "g": 9.81}
 Q0, QD0 = [1.0, 0.5], [0.0, 0.0]
@@ -69,7 +69,7 @@ def main():
     form = lagrange.manipulator_form(models.two_link_arm())
     print(f"symbolic derivation (two_link_arm + manipulator_form): {time.perf_counter() - start:8.1f} s")
     start = time.perf_counter()
-    arm = lagrange.numeric_model(form, PARAMS)
+    arm = numeric_models.numeric_model(form, PARAMS)
     print(f"numeric_model (lambdify, once):                        {1e3 * (time.perf_counter() - start):8.1f} ms")
 
     def run():

@@ -22,7 +22,7 @@ matplotlib.use("Agg")
 import numpy as np  # noqa: E402
 from bench_twolink import median_ms  # noqa: E402  (a script's own folder is on sys.path)
 
-from dynlib import draw, lagrange, models, plots, simulate  # noqa: E402
+from dynlib import draw, lagrange, models, numeric_models, plots, simulate  # noqa: E402
 
 REPEATS = 21
 TIMES = np.linspace(0.0, 10.0, 501)  # the notebook's widget_time
@@ -34,7 +34,7 @@ DEFAULTS = dict(
 def compile_arm():
     """The notebook's model: masses and lengths left free, the code generated once."""
     form = lagrange.manipulator_form(models.two_link_arm())
-    return lagrange.numeric_model(form, {"g": 9.81}, free=("m1", "m2", "d1", "d2"))
+    return numeric_models.numeric_model(form, {"g": 9.81}, free=("m1", "m2", "d1", "d2"))
 
 
 def parallel_axis_box(w, l, h, origin, mass=1.0):

@@ -6,7 +6,7 @@ A *numeric model* of ``M(q) qdd + bias(q, qd) = tau`` is anything with the attri
 these. Two kinds of model implement it:
 
 - :class:`GeneratedModel`, made once from symbolic ``M``, ``C qd``, ``G``, a dissipative
-  force ``R`` and the energies: by :func:`dynlib.lagrange.numeric_model` (section 3.2) and
+  force ``R`` and the energies: by :func:`dynlib.numeric_models.numeric_model` (section 3.2) and
   :func:`dynlib.codegen.compile_chain` (section 3.3, the chain's closed form);
 - :class:`MatrixModel`, a base class for a hand-written model that gives only
   ``mass_matrix``, ``bias`` and ``energy`` (a test's spring, Pinocchio's algorithms).

@@ -23,10 +23,8 @@ Where the published data cannot be used as printed, the function says so in its 
 and the choice made is listed there; nothing else is changed.
 """
 
-import numpy as np
 import sympy as sp
 
-from dynlib import checks
 from dynlib.description import Link, SerialChain
 
 GRAVITY = (0, 0, -9.81)
@@ -163,98 +161,3 @@ def two_link_chain() -> SerialChain:
     m1, m2, d1, d2, g = sp.symbols("m1 m2 d1 d2 g")
     links = [Link(dh=(0, 0, d1, 0), mass=m1, name="1 (upper arm)"), Link(dh=(0, 0, d2, 0), mass=m2, name="2 (forearm)")]
     return SerialChain(links, gravity=(g, 0, 0))
-
-
-def parameter_table(chain: SerialChain) -> str:
-    """The chain's parameters as a Markdown table, one row per link, numbers to 5 significant digits.
-
-    Columns: joint type, DH offsets ``theta, d, a, alpha``, mass, centre of mass, the diagonal
-    of the tensor about the centre of mass (products of inertia are listed if any is non-zero),
-    actuator inertia.
-
-    >>> print(parameter_table(puma560_arm()).splitlines()[2])
-    | 1 | R | 0 | 0.672 | 0 | pi/2 | 1 | (0, 0, 0) | (0, 0.35, 0) | 0.78403 |
-    """
-
-    def number(x):
-        x = sp.sympify(x)
-        return f"{float(x):.5g}" if x.is_Float else str(x)
-
-    def vector(values):
-        return "(" + ", ".join(number(sp.sympify(v)) for v in values) + ")"
-
-    rows = [
-        "| link | joint | theta | d | a | alpha | m (kg) | centre of mass (m) | I_xx, I_yy, I_zz (kg m^2) | I_a |",
-        "|---|---|---|---|---|---|---|---|---|---|",
-    ]
-    for k, link in enumerate(chain.links, start=1):
-        tensor = link.inertia
-        moments = vector([tensor[i, i] for i in range(3)])
-        if any(tensor[i, j] != 0 for i in range(3) for j in range(3) if i != j):
-            moments += " + products"
-        cells = [
-            str(k),
-            "R" if link.revolute else "P",
-            *(number(v) for v in link.dh),
-            number(link.mass),
-            vector(link.com),
-            moments,
-            number(sp.sympify(link.actuator_inertia)),
-        ]
-        rows.append("| " + " | ".join(cells) + " |")
-    return "\n".join(rows)
-
-
-def joint_move(q_start: object, q_end: object, t: object, duration: float) -> tuple[np.ndarray, ...]:
-    """A rest-to-rest move ``q = q_start + (q_end - q_start) (1 - cos(pi t / duration)) / 2``.
-
-    Returns ``(q, qd, qdd)``, arrays of shape ``(len(t), n)``; times beyond ``duration`` hold
-    ``q_end``. Velocity is zero at both ends; the acceleration jumps there (a cosine profile).
-
-    >>> q, qd, qdd = joint_move([0.0], [2.0], np.array([0.0, 0.5, 1.0]), 1.0)
-    >>> q[:, 0].round(6).tolist(), qd[:, 0].round(6).tolist()
-    ([0.0, 1.0, 2.0], [0.0, 3.141593, 0.0])
-    """
-    start, end, t = (checks.vector(name, value) for value, name in ((q_start, "q_start"), (q_end, "q_end"), (t, "t")))
-    if start.shape != end.shape:
-        raise ValueError(f"q_end: expected {start.size} joint values like q_start, got {end.size}")
-    duration = checks.positive_number("duration", duration)
-    delta = end - start
-    phase = np.pi * np.clip(t, 0.0, duration)[:, None] / duration
-    rate = np.pi / duration
-    moving = t[:, None] <= duration
-    q = start + delta * (1 - np.cos(phase)) / 2
-    qd = delta * rate * np.sin(phase) / 2 * moving
-    qdd = delta * rate**2 * np.cos(phase) / 2 * moving
-    return q, qd, qdd
-
-
-def random_arm(n: int, seed: int = 0, prismatic: tuple = ()) -> SerialChain:
-    """An n-link arm with seeded random parameters, for tests and timings (not a real machine).
-
-    Random DH rows, off-axis centres of mass, full (non-diagonal) physical inertia tensors,
-    actuator inertias and a gravity vector of magnitude 9.81 in a random direction. The
-    joints listed in ``prismatic`` (zero-based) slide; the others turn.
-
-    >>> arm = random_arm(4, seed=1, prismatic=(2,))
-    >>> [link.joint[0] for link in arm.links], round(float(arm.gravity.norm()), 6)
-    (['r', 'r', 'p', 'r'], 9.81)
-    """
-    rng = np.random.default_rng(seed)
-    links = []
-    for i in range(n):
-        axes, _ = np.linalg.qr(rng.normal(size=(3, 3)))
-        a, b = rng.uniform(0.05, 1.0, size=2)
-        c = rng.uniform(abs(a - b) + 0.01, a + b - 0.01)  # the triangle inequality holds
-        links.append(
-            Link(
-                dh=tuple(rng.normal(size=4)),
-                joint="prismatic" if i in prismatic else "revolute",
-                mass=rng.uniform(0.5, 3.0),
-                com=rng.normal(scale=0.3, size=3),
-                inertia=axes @ np.diag([a, b, c]) @ axes.T,
-                actuator_inertia=rng.uniform(0.0, 0.5),
-            )
-        )
-    direction = rng.normal(size=3)
-    return SerialChain(links, gravity=9.81 * direction / np.linalg.norm(direction))

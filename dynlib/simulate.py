@@ -13,7 +13,7 @@ The two problems the chapter opens with, named as in the Modern Robotics library
 A *model* is anything with the attributes of
 :class:`dynlib.generated.NumericModelProtocol` (``n``, ``mass_matrix``, ``bias``,
 ``acceleration``, ``inverse_dynamics``, ``energy``): the models of
-:func:`dynlib.lagrange.numeric_model`, a chain's :func:`dynlib.codegen.compile_chain`,
+:func:`dynlib.numeric_models.numeric_model`, a chain's :func:`dynlib.codegen.compile_chain`,
 or a subclass of :class:`dynlib.generated.MatrixModel`. Units are SI, angles in radians.
 """
 
@@ -154,7 +154,7 @@ def forward_dynamics_trajectory(
 
     Example: a unit mass on a unit spring (``qdd = -q``) swings as ``cos t``.
 
-    >>> from dynlib.lagrange import numeric_model
+    >>> from dynlib.numeric_models import numeric_model
     >>> from dynlib.models import spring_mass_damper
     >>> spring = numeric_model(spring_mass_damper(), {"M1": 1.0, "k": 1.0, "c": 0.0, "g": 0.0})
     >>> path = forward_dynamics_trajectory(spring, [1.0], [0.0], np.linspace(0, np.pi, 3))
@@ -193,7 +193,7 @@ def forward_dynamics(model: NumericModelProtocol, q: object, qd: object, tau: ob
 
     Example: the spring of 3.2.1 with ``M1 = 1``, ``k = 4``: ``qdd = tau - k q = 1 - 2``.
 
-    >>> from dynlib.lagrange import numeric_model
+    >>> from dynlib.numeric_models import numeric_model
     >>> from dynlib.models import spring_mass_damper
     >>> spring = numeric_model(spring_mass_damper(), {"M1": 1.0, "k": 4.0, "c": 0.0, "g": 0.0})
     >>> forward_dynamics(spring, [0.5], [0.0], [1.0])
@@ -226,7 +226,7 @@ def inverse_dynamics(model: NumericModelProtocol, q: object, qd: object, qdd: ob
 
     Example: the spring of 3.2.1 with ``M1 = 1``, ``k = 3``: ``tau = qdd + k q``.
 
-    >>> from dynlib.lagrange import numeric_model
+    >>> from dynlib.numeric_models import numeric_model
     >>> from dynlib.models import spring_mass_damper
     >>> spring = numeric_model(spring_mass_damper(), {"M1": 1.0, "k": 3.0, "c": 0.0, "g": 0.0})
     >>> inverse_dynamics(spring, [[1.0], [0.0]], [[0.0], [0.0]], [[0.0], [1.0]])
@@ -251,7 +251,7 @@ def torque_split(model: TorqueSplitModel, q: object, qd: object, qdd: object) ->
     model : TorqueSplitModel
         A numeric model with ``velocity_terms(q, qd)`` (``C qd``) and ``gravity_terms(q)``
         (``G``), vectorized over ``(N, n)`` arrays, as the models of
-        :func:`dynlib.lagrange.numeric_model` and :func:`dynlib.codegen.compile_chain` are.
+        :func:`dynlib.numeric_models.numeric_model` and :func:`dynlib.codegen.compile_chain` are.
     q, qd, qdd : array_like, shape (N, n) (or (n,) for one sample)
         Coordinates, velocities, accelerations.
 
@@ -328,7 +328,7 @@ def simulated_period(
 
     Example: a unit mass on a spring of stiffness 4 (``qdd = -4 q``) has period ``pi``.
 
-    >>> from dynlib.lagrange import numeric_model
+    >>> from dynlib.numeric_models import numeric_model
     >>> from dynlib.models import spring_mass_damper
     >>> spring = numeric_model(spring_mass_damper(), {"M1": 1.0, "k": 4.0, "c": 0.0, "g": 0.0})
     >>> round(simulated_period(spring, 0.1, duration=2.0) / np.pi, 8)

@@ -30,7 +30,7 @@ import pytest
 import sympy as sp
 
 import dynlib
-from dynlib import codegen, description, fast, generated, lagrange, models, robots
+from dynlib import codegen, description, fast, generated, lagrange, models, numeric_models, random_arms, robots
 
 # Modules that are not physics, and why they are left to their own tests.
 NOT_PHYSICS = {
@@ -38,6 +38,7 @@ NOT_PHYSICS = {
     "plots": "figures of results already computed; their argument checks are tested in tests/test_plots.py",
     "draw": "figures; their argument checks are tested in tests/test_draw.py",
     "animate": "animations of computed trajectories; tested in tests/test_animate.py",
+    "animation_html": "the HTML and GIF encoding of an animation; tested in tests/test_animate.py",
     "notebook": "notebook display helpers (widgets, PNGs), no physics",
     "prose": "numbers glued into a chapter's prose (any value a cell computed); tested in tests/test_prose.py",
     "wheel": "build tooling",
@@ -73,7 +74,7 @@ NOT_PROBED = {
     "lagrange.LagrangeResult": "a result record, made by lagrange_equations",
     "lagrange.LinearForm": "a result record, made by linear_form",
     "lagrange.ManipulatorForm": "a result record, made by manipulator_form",
-    "lagrange.NumericModel": "made by numeric_model, whose params are probed",
+    "numeric_models.NumericModel": "made by numeric_model, whose params are probed",
     "simulate.Trajectory": "a result record, made by forward_dynamics_trajectory",
     "rnea.Parameters": "a record made by SerialChain from checked Links",
     "description.SerialChain.remember": "a memo keyed by the algorithms' own keys",
@@ -126,13 +127,13 @@ N = 2  # the chain and the models below have two joints
 # Built once: descriptions and models are immutable, and building the symbolic model takes seconds.
 @functools.cache
 def _chain():
-    return robots.random_arm(N, seed=3)
+    return random_arms.random_arm(N, seed=3)
 
 
 @functools.cache
 def _model():
     params = {"m1": 1.0, "m2": 0.5, "d1": 1.0, "d2": 0.8, "g": 9.81}
-    return lagrange.numeric_model(models.two_link_arm(), params)
+    return numeric_models.numeric_model(models.two_link_arm(), params)
 
 
 # Arguments by name: (kind, good value). A callable whose argument takes another kind names
@@ -230,24 +231,27 @@ OVERRIDES = {
     "models.pendulum_period": {"amplitude": (Kind(ALL - {"negative", "zero", "shape"}), 0.5)},
     "simulate.forward_dynamics_trajectory": {"t": (TIMES, [0.0, 0.05, 0.1])},
     "simulate.simulated_period": {
-        "model": (None, lambda: lagrange.numeric_model(models.simple_pendulum(), {"m": 1.0, "l": 1.0, "g": 9.81})),
+        "model": (
+            None,
+            lambda: numeric_models.numeric_model(models.simple_pendulum(), {"m": 1.0, "l": 1.0, "g": 9.81}),
+        ),
         "amplitude": (Kind(ALL - {"negative"}), 0.5),
         "duration": (POSITIVE, 3.0),
         "samples": (POSITIVE, 300),
     },
     # any sample times: before the start and after the end the arm rests
-    "robots.joint_move": {"t": (Kind(ALL - {"negative", "zero", "shape"}, entry=(0,)), [0.0, 0.5, 1.0])},
-    "robots.parameter_table": {"chain": (None, robots.two_link_chain)},
+    "trajectories.joint_move": {"t": (Kind(ALL - {"negative", "zero", "shape"}, entry=(0,)), [0.0, 0.5, 1.0])},
+    "tables.parameter_table": {"chain": (None, robots.two_link_chain)},
 }
 
 INSTANCES = {
     "description.Link": lambda: description.Link(dh=(0, 0, 1, 0)),
     "generated.GeneratedModel": _model,
     "generated.MatrixModel": functools.cache(lambda: _TwoSprings()),
-    "lagrange.NumericModel": _model,
-    "codegen.CompiledChain": functools.cache(lambda: codegen.compile_chain(robots.random_arm(N, seed=3))),
+    "numeric_models.NumericModel": _model,
+    "codegen.CompiledChain": functools.cache(lambda: codegen.compile_chain(random_arms.random_arm(N, seed=3))),
     # Numba compiles it once (tens of seconds) and keeps it in its cache for later runs.
-    "fast.FastChain": functools.cache(lambda: fast.fast_chain(robots.random_arm(N, seed=3))),
+    "fast.FastChain": functools.cache(lambda: fast.fast_chain(random_arms.random_arm(N, seed=3))),
 }
 
 

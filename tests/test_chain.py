@@ -6,7 +6,19 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from dynlib import codegen, kinematics, lagrange, models, newton_euler, robots, simulate, trace_form
+from dynlib import (
+    codegen,
+    kinematics,
+    lagrange,
+    models,
+    newton_euler,
+    random_arms,
+    robots,
+    simulate,
+    tables,
+    trace_form,
+    trajectories,
+)
 from dynlib.description import Link, SerialChain
 from dynlib.kinematics import dh_transform
 
@@ -152,7 +164,7 @@ def test_mdot_minus_2c_is_skew_symmetric(seed, n, prismatic, random_chain, rando
     assert np.max(np.abs(Mdot - 2 * C)) > 1e-2
 
 
-@pytest.mark.parametrize("arm", [robots.puma560, lambda: robots.random_arm(4, seed=2, prismatic=(0, 3))])
+@pytest.mark.parametrize("arm", [robots.puma560, lambda: random_arms.random_arm(4, seed=2, prismatic=(0, 3))])
 def test_energy_conserved_in_free_simulation(arm):
     chain = arm()
     q0 = np.linspace(0.2, 0.9, chain.n)
@@ -274,7 +286,7 @@ def test_operation_count_of_a_pendulum_and_linear_growth():
     m, l, g = sp.symbols("m l g")
     # tau = l m (g sin q + l qdd): four products and one sum, however it is grouped.
     assert codegen.operation_count(SerialChain([Link(dh=(0, 0, l, 0), mass=m)], gravity=(g, 0, 0))) == (4, 1)
-    counts = np.array([codegen.operation_count(robots.random_arm(n, seed=n)) for n in range(2, 6)])
+    counts = np.array([codegen.operation_count(random_arms.random_arm(n, seed=n)) for n in range(2, 6)])
     assert np.all(np.diff(counts, 2, axis=0) == 0) and np.all(np.diff(counts, axis=0) > 0)
 
 
@@ -283,7 +295,7 @@ def test_operation_count_of_a_pendulum_and_linear_growth():
 
 def test_joint_move_velocity_and_acceleration_are_derivatives_of_the_path():
     t = np.linspace(0.0, 2.0, 2001)
-    q, qd, qdd = robots.joint_move([0.0, 1.0], [2.0, -0.5], t, 1.5)
+    q, qd, qdd = trajectories.joint_move([0.0, 1.0], [2.0, -0.5], t, 1.5)
     assert q[0] == pytest.approx([0.0, 1.0]) and q[-1] == pytest.approx([2.0, -0.5])
     moving = t < 1.5 - 1e-9
     assert np.gradient(q, t, axis=0)[1:-1][moving[1:-1]] == pytest.approx(qd[1:-1][moving[1:-1]], abs=1e-5)
@@ -304,12 +316,12 @@ def test_joint_move_velocity_and_acceleration_are_derivatives_of_the_path():
 )
 def test_joint_move_bad_arguments(args, message):
     with pytest.raises(ValueError) as info:
-        robots.joint_move(*args)
+        trajectories.joint_move(*args)
     assert message in str(info.value)
 
 
 def test_parameter_table_lists_every_link_with_the_reflected_actuator_inertia():
-    rows = robots.parameter_table(robots.puma560()).splitlines()
+    rows = tables.parameter_table(robots.puma560()).splitlines()
     assert len(rows) == 2 + 6
     # Joint 1 of the PUMA: motor inertia 200e-6 kg m^2 through a gear ratio of 62.6111.
     assert rows[2].split("|")[-2].strip() == f"{62.6111**2 * 200e-6:.5g}"

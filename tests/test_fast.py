@@ -11,7 +11,7 @@ import sys
 import numpy as np
 import pytest
 
-from dynlib import codegen, newton_euler, robots, simulate
+from dynlib import codegen, newton_euler, random_arms, robots, simulate
 from dynlib.codegen import CompiledChain
 from dynlib.description import Link, SerialChain
 
@@ -25,7 +25,7 @@ RELATIVE = 1e-12
 
 
 def _arms():
-    return {"PUMA 560": robots.puma560(), "7 links": robots.random_arm(7, seed=4, prismatic=(6,))}
+    return {"PUMA 560": robots.puma560(), "7 links": random_arms.random_arm(7, seed=4, prismatic=(6,))}
 
 
 @pytest.fixture(scope="module")
@@ -80,7 +80,7 @@ def test_simulation_agrees_with_the_reference(arms):
 
 def test_a_perturbed_fast_path_fails_the_comparison():
     """One mass changed by one part in 1e9 is caught: the tolerance is tighter than any real error."""
-    arm = robots.random_arm(3, seed=5, prismatic=(1,))
+    arm = random_arms.random_arm(3, seed=5, prismatic=(1,))
     links = list(arm.links)
     links[2] = dataclasses.replace(links[2], mass=float(links[2].mass) * (1 + 1e-9))
     perturbed = fast_chain(SerialChain(links, gravity=tuple(arm.gravity)))
@@ -100,7 +100,7 @@ def test_the_default_path_stays_pure_python(arms):
 def test_the_cache_gives_the_same_machine_code(tmp_path, monkeypatch):
     """A chain compiled with ``cache=False`` and one loaded from Numba's cache give the same torques."""
     monkeypatch.setenv("DYNLIB_FAST_CACHE", str(tmp_path))
-    arm = robots.random_arm(2, seed=6)
+    arm = random_arms.random_arm(2, seed=6)
     compiled = FastChain(arm, cache=False)
     written, loaded = FastChain(arm, cache=True), FastChain(arm, cache=True)
     assert (compiled.from_cache, written.from_cache, loaded.from_cache) == (False, False, True)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from dynlib import lagrange
+from dynlib import lagrange, numeric_models
 from dynlib.lagrange import coordinates, t
 
 
@@ -88,7 +88,7 @@ def test_linear_form_of_two_springs_in_series():
 
 def test_numeric_model_matches_symbolic(cart_pendulum):
     values = {"mc": 2.0, "m": 0.7, "l": 0.9, "g": 9.81}
-    model = lagrange.numeric_model(cart_pendulum, values)
+    model = numeric_models.numeric_model(cart_pendulum, values)
     form = lagrange.manipulator_form(cart_pendulum)
     rng = np.random.default_rng(3)
     q, qd, qdd = rng.normal(size=(3, 5, 2))
@@ -103,7 +103,7 @@ def test_numeric_model_matches_symbolic(cart_pendulum):
 
 
 def test_numeric_mass_matrix_symmetric_positive_definite(cart_pendulum):
-    model = lagrange.numeric_model(cart_pendulum, {"mc": 2.0, "m": 0.7, "l": 0.9, "g": 9.81})
+    model = numeric_models.numeric_model(cart_pendulum, {"mc": 2.0, "m": 0.7, "l": 0.9, "g": 9.81})
     q = np.random.default_rng(4).uniform(-np.pi, np.pi, size=(50, 2))
     M = model.mass_matrix(q)
     assert M.shape == (50, 2, 2)
@@ -112,7 +112,7 @@ def test_numeric_mass_matrix_symmetric_positive_definite(cart_pendulum):
 
 
 def test_numeric_energy_is_kinetic_plus_potential(cart_pendulum):
-    model = lagrange.numeric_model(cart_pendulum, {"mc": 2.0, "m": 0.7, "l": 0.9, "g": 9.81})
+    model = numeric_models.numeric_model(cart_pendulum, {"mc": 2.0, "m": 0.7, "l": 0.9, "g": 9.81})
     q, qd = np.array([0.3, 0.4]), np.array([1.0, -2.0])
     # by hand: cart speed 1, bob velocity (xd + l cos(th) thd, l sin(th) thd)
     bob = np.array([1.0 + 0.9 * np.cos(0.4) * -2.0, 0.9 * np.sin(0.4) * -2.0])
@@ -158,22 +158,22 @@ def test_velocity_linear_kinetic_energy_is_rejected():
 
 def test_numeric_model_parameter_errors(cart_pendulum):
     with pytest.raises(ValueError, match=r"no value for the parameter\(s\) \['g', 'l'\]"):
-        lagrange.numeric_model(cart_pendulum, {"mc": 1, "m": 1})
+        numeric_models.numeric_model(cart_pendulum, {"mc": 1, "m": 1})
     with pytest.raises(ValueError, match="'L' is not a parameter of the model"):
-        lagrange.numeric_model(cart_pendulum, {"mc": 1, "m": 1, "l": 1, "g": 1, "L": 2})
+        numeric_models.numeric_model(cart_pendulum, {"mc": 1, "m": 1, "l": 1, "g": 1, "L": 2})
     with pytest.raises(ValueError, match="params: g: expected a finite number, got nan"):
-        lagrange.numeric_model(cart_pendulum, {"mc": 1, "m": 1, "l": 1, "g": float("nan")})
+        numeric_models.numeric_model(cart_pendulum, {"mc": 1, "m": 1, "l": 1, "g": float("nan")})
 
 
 def test_time_dependent_model_is_rejected():
     (x,) = coordinates("x")
     r = lagrange.lagrange_equations(x.diff(t) ** 2 / 2, sp.cos(t) * x**2, [x])
     with pytest.raises(ValueError, match="depends explicitly on time"):
-        lagrange.numeric_model(r, {})
+        numeric_models.numeric_model(r, {})
 
 
 def test_numeric_model_shape_errors(cart_pendulum):
-    model = lagrange.numeric_model(cart_pendulum, {"mc": 1, "m": 1, "l": 1, "g": 1})
+    model = numeric_models.numeric_model(cart_pendulum, {"mc": 1, "m": 1, "l": 1, "g": 1})
     with pytest.raises(ValueError, match=r"q: expected shape \(2,\) or \(N, 2\), the same for q, got \(3,\)"):
         model.mass_matrix([0.0, 0.0, 0.0])
     with pytest.raises(
@@ -191,11 +191,11 @@ CART_VALUES = {"mc": 2.0, "m": 0.7, "l": 0.9, "g": 9.81}
 def test_free_parameters_give_the_model_built_with_those_values(cart_pendulum, free):
     rng = np.random.default_rng(11)
     fixed = {name: v for name, v in CART_VALUES.items() if name not in free}
-    open_model = lagrange.numeric_model(cart_pendulum, fixed, free=free)
+    open_model = numeric_models.numeric_model(cart_pendulum, fixed, free=free)
     for _ in range(3):
         values = {name: rng.uniform(0.5, 3.0) for name in free}
         bound = open_model.with_parameters(**values)
-        substituted = lagrange.numeric_model(cart_pendulum, {**fixed, **values})
+        substituted = numeric_models.numeric_model(cart_pendulum, {**fixed, **values})
         q, qd, qdd = rng.normal(size=(3, 6, 2))
         tau = substituted.inverse_dynamics(q, qd, qdd)
         for method, args in [
@@ -218,7 +218,7 @@ def test_free_parameters_give_the_model_built_with_those_values(cart_pendulum, f
 
 
 def test_free_length_mass_matrix_by_hand(cart_pendulum):
-    model = lagrange.numeric_model(cart_pendulum, {"mc": 2.0, "m": 0.5, "g": 9.81}, free="l")
+    model = numeric_models.numeric_model(cart_pendulum, {"mc": 2.0, "m": 0.5, "g": 9.81}, free="l")
     theta = 0.6
     for l in (0.3, 1.7):
         expected = [[2.5, 0.5 * l * np.cos(theta)], [0.5 * l * np.cos(theta), 0.5 * l**2]]
@@ -226,7 +226,7 @@ def test_free_length_mass_matrix_by_hand(cart_pendulum):
 
 
 def test_binding_values_leaves_the_free_model_unchanged(cart_pendulum):
-    model = lagrange.numeric_model(cart_pendulum, {"mc": 2.0, "m": 0.7, "g": 9.81}, free=["l"])
+    model = numeric_models.numeric_model(cart_pendulum, {"mc": 2.0, "m": 0.7, "g": 9.81}, free=["l"])
     short, long = model.with_parameters(l=0.5), model.with_parameters(l=2.0)
     q = [0.0, 0.3]
     assert short.mass_matrix(q)[1, 1] == pytest.approx(0.7 * 0.25)
@@ -249,16 +249,16 @@ def test_free_parameter_errors_name_the_parameters(cart_pendulum):
         match=r"free: \['L', 'mass'\] are not parameters of the model; its "
         r"parameters are \['g', 'l', 'm', 'mc'\]",
     ):
-        lagrange.numeric_model(cart_pendulum, CART_VALUES, free=("L", "m", "mass"))
+        numeric_models.numeric_model(cart_pendulum, CART_VALUES, free=("L", "m", "mass"))
     with pytest.raises(ValueError, match=r"free: \['l'\] named more than once"):
-        lagrange.numeric_model(cart_pendulum, {"mc": 1, "m": 1, "g": 1}, free=("l", "l"))
+        numeric_models.numeric_model(cart_pendulum, {"mc": 1, "m": 1, "g": 1}, free=("l", "l"))
     with pytest.raises(ValueError, match="params: 'l' is also in free"):
-        lagrange.numeric_model(cart_pendulum, CART_VALUES, free=("l",))
+        numeric_models.numeric_model(cart_pendulum, CART_VALUES, free=("l",))
     with pytest.raises(
         ValueError, match=r"no value for the parameter\(s\) \['g'\] \(give them, or list them in free\)"
     ):
-        lagrange.numeric_model(cart_pendulum, {"mc": 1, "m": 1}, free=("l",))
-    model = lagrange.numeric_model(cart_pendulum, {"mc": 1, "m": 1}, free=("l", "g"))
+        numeric_models.numeric_model(cart_pendulum, {"mc": 1, "m": 1}, free=("l",))
+    model = numeric_models.numeric_model(cart_pendulum, {"mc": 1, "m": 1}, free=("l", "g"))
     with pytest.raises(
         ValueError,
         match=r"with_parameters: \['L'\] are not free parameters of the model; its "

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from dynlib import animate, lagrange, models
+from dynlib import animate, lagrange, models, numeric_models
 from dynlib.lagrange import t
 
 m, l, g, tau = sp.symbols("m l g tau")
@@ -171,7 +171,7 @@ def test_pendulum_period_bad_input(kwargs, message):
 
 def test_two_link_mass_matrix_positive_definite_with_hand_determinant(arm):
     params = {"m1": 1.3, "m2": 0.7, "d1": 0.9, "d2": 0.6, "g": 9.81}
-    model = lagrange.numeric_model(arm, params)
+    model = numeric_models.numeric_model(arm, params)
     q = np.random.default_rng(7).uniform(-np.pi, np.pi, size=(40, 2))
     M = model.mass_matrix(q)
     assert np.allclose(M, np.swapaxes(M, 1, 2))

@@ -7,16 +7,16 @@ against the chain's own ``T_i`` first, so the dynamics comparison is between lik
 import numpy as np
 import pytest
 
-from dynlib import kinematics, newton_euler, robots, trace_form
+from dynlib import kinematics, newton_euler, random_arms, robots, trace_form
 from dynlib.crosscheck import pinocchio_model, split_at_joint
 
 pin = pytest.importorskip("pinocchio")
 
 
 ARMS = {
-    "random RPRRR": lambda: robots.random_arm(5, seed=0, prismatic=(2,)),
-    "random RRRRRR": lambda: robots.random_arm(6, seed=1),
-    "random PRRPRRR": lambda: robots.random_arm(7, seed=7, prismatic=(0, 3)),
+    "random RPRRR": lambda: random_arms.random_arm(5, seed=0, prismatic=(2,)),
+    "random RRRRRR": lambda: random_arms.random_arm(6, seed=1),
+    "random PRRPRRR": lambda: random_arms.random_arm(7, seed=7, prismatic=(0, 3)),
     "PUMA 560": robots.puma560,
     "Stanford arm": robots.stanford_arm,
 }

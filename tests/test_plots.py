@@ -9,13 +9,13 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from dynlib import lagrange, models, plots, simulate  # noqa: E402
+from dynlib import lagrange, models, numeric_models, plots, simulate  # noqa: E402
 
 
 @pytest.fixture(scope="module")
 def arm():
     form = lagrange.manipulator_form(models.two_link_arm())
-    return lagrange.numeric_model(form, {"m1": 2.0, "m2": 1.0, "d1": 1.0, "d2": 0.8, "g": 9.81})
+    return numeric_models.numeric_model(form, {"m1": 2.0, "m2": 1.0, "d1": 1.0, "d2": 0.8, "g": 9.81})
 
 
 @pytest.fixture(scope="module")

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy.special import ellipk
 
-from dynlib import codegen, lagrange, models, robots, simulate
+from dynlib import codegen, models, numeric_models, robots, simulate
 
 PENDULUM = {"m": 1.5, "l": 0.8, "g": 9.81}
 ARM = {"m1": 1.0, "m2": 0.6, "d1": 0.7, "d2": 0.5, "g": 9.81}
@@ -12,12 +12,12 @@ ARM = {"m1": 1.0, "m2": 0.6, "d1": 0.7, "d2": 0.5, "g": 9.81}
 
 @pytest.fixture(scope="module")
 def pendulum():
-    return lagrange.numeric_model(models.simple_pendulum(), PENDULUM)
+    return numeric_models.numeric_model(models.simple_pendulum(), PENDULUM)
 
 
 @pytest.fixture(scope="module")
 def arm():
-    return lagrange.numeric_model(models.two_link_arm(), ARM)
+    return numeric_models.numeric_model(models.two_link_arm(), ARM)
 
 
 class MatrixOnly(simulate.MatrixModel):
@@ -29,7 +29,7 @@ class MatrixOnly(simulate.MatrixModel):
 
 def test_damped_spring_mass_step_response_matches_closed_form():
     values = {"M1": 2.0, "k": 8.0, "c": 0.6, "g": 9.81}
-    model = lagrange.numeric_model(models.spring_mass_damper(), values)
+    model = numeric_models.numeric_model(models.spring_mass_damper(), values)
     force = 3.0
     times = np.linspace(0.0, 10.0, 201)
     path = simulate.forward_dynamics_trajectory(model, [0.0], [0.0], times, tau=[force])
@@ -52,7 +52,7 @@ def test_simulated_pendulum_period_matches_elliptic_integral(pendulum, amplitude
 
 def test_simulated_period_of_a_hanging_spring_is_independent_of_gravity():
     # released with the spring relaxed, the mass swings about M1 g / k, not about x1 = 0
-    model = lagrange.numeric_model(models.spring_mass_damper(), {"M1": 2.0, "k": 8.0, "c": 0.0, "g": 9.81})
+    model = numeric_models.numeric_model(models.spring_mass_damper(), {"M1": 2.0, "k": 8.0, "c": 0.0, "g": 9.81})
     period = 2 * np.pi * np.sqrt(2.0 / 8.0)
     assert simulate.simulated_period(model, 0.0, 2.0, samples=2001) == pytest.approx(period, rel=1e-7)
     pushed = simulate.simulated_period(model, 0.0, 2.0, samples=2001, tau=[5.0])
@@ -193,7 +193,7 @@ def test_inverse_dynamics_shape_mismatch(arm):
 @pytest.mark.parametrize(
     "make",
     [
-        pytest.param(lambda: lagrange.numeric_model(models.two_link_arm(), ARM), id="two-link, symbolic qdd"),
+        pytest.param(lambda: numeric_models.numeric_model(models.two_link_arm(), ARM), id="two-link, symbolic qdd"),
         pytest.param(lambda: codegen.compile_chain(robots.puma560_arm()), id="PUMA arm, M and bias solved by NumPy"),
     ],
 )
