@@ -8,7 +8,7 @@ import time
 import numpy as np
 import pytest
 
-from dynlib import robots
+from dynlib import random_arms
 
 
 def _live_sandbox_processes(uids=None):
@@ -60,7 +60,7 @@ def sandbox_processes_left():
 
 def _random_chain(seed, n=5, prismatic=(2,)):
     """n links: random DH rows, off-axis centres of mass, full tensors, actuator inertia, any gravity."""
-    return robots.random_arm(n, seed=seed, prismatic=prismatic)
+    return random_arms.random_arm(n, seed=seed, prismatic=prismatic)
 
 
 def _random_states(seed, n, N=8):
@@ -70,7 +70,7 @@ def _random_states(seed, n, N=8):
 
 @pytest.fixture
 def random_chain():
-    """``random_chain(seed, n=5, prismatic=(2,))``: a seeded :func:`dynlib.robots.random_arm`."""
+    """``random_chain(seed, n=5, prismatic=(2,))``: a seeded :func:`dynlib.random_arms.random_arm`."""
     return _random_chain
 
 
