@@ -23,7 +23,7 @@ exercises-run: $(STAMP) bwrap
 
 # Built with warnings as errors, like the student book (make test runs it).
 book-instructor: $(STAMP) $(NODE_STAMP)
-	$(PY) -m dynlib.grading.cli instructor-book --toc _toc.yml --config _config.yml --out exercises/_instructor
+	$(PY) tools/instructor_book.py --toc _toc.yml --config _config.yml --out exercises/_instructor
 	rm -rf _build/instructor
 	$(JB) build --quiet --warningiserror --keep-going --toc exercises/_instructor/_toc.yml \
 	  --config exercises/_instructor/_config.yml --path-output _build/instructor .

@@ -4,16 +4,19 @@ table of contents points at the sources."""
 
 import json
 import os
+import sys
 
 import nbformat
 import pytest
 import yaml
 
-from dynlib.grading.book import instructor_toc
 from dynlib.grading.build import student_notebook, student_source, write_private
 from dynlib.grading.spec import parse_spec, public_path, public_spec
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+from instructor_book import instructor_config, instructor_toc  # noqa: E402  (build tooling, in tools/)
+
 SRC = os.path.join(ROOT, "exercises", "src")
 IDS = sorted(n[:-5] for n in os.listdir(SRC) if n.endswith(".yaml"))
 
@@ -108,8 +111,6 @@ def test_instructor_toc_points_at_the_sources():
 
 
 def test_instructor_config_keeps_local_extensions_reachable(tmp_path):
-    from dynlib.grading.book import instructor_config
-
     config = {"title": "Book", "sphinx": {"local_extensions": {"ext": "book/_ext"}}}
     moved = instructor_config(config, "/repo", "/repo/exercises/_instructor")
     assert moved["sphinx"]["local_extensions"]["ext"] == "../../book/_ext"

@@ -1,7 +1,7 @@
 """In the instructor edition, a link to an exercise page leads to that exercise's solutions.
 
 The student book lists ``exercises/<id>`` (the student notebook); the instructor edition
-(``make book-instructor``, its table of contents made by ``dynlib.grading.book``) lists
+(``make book-instructor``, its table of contents made by ``tools/instructor_book.py``) lists
 ``exercises/src/<id>`` (the source, with solutions) in its place. A chapter's link to
 ``../exercises/<id>.ipynb`` would there point at a page the edition does not have (Sphinx:
 "Unknown source document"); this transform points it at the solution page. The other way

@@ -9,7 +9,6 @@
 by default the notebook's (its marker, :mod:`dynlib.grading.i18n`); for ``grade`` and
 ``gradescope`` the language of the feedback on a notebook that carries no marker (a marked
 notebook's feedback is in its own language).
-    dynlib-grade instructor-book [--toc _toc.yml] [--config _config.yml] [--out exercises/_instructor]
 
 Exit status: 0 on success; 1 when something could not be done (a message says what);
 ``validate`` exits 1 when the notebook has a cell that fails, an answer of the wrong form or
@@ -205,18 +204,6 @@ def _find_public_spec(notebook):
     return None
 
 
-def cmd_instructor_book(args: argparse.Namespace) -> int:
-    from .book import instructor_files
-
-    toc, config = instructor_files(args.toc, args.config, args.src, args.out)
-    os.makedirs(args.out, exist_ok=True)
-    for name, text in (("_toc.yml", toc), ("_config.yml", config)):
-        with open(os.path.join(args.out, name), "w", encoding="utf-8") as handle:
-            handle.write(text)
-    print(f"wrote {args.out}/_toc.yml and {args.out}/_config.yml")
-    return 0
-
-
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="dynlib-grade", description="Build, grade and validate exercise notebooks.")
     sub = p.add_subparsers(dest="command", required=True)
@@ -252,13 +239,6 @@ def parser() -> argparse.ArgumentParser:
     z.add_argument("--out", default="autograder.zip", help="the zip to write (default autograder.zip)")
     z.add_argument("--language", help="the feedback's language for notebooks without a marker: en, zh_CN")
     z.set_defaults(func=cmd_gradescope)
-
-    i = sub.add_parser("instructor-book", help="write the toc and config of the book with solutions")
-    i.add_argument("--toc", default="_toc.yml")
-    i.add_argument("--config", default="_config.yml")
-    i.add_argument("--src", default="exercises/src")
-    i.add_argument("--out", default="exercises/_instructor")
-    i.set_defaults(func=cmd_instructor_book)
     return p
 
 
