@@ -26,7 +26,6 @@ One module per job; import the one you need, e.g. ``from dynlib import inertia``
 - ``dynlib.animation_html`` an animation as self-contained HTML (GIF and player)
 - ``dynlib.plots``        torque splits, phase portraits, energy plots
 - ``dynlib.notebook``     the set-up, display and live-widget helpers every notebook uses
-- ``dynlib.wheel``        the wheel of dynlib, for the book's download and the autograder
 - ``dynlib.grading``      the exercise grader (command ``dynlib-grade``)
 """
 

@@ -41,7 +41,6 @@ NOT_PHYSICS = {
     "animation_html": "the HTML and GIF encoding of an animation; tested in tests/test_animate.py",
     "notebook": "notebook display helpers (widgets, PNGs), no physics",
     "prose": "numbers glued into a chapter's prose (any value a cell computed); tested in tests/test_prose.py",
-    "wheel": "build tooling",
     "grading": "the grader, which judges students' answers (tests/test_grading_*.py)",
 }
 

@@ -26,14 +26,13 @@ the working tree), and the build fails if the page does not name the wheel just 
 after a version change).
 """
 
+import importlib.util
 import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 from sphinx.errors import ExtensionError
-
-from dynlib.wheel import build_wheel
 
 MATHJAX_FONT = "mathjax-newcm-font"
 
@@ -80,8 +79,11 @@ def _copy_run_files(app, exception):
         return
     repository = Path(app.srcdir)
     target = Path(app.outdir) / "run"
+    spec = importlib.util.spec_from_file_location("dynlib_wheel", repository / "tools" / "dynlib_wheel.py")
+    builder = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(builder)
     try:
-        wheel = build_wheel(target)
+        wheel = builder.build_wheel(target)
     except ValueError as error:
         raise ExtensionError(f"offline_book: {error}") from error
     tool = repository / "tools" / "student_requirements.py"

@@ -26,7 +26,6 @@ from collections.abc import Iterable, Mapping
 from importlib import metadata
 from typing import Any
 
-from ..wheel import build_wheel
 from .i18n import normalize, translate
 
 # What the grader needs in the autograder's environment: the package's own dependencies
@@ -104,6 +103,20 @@ def pinned_requirements(names: Iterable[str] | None = None) -> list[str]:
     return sorted(pins.values(), key=str.lower)
 
 
+def _build_wheel(folder):
+    """dynlib's wheel, by the checkout's build tool ``tools/dynlib_wheel.py`` (kept out of the package)."""
+    import importlib.util
+
+    tool = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "tools")
+    path = os.path.join(tool, "dynlib_wheel.py")
+    if not os.path.isfile(path):
+        raise ValueError(f"building the autograder needs dynlib's source checkout, with {path}: run it in a clone")
+    spec = importlib.util.spec_from_file_location("dynlib_wheel", path)
+    builder = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(builder)
+    return builder.build_wheel(folder)
+
+
 def build_autograder(key_path: str, out_zip: str, language: str | None = None) -> list[str]:
     """Write the autograder zip for the key at ``key_path``; return the names it holds.
 
@@ -115,7 +128,7 @@ def build_autograder(key_path: str, out_zip: str, language: str | None = None) -
         raise ValueError(f"{key_path} is not a grading key (make one with dynlib-grade build)")
     language = normalize(language)
     with tempfile.TemporaryDirectory(prefix="dynlib-autograder-") as work:
-        wheel = str(build_wheel(work))
+        wheel = str(_build_wheel(work))
         entries = {
             "setup.sh": SETUP_SH,
             "run_autograder": RUN_AUTOGRADER,

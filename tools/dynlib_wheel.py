@@ -1,5 +1,8 @@
 """Build the wheel of dynlib from its source checkout, for a machine without the repository.
 
+Build tooling, kept out of the package it builds: the book's build (``book/_ext/offline_book.py``)
+and ``dynlib-grade gradescope`` load this file from the checkout.
+
 Both the book (its "Run the notebooks yourself" page offers the wheel for download) and the
 Gradescope autograder (which installs it on Gradescope's machine) ship dynlib this way. The
 distribution is named ``robot-dynamics-executable`` (PyPI's ``dynlib`` is another library);
@@ -23,8 +26,8 @@ import sys
 import tempfile
 from pathlib import Path
 
-PACKAGE = Path(__file__).resolve().parent
-CHECKOUT = PACKAGE.parent
+CHECKOUT = Path(__file__).resolve().parent.parent
+PACKAGE = CHECKOUT / "dynlib"
 PACKAGE_FILES = ("pyproject.toml", "README.md", "LICENSE")
 
 
