@@ -15,11 +15,8 @@ imported). Chinese never shares a line with ``$...$`` math, which Matplotlib typ
 font fallback.
 """
 
-import functools
-
 import matplotlib.pyplot as plt
 import numpy as np
-import sympy as sp
 from matplotlib.patches import Circle, Wedge
 
 from dynlib import checks, inertia, kinematics
@@ -437,38 +434,6 @@ def planar_chain_figure(chain, q, gravity=True, title=None):
     return fig
 
 
-@functools.lru_cache(maxsize=1)
-def _box_tensor_function():
-    """The box's tensor about a point, derived once by SymPy and compiled for numbers."""
-    mass, width, length, height = sp.symbols("M W L H", positive=True)
-    origin = sp.symbols("x_0 y_0 z_0", real=True)
-    centre = sp.Matrix([width, length, height]) / 2
-    # parallel_axis wants the centre of mass as seen from the new origin.
-    about = inertia.parallel_axis(inertia.box_inertia(mass, width, length, height), mass, centre - sp.Matrix(origin))
-    return sp.lambdify((mass, width, length, height, *origin), about, "numpy")
-
-
-def box_tensor_about(width, length, height, origin=(0.0, 0.0, 0.0), mass=1.0):
-    """Numeric inertia tensor of the uniform box about ``origin``, axes parallel to its edges.
-
-    The box fills ``0 <= x <= W, 0 <= y <= L, 0 <= z <= H`` (figure 3-4); ``origin`` is in
-    those corner coordinates. The tensor is :func:`dynlib.inertia.box_inertia` moved by
-    :func:`dynlib.inertia.parallel_axis`, derived symbolically once and then only evaluated,
-    which keeps a slider responsive. Products of inertia enter with a minus sign (3.7).
-    Units: m, kg, kg m^2.
-
-    About the corner, ``I_xx = M (L**2 + H**2) / 3`` and the ``xy`` entry is ``-M W L / 4``
-    (example 3-2):
-
-    >>> tensor = box_tensor_about(0.3, 0.5, 0.2, mass=2.0)
-    >>> print(round(tensor[0, 0], 6), round(tensor[0, 1], 6))
-    0.193333 -0.075
-    """
-    sides = [checks.positive_number(n, v) for v, n in ((width, "width"), (length, "length"), (height, "height"))]
-    origin = checks.vector("origin", origin, 3)
-    return np.array(_box_tensor_function()(checks.positive_number("mass", mass), *sides, *origin), dtype=float)
-
-
 # (name, default, low, high) of each slider of box_explorer, in the order of BoxFramePlot.update.
 _BOX_SLIDERS = (
     ("W", 0.3, 0.05, 0.6),
@@ -498,7 +463,7 @@ class BoxFramePlot:
     side long; the principal axes through the same origin as dashed lines, both ways (their
     sign is arbitrary).
 
-    Under the axes: the tensor about the origin of {A} (:func:`box_tensor_about`), in the
+    Under the axes: the tensor about the origin of {A} (:func:`dynlib.inertia.box_tensor_about`), in the
     text :attr:`tensor`, and its principal moments (:func:`dynlib.inertia.principal_axes`),
     ascending, in :attr:`moments`; kg m^2, four decimals.
 
@@ -575,9 +540,9 @@ class BoxFramePlot:
     def update(self, width, length, height, origin=(0.0, 0.0, 0.0)):
         """Show the box ``0 <= x <= W, 0 <= y <= L, 0 <= z <= H`` and frame {A} at ``origin`` (m).
 
-        ``origin`` is in the box's corner coordinates, as for :func:`box_tensor_about`.
+        ``origin`` is in the box's corner coordinates, as for :func:`dynlib.inertia.box_tensor_about`.
         """
-        tensor = box_tensor_about(width, length, height, origin, self.mass)
+        tensor = inertia.box_tensor_about(width, length, height, origin, self.mass)
         moments, axes = inertia.principal_axes(tensor)
         sides, origin = np.array([width, length, height], dtype=float), checks.vector("origin", origin, 3)
         self.edges.set_data_3d(*_polyline(_box_edges(*sides)))

@@ -17,6 +17,8 @@ Lengths and masses must be positive; a symbol whose assumptions make it non-posi
 rejected, a symbol with no assumptions is accepted.
 """
 
+import functools
+
 import numpy as np
 import sympy as sp
 
@@ -633,3 +635,37 @@ def inertia_from_pseudo(J: object) -> tuple:
     spread = J[:3, :3] - mass * com * com.T
     inertia = (spread.trace() * sp.eye(3) - spread).applyfunc(sp.simplify)
     return mass, com, check_inertia(inertia, "inertia recovered from J")
+
+
+@functools.lru_cache(maxsize=1)
+def _box_tensor_function():
+    """The box's tensor about a point, derived once by SymPy and compiled for numbers."""
+    mass, width, length, height = sp.symbols("M W L H", positive=True)
+    origin = sp.symbols("x_0 y_0 z_0", real=True)
+    centre = sp.Matrix([width, length, height]) / 2
+    # parallel_axis wants the centre of mass as seen from the new origin.
+    about = parallel_axis(box_inertia(mass, width, length, height), mass, centre - sp.Matrix(origin))
+    return sp.lambdify((mass, width, length, height, *origin), about, "numpy")
+
+
+def box_tensor_about(
+    width: float, length: float, height: float, origin: object = (0.0, 0.0, 0.0), mass: float = 1.0
+) -> np.ndarray:
+    """Numeric inertia tensor of the uniform box about ``origin``, axes parallel to its edges.
+
+    The box fills ``0 <= x <= W, 0 <= y <= L, 0 <= z <= H`` (figure 3-4); ``origin`` is in
+    those corner coordinates. The tensor is :func:`dynlib.inertia.box_inertia` moved by
+    :func:`dynlib.inertia.parallel_axis`, derived symbolically once and then only evaluated,
+    which keeps a slider responsive. Products of inertia enter with a minus sign (3.7).
+    Units: m, kg, kg m^2.
+
+    About the corner, ``I_xx = M (L**2 + H**2) / 3`` and the ``xy`` entry is ``-M W L / 4``
+    (example 3-2):
+
+    >>> tensor = box_tensor_about(0.3, 0.5, 0.2, mass=2.0)
+    >>> print(round(tensor[0, 0], 6), round(tensor[0, 1], 6))
+    0.193333 -0.075
+    """
+    sides = [checks.positive_number(n, v) for v, n in ((width, "width"), (length, "length"), (height, "height"))]
+    origin = checks.vector("origin", origin, 3)
+    return np.array(_box_tensor_function()(checks.positive_number("mass", mass), *sides, *origin), dtype=float)

@@ -148,7 +148,7 @@ ARGUMENTS = {
     **dict.fromkeys(("axis_at", "distance", "theta", "d", "a", "alpha", "theta1", "theta2"), (REAL, 0.25)),
     **dict.fromkeys(("d1", "d2"), (POSITIVE, 0.5)),
     **dict.fromkeys(("q", "qd", "qdd", "tau", "q0", "qd0", "q_start", "q_end"), (STATE, [0.3, -0.2])),
-    **dict.fromkeys(("com", "offset", "gravity", "r"), (VECTOR3, (0.1, -0.2, 0.3))),
+    **dict.fromkeys(("com", "offset", "gravity", "r", "origin"), (VECTOR3, (0.1, -0.2, 0.3))),
     **dict.fromkeys(("tensor", "inertia", "inertia_com"), (TENSOR, TENSOR_VALUE)),
     "rotation": (ROTATION, ((1, 0, 0), (0, 1, 0), (0, 0, 1))),
     "dh": (DH_ROW, (0.1, 0.2, 0.5, 0.3)),

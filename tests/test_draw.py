@@ -103,7 +103,7 @@ def test_box_tensor_about_matches_quadrature_and_parallel_axis(origin):
     import sympy as sp
 
     w, l, h, mass = 0.3, 0.5, 0.2, 2.0
-    ours = draw.box_tensor_about(w, l, h, origin, mass)
+    ours = inertia.box_tensor_about(w, l, h, origin, mass)
     assert ours == pytest.approx(gauss_box_tensor(w, l, h, np.array(origin), mass), abs=1e-12)
     exact = inertia.parallel_axis(
         inertia.box_inertia(mass, w, l, h), mass, [s / 2 - o for s, o in zip((w, l, h), origin)]
@@ -113,7 +113,7 @@ def test_box_tensor_about_matches_quadrature_and_parallel_axis(origin):
 
 def test_box_tensor_about_the_corner_is_example_3_2():
     w, l, h, m = 0.3, 0.5, 0.2, 2.0
-    tensor = draw.box_tensor_about(w, l, h, mass=m)
+    tensor = inertia.box_tensor_about(w, l, h, mass=m)
     assert tensor[0, 0] == pytest.approx(m * (l**2 + h**2) / 3)
     assert tensor[0, 1] == pytest.approx(-m * w * l / 4)
     assert tensor[1, 2] == pytest.approx(-m * l * h / 4)
@@ -215,9 +215,9 @@ def test_box_frame_plot_bad_limits_raise_value_error():
 @pytest.mark.parametrize(
     "call, message",
     [
-        (lambda: draw.box_tensor_about(0, 1, 1), "width: expected a finite number > 0, got 0"),
-        (lambda: draw.box_tensor_about(1, 1, 1, origin=(1, 2)), "origin: expected 3 values"),
-        (lambda: draw.box_tensor_about(1, 1, 1, mass=-2), "mass: expected a finite number > 0, got -2"),
+        (lambda: inertia.box_tensor_about(0, 1, 1), "width: expected a finite number > 0, got 0"),
+        (lambda: inertia.box_tensor_about(1, 1, 1, origin=(1, 2)), "origin: expected 3 values"),
+        (lambda: inertia.box_tensor_about(1, 1, 1, mass=-2), "mass: expected a finite number > 0, got -2"),
         (lambda: draw.box_explorer(mass="heavy"), "mass: expected a finite number > 0, got 'heavy'"),
         (lambda: draw.BoxFramePlot().update(0.3, 0.5, 0), "height: expected a finite number > 0, got 0"),
     ],
