@@ -188,7 +188,7 @@ def main():
         def bias(self, q, qd):
             return pin.nle(model, data, q, qd)
 
-        def acceleration(self, q, qd, tau):
+        def forward_dynamics(self, q, qd, tau):
             return pin.aba(model, data, q, qd, tau)
 
         def energy(self, q, qd):
@@ -201,13 +201,13 @@ def main():
             self.arm, self.n, self.calls = arm, arm.n, 0
             self.mass_matrix, self.bias, self.energy = arm.mass_matrix, arm.bias, arm.energy
 
-        def acceleration(self, q, qd, tau):
+        def forward_dynamics(self, q, qd, tau):
             self.calls += 1
-            return self.arm.acceleration(q, qd, tau)
+            return self.arm.forward_dynamics(q, qd, tau)
 
     state = (start_pose, np.full(6, 0.3), np.zeros(6))
     reference = pin.aba(model, data, *state)
-    assert np.allclose(compiled.acceleration(*state), reference, rtol=1e-9, atol=1e-9), "closed form != aba"
+    assert np.allclose(compiled.forward_dynamics(*state), reference, rtol=1e-9, atol=1e-9), "closed form != aba"
 
     arms = {"dynlib compiled closed form": compiled, "dynlib.fast (Numba)": fast_arm, "Pinocchio aba": PinocchioArm()}
     arms = {name: arm for name, arm in arms.items() if arm is not None}
@@ -228,7 +228,7 @@ def main():
         simulate.forward_dynamics_trajectory(counted, start_pose, np.zeros(6), times)
         rhs = arm.state_rate(lambda time, q, qd: state[2]) if isinstance(arm, GeneratedModel) else None
         if rhs is None:
-            per_call = median_time(lambda arm=arm: [arm.acceleration(*state) for _ in range(1000)]) / 1000
+            per_call = median_time(lambda arm=arm: [arm.forward_dynamics(*state) for _ in range(1000)]) / 1000
         else:  # what the integrator calls: the model's lean right-hand side
             per_call = median_time(lambda rhs=rhs: [rhs(np.concatenate(state[:2]), 0.0) for _ in range(1000)]) / 1000
         results[name] = (seconds, counted.calls, per_call)

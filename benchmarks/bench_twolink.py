@@ -39,9 +39,9 @@ class Counted(simulate.MatrixModel):
         self.model, self.calls, self.n = model, 0, model.n
         self.mass_matrix, self.bias, self.energy = model.mass_matrix, model.bias, model.energy
 
-    def acceleration(self, q, qd, tau):
+    def forward_dynamics(self, q, qd, tau):
         self.calls += 1
-        return self.model.acceleration(q, qd, tau)
+        return self.model.forward_dynamics(q, qd, tau)
 
 
 class MatrixOnly(simulate.MatrixModel):
@@ -51,7 +51,7 @@ class MatrixOnly(simulate.MatrixModel):
 
 def solve_ivp_run(model):
     def rate(time, state):
-        return np.concatenate((state[2:], model.acceleration(state[:2], state[2:], np.zeros(2))))
+        return np.concatenate((state[2:], model.forward_dynamics(state[:2], state[2:], np.zeros(2))))
 
     solve_ivp(
         rate,

@@ -250,7 +250,7 @@ class CompiledChain(GeneratedModel):
     >>> pendulum = compile_chain(SerialChain([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(9.81, 0, 0)))
     >>> pendulum.terms([np.pi / 2], [1.0])
     (array([[0.5]]), array([0.]), array([9.81]))
-    >>> pendulum.acceleration([np.pi / 2], [0.0], [9.81])
+    >>> pendulum.forward_dynamics([np.pi / 2], [0.0], [9.81])
     array([0.])
     """
 

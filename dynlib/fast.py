@@ -1,7 +1,7 @@
 """An optional compiled fast path for a chain's closed form: the same equations, JIT-compiled by Numba.
 
 :func:`fast_chain` gives a :class:`FastChain`, a :class:`dynlib.codegen.CompiledChain` whose
-batched :meth:`FastChain.inverse_dynamics`, one-state :meth:`FastChain.acceleration` and
+batched :meth:`FastChain.inverse_dynamics`, one-state :meth:`FastChain.forward_dynamics` and
 integrator right-hand side (:meth:`FastChain.state_rate`, used by
 :func:`dynlib.simulate.forward_dynamics_trajectory`) run as machine code. They are generated
 from the very named subexpressions the pure-Python path evaluates (:func:`dynlib.codegen.closed_form`,
@@ -148,7 +148,7 @@ class FastChain(CompiledChain):
     """A :class:`dynlib.codegen.CompiledChain` whose inverse dynamics and accelerations are machine code.
 
     Made by :func:`fast_chain`. :meth:`inverse_dynamics` takes ``(n,)`` or ``(N, n)`` states;
-    :meth:`acceleration` takes one state ``(n,)`` (a batch goes the pure-Python way);
+    :meth:`forward_dynamics` takes one state ``(n,)`` (a batch goes the pure-Python way);
     ``compile_seconds`` is the time Numba took to compile them (or to load them from its cache:
     ``from_cache`` says which). Needs numeric parameters.
 
@@ -157,7 +157,7 @@ class FastChain(CompiledChain):
     >>> pendulum = fast_chain(SerialChain([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(9.81, 0, 0)))
     >>> pendulum.inverse_dynamics([np.pi / 2], [0.0], [1.0])
     array([10.31])
-    >>> pendulum.acceleration([np.pi / 2], [0.0], [9.81])
+    >>> pendulum.forward_dynamics([np.pi / 2], [0.0], [9.81])
     array([0.])
     """
 
@@ -196,17 +196,17 @@ class FastChain(CompiledChain):
         tau = self._fast_torques(*(np.ascontiguousarray(a, dtype=float) for a in (q, qd, qdd)))
         return tau[0] if one else tau
 
-    def acceleration(self, q: object, qd: object, tau: object) -> np.ndarray:
+    def forward_dynamics(self, q: object, qd: object, tau: object) -> np.ndarray:
         """``qdd`` solving ``D qdd = tau - h - c``, compiled, for one state ``(n,)``; batches as the reference.
 
         >>> import pytest
         >>> _ = pytest.importorskip("numba")
         >>> arm = fast_chain(SerialChain([Link(dh=(0, 0, 0.5, 0), mass=2.0)], gravity=(9.81, 0, 0)))
-        >>> arm.acceleration([0.0], [0.0], [1.0])
+        >>> arm.forward_dynamics([0.0], [0.0], [1.0])
         array([2.])
         """
         if not (np.ndim(q) == np.ndim(qd) == np.ndim(tau) == 1):
-            return super().acceleration(q, qd, tau)
+            return super().forward_dynamics(q, qd, tau)
         (q, qd, tau), _ = checks.states(self.n, q=q, qd=qd, tau=tau)
         out = np.empty(2 * self.n)
         self._fast_rate(np.concatenate((q[0], qd[0])), np.ascontiguousarray(tau[0]), out)

@@ -2,7 +2,7 @@
 
 A *numeric model* of ``M(q) qdd + bias(q, qd) = tau`` is anything with the attributes of
 :class:`NumericModelProtocol`: ``n`` and the methods ``mass_matrix``, ``bias``,
-``acceleration``, ``inverse_dynamics`` and ``energy``. :mod:`dynlib.simulate` needs exactly
+``forward_dynamics``, ``inverse_dynamics`` and ``energy``. :mod:`dynlib.simulate` needs exactly
 these. Two kinds of model implement it:
 
 - :class:`GeneratedModel`, made once from symbolic ``M``, ``C qd``, ``G``, a dissipative
@@ -33,7 +33,7 @@ class NumericModelProtocol(Protocol):
     - ``n``: the number of coordinates;
     - ``mass_matrix(q)`` -> ``(n, n)``: ``M(q)``;
     - ``bias(q, qd)`` -> ``(n,)``: every term that is not ``M qdd`` (``C qd + G + R``);
-    - ``acceleration(q, qd, tau)`` -> ``(n,)``: ``qdd`` solving ``M qdd = tau - bias``;
+    - ``forward_dynamics(q, qd, tau)`` -> ``(n,)``: ``qdd`` solving ``M qdd = tau - bias``;
     - ``inverse_dynamics(q, qd, qdd)`` -> ``(n,)``: ``M qdd + bias``;
     - ``energy(q, qd)`` -> ``()``: the total energy ``K + P``.
 
@@ -52,7 +52,7 @@ class NumericModelProtocol(Protocol):
 
     def bias(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray: ...
 
-    def acceleration(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray: ...
+    def forward_dynamics(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray: ...
 
     def inverse_dynamics(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray: ...
 
@@ -62,20 +62,20 @@ class NumericModelProtocol(Protocol):
 class MatrixModel:
     """Base for a model written by hand: give ``n``, ``mass_matrix``, ``bias`` and ``energy``.
 
-    ``acceleration`` and ``inverse_dynamics`` follow from ``M`` and the bias, state by state.
+    ``forward_dynamics`` and ``inverse_dynamics`` follow from ``M`` and the bias, state by state.
 
     >>> class Spring(MatrixModel):
     ...     n = 1
     ...     def mass_matrix(self, q): return 2.0 * np.eye(1)
     ...     def bias(self, q, qd): return 3.0 * np.asarray(q, dtype=float)
     ...     def energy(self, q, qd): return 0.0
-    >>> Spring().acceleration([1.0], [0.0], [0.0]), Spring().inverse_dynamics([1.0], [0.0], [1.0])
+    >>> Spring().forward_dynamics([1.0], [0.0], [0.0]), Spring().inverse_dynamics([1.0], [0.0], [1.0])
     (array([-1.5]), array([5.]))
     """
 
     n: int
 
-    def acceleration(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    def forward_dynamics(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """``qdd`` solving ``M(q) qdd = tau - bias(q, qd)`` for one state (see the class docstring)."""
         q, qd, tau = (np.array(v) for v in checks.one_state(self.n, q=q, qd=qd, tau=tau))
         return np.linalg.solve(self.mass_matrix(q), tau - self.bias(q, qd))
@@ -169,7 +169,7 @@ class GeneratedModel:
     >>> x, v, k = sp.symbols("x v k")
     >>> spring = GeneratedModel((x,), (v,), sp.Matrix([[2]]), sp.Matrix([0]), sp.Matrix([3 * x]),
     ...                         v**2, 3 * x**2 / 2)
-    >>> spring.acceleration([1.0], [0.0], [0.0]), float(spring.energy([1.0], [0.0]))
+    >>> spring.forward_dynamics([1.0], [0.0], [0.0]), float(spring.energy([1.0], [0.0]))
     (array([-1.5]), 1.5)
     """
 
@@ -214,7 +214,7 @@ class GeneratedModel:
         """The integrator's right-hand side ``f(state, time) = (qd, qdd)``, as one lean function.
 
         ``state`` is ``(q, qd)`` of ``2 n`` values and ``applied(time, q, qd)`` gives the ``n``
-        generalized forces. It does what ``acceleration`` does without checking its arguments
+        generalized forces. It does what ``forward_dynamics`` does without checking its arguments
         per call, for :func:`dynlib.simulate.forward_dynamics_trajectory`, which checks them
         once (an integrator calls it thousands of times).
 
@@ -305,7 +305,7 @@ class GeneratedModel:
         self._columns(q=q, qd=qd, qdd=qdd)
         return np.einsum("...ij,...j->...i", self.mass_matrix(q), np.asarray(qdd, dtype=float)) + self.bias(q, qd)
 
-    def acceleration(self, q: object, qd: object, tau: object) -> np.ndarray:
+    def forward_dynamics(self, q: object, qd: object, tau: object) -> np.ndarray:
         """``qdd`` solving ``M(q) qdd = tau - bias(q, qd)`` (forward dynamics). Example in the class docstring."""
         if np.ndim(q) == 1 and np.ndim(qd) == 1 and np.ndim(tau) == 1:
             # the integrator's call, once per step: kept free of NumPy overhead where possible

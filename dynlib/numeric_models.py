@@ -61,7 +61,7 @@ class NumericModel(GeneratedModel):
     A :class:`dynlib.generated.GeneratedModel` (so every method takes ``(n,)`` arrays for one
     state or ``(N, n)`` for N states: ``mass_matrix``, ``velocity_terms`` (``C qd``),
     ``gravity_terms`` (``G``), ``bias`` (``C qd + G + R``), ``inverse_dynamics``,
-    ``acceleration`` (closed form for ``n <= CLOSED_FORM_MAX_N``), ``energy``,
+    ``forward_dynamics`` (closed form for ``n <= CLOSED_FORM_MAX_N``), ``energy``,
     ``kinetic_energy``, ``potential_energy``), with :meth:`coriolis_matrix` ``C(q, qd)``.
 
     Attributes ``n`` (number of coordinates), ``names`` (coordinate names),

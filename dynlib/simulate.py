@@ -12,7 +12,7 @@ The two problems the chapter opens with, named as in the Modern Robotics library
 
 A *model* is anything with the attributes of
 :class:`dynlib.generated.NumericModelProtocol` (``n``, ``mass_matrix``, ``bias``,
-``acceleration``, ``inverse_dynamics``, ``energy``): the models of
+``forward_dynamics``, ``inverse_dynamics``, ``energy``): the models of
 :func:`dynlib.numeric_models.numeric_model`, a chain's :func:`dynlib.codegen.compile_chain`,
 or a subclass of :class:`dynlib.generated.MatrixModel`. Units are SI, angles in radians.
 """
@@ -127,7 +127,7 @@ def forward_dynamics_trajectory(
     Parameters
     ----------
     model : NumericModelProtocol
-        See the module docstring; its ``acceleration`` is called once per step.
+        See the module docstring; its ``forward_dynamics`` is called once per step.
     q0, qd0 : array_like, shape (n,)
         Initial coordinates and velocities at ``t[0]``.
     t : array_like, shape (N,)
@@ -177,7 +177,7 @@ def forward_dynamics_trajectory(
 
         def rate(state, time):
             q, qd = state[:n], state[n:]
-            return np.concatenate((qd, model.acceleration(q, qd, applied(time, q, qd))))
+            return np.concatenate((qd, model.forward_dynamics(q, qd, applied(time, q, qd))))
 
     states, info = odeint(
         rate, np.concatenate((q0, qd0)), times, rtol=rtol, atol=atol, full_output=True, mxstep=1_000_000
@@ -201,7 +201,7 @@ def forward_dynamics(model: NumericModelProtocol, q: object, qd: object, tau: ob
     """
     model = _model(model)
     n = model.n
-    return model.acceleration(checks.vector("q", q, n), checks.vector("qd", qd, n), checks.vector("tau", tau, n))
+    return model.forward_dynamics(checks.vector("q", q, n), checks.vector("qd", qd, n), checks.vector("tau", tau, n))
 
 
 def inverse_dynamics(model: NumericModelProtocol, q: object, qd: object, qdd: object) -> np.ndarray:

@@ -61,11 +61,11 @@ def test_accelerations_agree_with_the_reference(name, arms):
     q, qd, tau = _states(2, arm.n, N=50)
     tau *= 20.0
     compiled = codegen.compile_chain(arm)
-    ours = np.array([fast.acceleration(*state) for state in zip(q, qd, tau)])
-    assert _relative_error(ours, np.array([compiled.acceleration(*state) for state in zip(q, qd, tau)])) < RELATIVE
+    ours = np.array([fast.forward_dynamics(*state) for state in zip(q, qd, tau)])
+    assert _relative_error(ours, np.array([compiled.forward_dynamics(*state) for state in zip(q, qd, tau)])) < RELATIVE
     solved = np.linalg.solve(newton_euler.mass_matrix(arm, q), (tau - newton_euler.bias(arm, q, qd))[..., None])[..., 0]
     assert _relative_error(ours, solved) < 1e-10
-    assert _relative_error(fast.acceleration(q, qd, tau), solved) < 1e-10  # a batch: the reference way
+    assert _relative_error(fast.forward_dynamics(q, qd, tau), solved) < 1e-10  # a batch: the reference way
 
 
 def test_simulation_agrees_with_the_reference(arms):
@@ -108,7 +108,7 @@ def test_the_cache_gives_the_same_machine_code(tmp_path, monkeypatch):
     q, qd, qdd = _states(4, arm.n)
     expected = compiled.inverse_dynamics(q, qd, qdd)
     assert np.array_equal(loaded.inverse_dynamics(q, qd, qdd), expected)
-    assert np.array_equal(loaded.acceleration(q[0], qd[0], qdd[0]), compiled.acceleration(q[0], qd[0], qdd[0]))
+    assert np.array_equal(loaded.forward_dynamics(q[0], qd[0], qdd[0]), compiled.forward_dynamics(q[0], qd[0], qdd[0]))
     (tmp_path / "a file").write_text("")
     monkeypatch.setenv("DYNLIB_FAST_CACHE", str(tmp_path / "a file" / "cache"))  # cannot be made
     unwritable = FastChain(arm, cache=True)
@@ -129,4 +129,4 @@ def test_bad_input_is_refused(arms):
     with pytest.raises(ValueError, match="qd"):
         fast.inverse_dynamics(np.zeros(6), np.zeros(5), np.zeros(6))
     with pytest.raises(ValueError, match="tau"):
-        fast.acceleration(np.zeros(6), np.zeros(6), [np.nan] * 6)
+        fast.forward_dynamics(np.zeros(6), np.zeros(6), [np.nan] * 6)

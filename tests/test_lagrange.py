@@ -98,8 +98,8 @@ def test_numeric_model_matches_symbolic(cart_pendulum):
         state = {**dict(zip(form.qdd, qdd[s])), **dict(zip(form.qd, qd[s])), **dict(zip(form.q, q[s]))}
         expected = cart_pendulum.lhs.xreplace(state).xreplace(subs)
         assert np.allclose(tau[s], np.array(expected, dtype=float).ravel(), rtol=1e-12)
-        assert np.allclose(model.acceleration(q[s], qd[s], tau[s]), qdd[s], rtol=1e-10)
-    assert np.allclose(model.acceleration(q, qd, tau), qdd, rtol=1e-10)
+        assert np.allclose(model.forward_dynamics(q[s], qd[s], tau[s]), qdd[s], rtol=1e-10)
+    assert np.allclose(model.forward_dynamics(q, qd, tau), qdd, rtol=1e-10)
 
 
 def test_numeric_mass_matrix_symmetric_positive_definite(cart_pendulum):
@@ -181,7 +181,7 @@ def test_numeric_model_shape_errors(cart_pendulum):
     ):
         model.inverse_dynamics(np.zeros((5, 2)), np.zeros((4, 2)), np.zeros((5, 2)))
     with pytest.raises(ValueError, match=r"q, qd, tau: expected 2 values each, got 2, 2, 1"):
-        model.acceleration(np.zeros(2), np.zeros(2), np.zeros(1))
+        model.forward_dynamics(np.zeros(2), np.zeros(2), np.zeros(1))
 
 
 CART_VALUES = {"mc": 2.0, "m": 0.7, "l": 0.9, "g": 9.81}
@@ -205,7 +205,7 @@ def test_free_parameters_give_the_model_built_with_those_values(cart_pendulum, f
             ("velocity_terms", (q, qd)),
             ("bias", (q, qd)),
             ("inverse_dynamics", (q, qd, qdd)),
-            ("acceleration", (q, qd, tau)),
+            ("forward_dynamics", (q, qd, tau)),
             ("energy", (q, qd)),
         ]:
             expected = getattr(substituted, method)(*args)
@@ -240,7 +240,7 @@ def test_binding_values_leaves_the_free_model_unchanged(cart_pendulum):
     ):
         model.mass_matrix(q)
     with pytest.raises(ValueError, match=r"free parameters \['l'\] have no values"):
-        model.acceleration(np.zeros(2), np.zeros(2), np.zeros(2))
+        model.forward_dynamics(np.zeros(2), np.zeros(2), np.zeros(2))
 
 
 def test_free_parameter_errors_name_the_parameters(cart_pendulum):

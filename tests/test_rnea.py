@@ -113,4 +113,4 @@ def test_forward_dynamics_inverts_inverse_dynamics(seed, random_chain, random_st
     q, qd, qdd = random_states(seed, chain.n)
     tau = newton_euler.inverse_dynamics(chain, q, qd, qdd)
     assert np.allclose(newton_euler.forward_dynamics(chain, q, qd, tau), qdd, atol=1e-9)
-    assert np.allclose(codegen.compile_chain(chain).acceleration(q, qd, tau), qdd, atol=1e-9)
+    assert np.allclose(codegen.compile_chain(chain).forward_dynamics(q, qd, tau), qdd, atol=1e-9)

@@ -177,7 +177,7 @@ def test_bad_inputs_name_the_argument(arm):
 def test_model_without_dynamics_is_rejected():
     with pytest.raises(
         ValueError,
-        match=r"model: expected a numeric model with n, acceleration, bias, energy, "
+        match=r"model: expected a numeric model with n, bias, energy, forward_dynamics, "
         r"inverse_dynamics, mass_matrix, got object",
     ):
         simulate.forward_dynamics_trajectory(object(), [0.0], [0.0], [0.0, 1.0])
