@@ -30,7 +30,7 @@ import pytest
 import sympy as sp
 
 import dynlib
-from dynlib import description, fast, generated, lagrange, models, robots
+from dynlib import codegen, description, fast, generated, lagrange, models, numeric_models, random_arms, robots
 
 # Modules that are not physics, and why they are left to their own tests.
 NOT_PHYSICS = {
@@ -38,9 +38,9 @@ NOT_PHYSICS = {
     "plots": "figures of results already computed; their argument checks are tested in tests/test_plots.py",
     "draw": "figures; their argument checks are tested in tests/test_draw.py",
     "animate": "animations of computed trajectories; tested in tests/test_animate.py",
+    "animation_html": "the HTML and GIF encoding of an animation; tested in tests/test_animate.py",
     "notebook": "notebook display helpers (widgets, PNGs), no physics",
     "prose": "numbers glued into a chapter's prose (any value a cell computed); tested in tests/test_prose.py",
-    "wheel": "build tooling",
     "grading": "the grader, which judges students' answers (tests/test_grading_*.py)",
 }
 
@@ -48,6 +48,11 @@ NOT_PHYSICS = {
 NOT_PROBED = {
     "rnea.recursion": "the Newton-Euler kernel on checked Parameters, run on floats, arrays and SymPy alike; "
     "its callers (newton_euler, codegen) check the states first",
+    **dict.fromkeys(
+        ("formulas.joint_values", "formulas.dh_matrix", "formulas.potential_energy"),
+        "a formula on values its callers checked (Links, states), run on floats, arrays and SymPy alike "
+        "(tests/test_formulas.py holds each to a derivation by hand)",
+    ),
     "rnea.rnea": "the batched kernel behind newton_euler.inverse_dynamics, which checks its states",
     "kinematics.batch_transforms": "transforms without the checks, for algorithms with checked states "
     "(kinematics.transforms is the checked door)",
@@ -68,12 +73,11 @@ NOT_PROBED = {
     "lagrange.LagrangeResult": "a result record, made by lagrange_equations",
     "lagrange.LinearForm": "a result record, made by linear_form",
     "lagrange.ManipulatorForm": "a result record, made by manipulator_form",
-    "lagrange.NumericModel": "made by numeric_model, whose params are probed",
+    "numeric_models.NumericModel": "made by numeric_model, whose params are probed",
     "simulate.Trajectory": "a result record, made by forward_dynamics_trajectory",
-    "rnea.Parameters": "a record made by ChainDescription from checked Links",
-    "description.ChainDescription": "made by ChainDescription.build, which is probed",
-    "description.ChainDescription.remember": "a memo keyed by the algorithms' own keys",
-    "description.ChainDescription.subs": "substitutes a mapping into checked Links, which check the result",
+    "rnea.Parameters": "a record made by SerialChain from checked Links",
+    "description.SerialChain.remember": "a memo keyed by the algorithms' own keys",
+    "description.SerialChain.subs": "substitutes a mapping into checked Links, which check the result",
 }
 
 LABELS = ("nan", "inf", "negative", "zero", "text", "complex", "shape")
@@ -122,13 +126,13 @@ N = 2  # the chain and the models below have two joints
 # Built once: descriptions and models are immutable, and building the symbolic model takes seconds.
 @functools.cache
 def _chain():
-    return robots.random_arm(N, seed=3).description
+    return random_arms.random_arm(N, seed=3)
 
 
 @functools.cache
 def _model():
     params = {"m1": 1.0, "m2": 0.5, "d1": 1.0, "d2": 0.8, "g": 9.81}
-    return lagrange.numeric_model(models.two_link_arm(), params)
+    return numeric_models.numeric_model(models.two_link_arm(), params)
 
 
 # Arguments by name: (kind, good value). A callable whose argument takes another kind names
@@ -144,7 +148,7 @@ ARGUMENTS = {
     **dict.fromkeys(("axis_at", "distance", "theta", "d", "a", "alpha", "theta1", "theta2"), (REAL, 0.25)),
     **dict.fromkeys(("d1", "d2"), (POSITIVE, 0.5)),
     **dict.fromkeys(("q", "qd", "qdd", "tau", "q0", "qd0", "q_start", "q_end"), (STATE, [0.3, -0.2])),
-    **dict.fromkeys(("com", "offset", "gravity", "r"), (VECTOR3, (0.1, -0.2, 0.3))),
+    **dict.fromkeys(("com", "offset", "gravity", "r", "origin"), (VECTOR3, (0.1, -0.2, 0.3))),
     **dict.fromkeys(("tensor", "inertia", "inertia_com"), (TENSOR, TENSOR_VALUE)),
     "rotation": (ROTATION, ((1, 0, 0), (0, 1, 0), (0, 0, 1))),
     "dh": (DH_ROW, (0.1, 0.2, 0.5, 0.3)),
@@ -156,7 +160,7 @@ ARGUMENTS = {
 
 # Arguments given good values but not probed, and why.
 GIVEN = {
-    "chain": (_chain, "a ChainDescription, built only by ChainDescription.build from checked Links (probed)"),
+    "chain": (_chain, "a SerialChain, built from checked Links (its constructor is probed)"),
     "model": (_model, "a numeric model, made by numeric_model (params probed) or compile_chain"),
     "form": (lambda: lagrange.manipulator_form(models.simple_pendulum()), "made by manipulator_form"),
     "result": (models.simple_pendulum, "a LagrangeResult, made by lagrange_equations"),
@@ -190,7 +194,7 @@ GIVEN = {
     "position": (lambda: None, "SymPy expressions of the integration variables"),
     "components": (lambda: None, "a mapping of SymPy integrals, each a real_scalar check"),
     "J": (lambda: None, "a 4x4 pseudo-inertia; made by pseudo_inertia"),
-    "p": (lambda: _chain().numeric_parameters[0], "Parameters, made by ChainDescription"),
+    "p": (lambda: _chain().numeric_parameters[0], "Parameters, made by SerialChain"),
 }
 
 # Per callable: arguments whose kind or good value differ from ARGUMENTS and GIVEN.
@@ -206,11 +210,8 @@ OVERRIDES = {
     "inertia.check_inertia": {"name": (None, "tensor")},
     "inertia.check_rotation": {"name": (None, "rotation")},
     "kinematics.frame_transform": {"i": (FRAME_INDEX, 1)},
-    "chain.SerialChain.T": {"i": (FRAME_INDEX, 1)},
     "trace_form.U": {"i": (INDEX, 2)},
     "trace_form.U2": {"i": (INDEX, 2)},
-    "chain.SerialChain.U": {"i": (INDEX, 2)},
-    "chain.SerialChain.U2": {"i": (INDEX, 2)},
     "crosscheck.split_at_joint": {"i": (Kind(ALL - {"zero"}), 1)},  # zero-based, for Pinocchio's joints
     "lagrange.linear_form": {"result": (None, models.spring_mass_damper)},
     "lagrange.coordinates": {"names": (None, "x")},
@@ -229,25 +230,27 @@ OVERRIDES = {
     "models.pendulum_period": {"amplitude": (Kind(ALL - {"negative", "zero", "shape"}), 0.5)},
     "simulate.forward_dynamics_trajectory": {"t": (TIMES, [0.0, 0.05, 0.1])},
     "simulate.simulated_period": {
-        "model": (None, lambda: lagrange.numeric_model(models.simple_pendulum(), {"m": 1.0, "l": 1.0, "g": 9.81})),
+        "model": (
+            None,
+            lambda: numeric_models.numeric_model(models.simple_pendulum(), {"m": 1.0, "l": 1.0, "g": 9.81}),
+        ),
         "amplitude": (Kind(ALL - {"negative"}), 0.5),
         "duration": (POSITIVE, 3.0),
         "samples": (POSITIVE, 300),
     },
     # any sample times: before the start and after the end the arm rests
-    "robots.joint_move": {"t": (Kind(ALL - {"negative", "zero", "shape"}, entry=(0,)), [0.0, 0.5, 1.0])},
-    "robots.parameter_table": {"chain": (None, robots.two_link_chain)},
+    "trajectories.joint_move": {"t": (Kind(ALL - {"negative", "zero", "shape"}, entry=(0,)), [0.0, 0.5, 1.0])},
+    "tables.parameter_table": {"chain": (None, robots.two_link_chain)},
 }
 
 INSTANCES = {
-    "chain.SerialChain": functools.cache(lambda: robots.random_arm(N, seed=3)),
     "description.Link": lambda: description.Link(dh=(0, 0, 1, 0)),
     "generated.GeneratedModel": _model,
     "generated.MatrixModel": functools.cache(lambda: _TwoSprings()),
-    "lagrange.NumericModel": _model,
-    "codegen.CompiledChain": functools.cache(lambda: robots.random_arm(N, seed=3).compile()),
+    "numeric_models.NumericModel": _model,
+    "codegen.CompiledChain": functools.cache(lambda: codegen.compile_chain(random_arms.random_arm(N, seed=3))),
     # Numba compiles it once (tens of seconds) and keeps it in its cache for later runs.
-    "fast.FastChain": functools.cache(lambda: fast.fast_chain(robots.random_arm(N, seed=3))),
+    "fast.FastChain": functools.cache(lambda: fast.fast_chain(random_arms.random_arm(N, seed=3))),
 }
 
 
@@ -413,9 +416,12 @@ def test_the_probe_knows_every_argument_of_the_physics():
     problems += [f"NOT_PHYSICS names {name}, not a module of dynlib" for name in NOT_PHYSICS if name not in _modules()]
     assert not problems, "\n".join(problems)
     # The introspection finds the doors of the issue's examples (a link's mass and DH length, the moments).
-    assert {"description.Link", "inertia.rod_moment", "inertia.disc_moment", "chain.SerialChain.simulate"} <= set(
-        PROBED
-    )
+    assert {
+        "description.Link",
+        "inertia.rod_moment",
+        "inertia.disc_moment",
+        "simulate.forward_dynamics_trajectory",
+    } <= set(PROBED)
 
 
 def _names(message, name):

@@ -10,7 +10,6 @@
 by default the notebook's (its marker, :mod:`dynlib.grading.i18n`); for ``grade`` and
 ``gradescope`` the language of the feedback on a notebook that carries no marker (a marked
 notebook's feedback is in its own language).
-    dynlib-grade instructor-book [--toc _toc.yml] [--config _config.yml] [--out exercises/_instructor]
     dynlib-grade export RESULTS --to canvas|moodle --roster ROSTER.csv [--match COLUMN] [--assignment NAME]
         [--points N] [--ungraded skip|zero] [--out FILE]
     dynlib-grade new EXERCISE_ID [--src exercises/src]
@@ -217,18 +216,6 @@ def _find_public_spec(notebook):
     return None
 
 
-def cmd_instructor_book(args: argparse.Namespace) -> int:
-    from .book import instructor_files
-
-    toc, config = instructor_files(args.toc, args.config, args.src, args.out)
-    os.makedirs(args.out, exist_ok=True)
-    for name, text in (("_toc.yml", toc), ("_config.yml", config)):
-        with open(os.path.join(args.out, name), "w", encoding="utf-8") as handle:
-            handle.write(text)
-    print(f"wrote {args.out}/_toc.yml and {args.out}/_config.yml")
-    return 0
-
-
 def cmd_export(args: argparse.Namespace) -> int:
     from .export import write_export
 
@@ -298,13 +285,6 @@ def parser() -> argparse.ArgumentParser:
     r.add_argument("results", help="a results folder written by dynlib-grade grade")
     r.add_argument("--language", help="en or zh_CN (default: the language most results were graded in)")
     r.set_defaults(func=cmd_report)
-
-    i = sub.add_parser("instructor-book", help="write the toc and config of the book with solutions")
-    i.add_argument("--toc", default="_toc.yml")
-    i.add_argument("--config", default="_config.yml")
-    i.add_argument("--src", default="exercises/src")
-    i.add_argument("--out", default="exercises/_instructor")
-    i.set_defaults(func=cmd_instructor_book)
 
     e = sub.add_parser("export", help="write the grades as a Canvas or Moodle gradebook import file")
     e.add_argument("results", help="the results folder (the --out of grade)")
