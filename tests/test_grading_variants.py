@@ -30,6 +30,7 @@ import json
 import os
 import subprocess
 import sys
+from collections import Counter
 from fractions import Fraction
 
 import nbformat
@@ -236,6 +237,70 @@ def test_the_gradebook_says_which_questions_fit_another_variant_and_students_nev
             shown = handle.read()
         others = [t for t in table if t != student]
         assert not [t for t in others if t in shown], student  # no other student's id reaches a student
+
+
+def _run(*args):
+    done = subprocess.run(
+        [sys.executable, "-m", "dynlib.grading.cli", *args], capture_output=True, text=True, timeout=300
+    )
+    assert done.returncode == 0, done.stdout + done.stderr
+    return done
+
+
+def test_the_report_and_both_exports_of_the_class_show_every_score_and_every_flag(graded, tmp_path):
+    """What the instructor does next with this class: the report, then Canvas and Moodle files. The
+    roster, as an LMS would give it, leaves out one student who handed in and names one who did not."""
+    from bs4 import BeautifulSoup
+
+    table, _, _, results, out = graded
+    flagged = {
+        (s, v["question"]): v["fits_variant_of"]
+        for s in results
+        for v in results[s]["questions"]
+        if v.get("fits_variant_of")
+    }
+    assert flagged  # the class has copies; a report without them would prove nothing here
+    _run("report", str(out))
+    with open(out / "report" / "index.html", encoding="utf-8") as handle:
+        page = BeautifulSoup(handle.read(), "html.parser")
+    section = page.find(id="copies").find_parent("section")
+    rows = set()
+    for tr in section.find_all("tr"):
+        if tr.th and tr.th.get("scope") == "row":  # student | question | whose variant | answer | points
+            cells = [td.get_text(" ", strip=True) for td in tr.find_all("td")]
+            rows.add((tr.th.get_text(strip=True), cells[0], cells[1]))
+    assert {(s, q, ", ".join(ids)) for (s, q), ids in flagged.items()} == rows
+    total_alt = page.find("img")["alt"]  # the first plot: the distribution of total scores
+    for score, count in Counter(r["score"] for r in results.values()).items():
+        assert f"{score:g} points: {count}" in total_alt, (score, count, total_alt)
+
+    left_out, absent = "h01", "z99"  # on no roster / on the roster, no submission
+    students = [left_out, *sorted(set(table) - {left_out})]
+    canvas = tmp_path / "canvas-roster.csv"
+    lines = ["Student,ID,SIS User ID,SIS Login ID,Section", "    Points Possible,,,,"]
+    lines += [f"Name {s},{1000 + i},{s},{s}@uni,A" for i, s in enumerate([*students[1:], absent])]
+    canvas.write_text("\r\n".join(lines) + "\r\n", encoding="utf-8")
+    _run("export", str(out), "--to", "canvas", "--roster", str(canvas), "--out", str(tmp_path / "canvas.csv"))
+    with open(tmp_path / "canvas.csv", encoding="utf-8", newline="") as handle:
+        written = list(csv.reader(handle))
+    assert written[0] == ["Student", "ID", "SIS User ID", "SIS Login ID", "Section", EXERCISE]
+    assert written[1][0].strip() == "Points Possible" and float(written[1][5]) == sum(POINTS.values())
+    assert {row[2]: float(row[5]) for row in written[2:]} == {s: results[s]["score"] for s in students[1:]}
+    with open(tmp_path / "canvas-check.csv", encoding="utf-8", newline="") as handle:
+        check = {(row["problem"], row["student"]) for row in csv.DictReader(handle)}
+    assert ("not in roster", left_out) in check and ("no submission", absent) in check
+    copiers = {s for s, _ in flagged}
+    assert {s for kind, s in check if kind == "fits another's variant"} == copiers
+
+    moodle = tmp_path / "moodle-roster.csv"
+    rows = ["First name,Last name,ID number,Email address"]
+    rows += [f"N{s},L{s},{s},{s}@uni.edu" for s in [*students[1:], absent]]
+    moodle.write_text("\r\n".join(rows) + "\r\n", encoding="utf-8")
+    _run("export", str(out), "--to", "moodle", "--roster", str(moodle), "--out", str(tmp_path / "moodle.csv"))
+    with open(tmp_path / "moodle.csv", encoding="utf-8", newline="") as handle:
+        written = list(csv.reader(handle))
+    assert written[0] == ["ID number", EXERCISE]
+    assert {s: float(g) for s, g in written[1:]} == {s: results[s]["score"] for s in students[1:]}
 
 
 def test_two_students_of_a_class_of_100_rarely_share_a_variant():

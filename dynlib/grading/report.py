@@ -431,7 +431,7 @@ class Report:
         rows = "".join(
             f'<tr><th scope="row">{esc(r["student"])}</th><td>{esc(e["question"])}</td>'
             f"<td>{esc(', '.join(map(str, e['fits_variant_of'])))}</td>"
-            f"{math_cell(self.typeset(e['answer']) if 'answer' in e else None, written=True)}"
+            f"{math_cell(self.typeset(e['answer']) if has_form(e) else None, written=True)}"
             f'<td class="n">{number(e["points"])}</td></tr>'
             for r, e in flagged
         )
