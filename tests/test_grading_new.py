@@ -124,8 +124,8 @@ def test_the_template_has_one_question_of_each_kind_and_every_field_commented(tm
     text = (tmp_path / "ex_fresh.yaml").read_text(encoding="utf-8")
     spec = load_spec_file(str(tmp_path / "ex_fresh.yaml"))
     assert sorted(q.kind for q in spec.questions) == sorted(KINDS)
-    assert set(spec.params) == {"m_rod"} and "m_rod" in spec.question("I_rod_end").symbols
-    assert "{choose: [" in text and "choose" not in yaml.safe_load(text)["params"]
+    assert set(spec.params) == {"m_rod", "pivot"} and "m_rod" in spec.question("I_rod").symbols
+    assert yaml.safe_load(text)["params"]["pivot"] == {"choose": ["end", "quarter"]}
     keys = [line for line in text.splitlines() if re.match(r"^\s*(- )?\w+:", line)]
     assert len(keys) > 40 and [line for line in keys if "#" not in line] == []
     nb = json.loads((tmp_path / "ex_fresh.ipynb").read_text(encoding="utf-8"))
@@ -139,7 +139,13 @@ def test_grading_md_writing_an_exercise_as_written(tmp_path):
     the Canvas file and its check list are what the section says."""
     text = section("Writing an exercise")
     script = shell_blocks(text)
-    for step in ("dynlib-grade new", "dynlib-grade build", "dynlib-grade grade", "dynlib-grade export"):
+    for step in (
+        "dynlib-grade new",
+        "dynlib-grade build",
+        "dynlib-grade grade",
+        "dynlib-grade report",
+        "dynlib-grade export",
+    ):
         assert step in script, step
     exercise = re.search(r"dynlib-grade new (\w+)", script).group(1)
     (tmp_path / ".venv").symlink_to(Path(sys.executable).parent.parent)
@@ -156,6 +162,8 @@ def test_grading_md_writing_an_exercise_as_written(tmp_path):
         assert float(rows["alice"]["total"]) == float(rows["alice"]["max"]) == 8  # 1 + 2 + 2 + 1 + 2 points
         assert float(rows["blank"]["total"]) == 0
         assert rows["alice"]["status"] == rows["blank"]["status"] == "graded"
+        page = (results / "report" / "index.html").read_text(encoding="utf-8")
+        assert "over 2 submissions: 0 points: 1; 8 points: 1." in page  # the totals' chart: blank, alice
         canvas = (results / "canvas.csv").read_bytes().decode("utf-8")
         assert canvas == (
             f"Student,ID,SIS User ID,SIS Login ID,Section,{exercise}\r\n"

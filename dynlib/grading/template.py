@@ -26,18 +26,19 @@ SPEC = """\
 # Numbers in e-notation need a dot in YAML (1.0e-3; YAML reads 1e-3 as text).
 id: {id}                    # the exercise id: the file names and Checker.load("{id}") use it
 title: "Exercise {id}"      # the notebook's title
-params:                     # numbers drawn per student from a public hash of exercise id + student id
-  m_rod: {{min: 1, max: 5, step: "1/10"}}   # min + k*step up to max, exact (a fraction as text is fine)
-  # A choice that changes the work (which axis, which body) is written  axis: {{choose: [x, y, z]}}:
-  # each student gets one of the strings, and the reference answer follows it.
+params:                     # data drawn per student from a public hash of exercise id + student id
+  m_rod: {{min: 1, max: 5, step: "1/10"}}   # a number: min + k*step up to max, exact (a fraction as text is fine)
+  pivot: {{choose: [end, quarter]}}   # a choice that changes the work: each student gets one word; the build
+                            # runs the solution once per word, so the reference follows the student's
 questions:                  # one entry per answer the notebook asks for
-  - name: I_rod_end         # the notebook variable that holds the answer
+  - name: I_rod             # the notebook variable that holds the answer
     kind: expr              # a scalar SymPy expression
     points: 1               # what a full answer earns (default 1)
     units: kg m^2           # shown to the student; not judged
     symbols: {{m_rod: positive, L: positive}}   # every name the answer may use, with its domain
     # m_rod is a parameter: the key holds the answer in the symbol, each student is judged
-    # with their own number in its place (the notebook takes it from check.params(STUDENT_ID)).
+    # with their own number in its place (the notebook takes it from check.params(STUDENT_ID)),
+    # against the reference of their own pivot.
     tolerance: {{rtol: 1.0e-9, atol: 1.0e-12}}   # relative and absolute tolerance of the judge
 
   - name: R_z               # a second question: every field as above, where it applies
@@ -113,10 +114,19 @@ CELLS = (
         (),
         "## 1 · A moment of inertia\n\n"
         'A thin uniform rod of your mass `mine["m_rod"]` (kg) and length `L` turns about an axis '
-        "through one end, perpendicular to the rod. Give its moment of inertia in `I_rod_end`.",
+        'perpendicular to the rod, through your `mine["pivot"]`: one end of the rod (`end`), or the '
+        "point a quarter of its length from one end (`quarter`). Give its moment of inertia in `I_rod`.",
     ),
-    ("code", ("solution",), '# BEGIN SOLUTION\nI_rod_end = mine["m_rod"] * L**2 / 3\n# END SOLUTION\nI_rod_end'),
-    ("code", (), 'check("I_rod_end", I_rod_end)'),
+    (
+        "code",
+        ("solution",),
+        "# BEGIN SOLUTION\n"
+        'd = L / 2 if mine["pivot"] == "end" else L / 4  # the pivot\'s distance from the centre\n'
+        'I_rod = mine["m_rod"] * L**2 / 12 + mine["m_rod"] * d**2  # parallel axes (3.5)\n'
+        "# END SOLUTION\n"
+        "I_rod",
+    ),
+    ("code", (), 'check("I_rod", I_rod)'),
     (
         "markdown",
         (),
