@@ -25,11 +25,16 @@ REPORT_NOT_RUN = if [ -s $(NOT_RUN) ]; then echo "== Not run here ($$(wc -l < $(
 
 # The development set (requirements.txt pins every distribution; the groups are pyproject.toml's
 # extras, pinned by tools/requirements_lock.py: see CONTRIBUTING.md, "Dependencies").
+# uv (pinned in requirements.txt, installed first by pip) installs the same pins as pip would, with
+# parallel downloads: 52 s against pip's 116 s on this machine with empty caches. --compile-bytecode:
+# the many processes of the tests (kernels, workers) then read bytecode instead of compiling it each.
+UV := $(VENV)/bin/uv
 $(STAMP): requirements.txt pyproject.toml
 	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info < (3, 11) and "Python 3.11 or newer is needed (set PYTHON=...)")'
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements.txt
-	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps -e .
+	$(PY) -m pip install --quiet --disable-pip-version-check $$(grep -o '^uv==[^ ]*' requirements.txt)
+	$(UV) pip install --quiet --python $(PY) --compile-bytecode -r requirements.txt
+	$(UV) pip install --quiet --python $(PY) --no-deps -e .
 	touch $(STAMP)
 
 # MathJax 4 and its font for the offline book (pinned with their hashes in package-lock.json).
@@ -56,10 +61,26 @@ translations: $(STAMP) $(NODE_STAMP)
 	$(PY) tools/zh_edition.py pot _build/gettext
 	$(VENV)/bin/sphinx-intl update --pot-dir _build/gettext --locale-dir locale --language zh_CN --no-obsolete
 
-test: $(STAMP) $(NODE_STAMP)
+# make test: every part below as one graph, run by make -j (TEST_AT_ONCE parts at a time, each
+# shown whole when it ends, -Otarget). A part starts when what it reads is there (IN_TEST, below):
+# the three books build while dynlib's tests run, the PDFs print while the browser checks the pages,
+# and JupyterLab and the students' venv (pip) start beside them. The parts wait on kernels, timeouts,
+# pip's downloads and page loads for much of their time, and together they keep both cores busy
+# (measured: CONTRIBUTING.md, "Tests").
+TEST_AT_ONCE ?= 4
+TEST_PARTS := test-book test-lib test-lab lint test-notebooks test-browser test-pdf test-run-elsewhere
+test:
 	@$(START_NOT_RUN)
-	@$(MAKE) --no-print-directory lint test-lib test-notebooks test-book test-browser test-live
+	@$(MAKE) --no-print-directory -j$(TEST_AT_ONCE) -Otarget IN_TEST=1 $(TEST_PARTS)
 	@$(REPORT_NOT_RUN)
+
+ifdef IN_TEST
+# Inside make test: apt installs one tool at a time (it holds a lock); the parts that read the
+# built books wait for them.
+poppler: chromium
+bwrap: poppler
+test-browser pdf test-run-elsewhere: books
+endif
 
 # The quick loop: the test files that start no kernel, browser or book build, chosen by their
 # measured time (CONTRIBUTING.md, "Tests"), and every doctest of dynlib but the wheel's (it builds one).
@@ -89,12 +110,15 @@ test-lib: $(STAMP) $(NODE_STAMP) bwrap
 test-notebooks: $(STAMP)
 	$(PY) -m pytest -n $(JOBS) --dist loadfile -q -p no:cacheprovider --nbval exercises/src
 
-# The three editions with warnings as errors, two builds at a time (a Sphinx build uses one core;
-# each keeps its own output and doctrees).
-test-book: $(STAMP) $(NODE_STAMP)
-	rm -rf _build/html _build/.doctrees _build/.doctrees-zh
-	$(MAKE) --no-print-directory -j2 book-english-strict book-chinese-strict book-instructor
+# The three editions with warnings as errors, from scratch, two builds at a time (a Sphinx build
+# uses one core; each keeps its own output and doctrees); inside make test, as make -j allows.
+test-book: books
 	$(PY) -m pytest -q -p no:xdist tests/test_figure_alt.py
+
+.PHONY: books
+books: $(STAMP) $(NODE_STAMP)
+	rm -rf _build/html _build/.doctrees _build/.doctrees-zh
+	$(MAKE) --no-print-directory $(if $(IN_TEST),,-j2) book-english-strict book-chinese-strict book-instructor
 
 book-english-strict: $(STAMP) $(NODE_STAMP)
 	$(JB) build --quiet --warningiserror --keep-going .
@@ -102,8 +126,13 @@ book-english-strict: $(STAMP) $(NODE_STAMP)
 book-chinese-strict: $(STAMP) $(NODE_STAMP)
 	$(PY) tools/zh_edition.py build --strict
 
-test-browser: $(STAMP) chromium poppler pdf
-	$(PY) -m pytest -q tests/test_book_pages.py tests/test_search.py tests/test_zh_pages.py tests/test_glued_prose.py tests/test_pdf.py
+test-browser: $(STAMP) $(NODE_STAMP) chromium
+	$(PY) -m pytest -q tests/test_book_pages.py tests/test_search.py tests/test_zh_pages.py tests/test_glued_prose.py
+
+# The PDFs (make pdf) and what tests/test_pdf.py reads in them.
+.PHONY: test-pdf
+test-pdf: pdf poppler
+	$(PY) -m pytest -q tests/test_pdf.py
 
 # The notebooks live: in JupyterLab (headless Chromium), and under nbval in a new virtual
 # environment made only from the book's wheel and requirements (the chapters' one nbval run).
@@ -111,6 +140,15 @@ test-browser: $(STAMP) chromium poppler pdf
 # notebook runs.
 test-live: $(STAMP) chromium
 	$(PY) -m pytest -n $(JOBS) --dist loadfile -q tests/test_lab.py tests/test_run_elsewhere.py
+
+# make test runs the two files of test-live as parts of their own: JupyterLab reads no built book,
+# so it starts at once; the students' venv waits for the book's run/ files.
+.PHONY: test-lab test-run-elsewhere
+test-lab: $(STAMP) chromium
+	$(PY) -m pytest -q -p no:xdist tests/test_lab.py
+
+test-run-elsewhere: $(STAMP)
+	$(PY) -m pytest -q -p no:xdist tests/test_run_elsewhere.py
 
 # Debian's Chromium for the browser check; installed when missing and we may (root + apt).
 chromium:
@@ -125,10 +163,13 @@ chromium:
 # with bookmarks (tools/book_pdf.py), in _build/html/pdf/ and _build/html/zh/pdf/ where the front
 # page links them. Builds the book first when it is not built.
 .PHONY: pdf poppler
+# The instructor edition has the same front page, with the same links: the PDFs go there too.
+INSTRUCTOR_HTML := _build/instructor/_build/html
 pdf: $(STAMP) $(NODE_STAMP) chromium
 	@test -f _build/html/book/preface.html -a -f _build/html/zh/book/preface.html \
 	  || $(MAKE) --no-print-directory book-english-strict book-chinese-strict
-	$(PY) tools/book_pdf.py _build/html
+	$(PY) tools/book_pdf.py _build/html \
+	  $(if $(wildcard $(INSTRUCTOR_HTML)/book/preface.html),--link-into $(INSTRUCTOR_HTML)/pdf)
 
 # Debian's poppler-utils: tests/test_pdf.py reads the PDFs' text and renders sheets to pictures.
 poppler:

@@ -21,6 +21,7 @@ from PIL import Image
 
 ROOT = Path(__file__).resolve().parents[1]
 HTML = ROOT / "_build" / "html"
+INSTRUCTOR = ROOT / "_build" / "instructor" / "_build" / "html"
 sys.path.insert(0, str(ROOT / "tools"))
 
 import book_pdf  # noqa: E402
@@ -254,3 +255,17 @@ def test_the_front_page_links_both_pdfs():
         for name, *_ in book_pdf.EDITIONS.values():
             assert f'href="../pdf/{name}"' in front, f"the {edition} front page does not link {name}"
             assert (HTML / book_pdf.EDITIONS[edition][1] / "pdf" / name).is_file()
+
+
+def test_the_instructor_editions_front_page_links_pdfs_that_are_there():
+    """The instructor edition shares the preface, with its links to ``../pdf/``: ``make pdf`` puts
+    the students' book on paper there too (the same files), so no link of its front page is dead."""
+    front = INSTRUCTOR / "book" / "preface.html"
+    if not front.is_file():
+        pytest.fail(f"{front} is missing: run `make book-instructor` (make test-book builds it)")
+    links = re.findall(r'href="([^"]+\.pdf)"', front.read_text(encoding="utf-8"))
+    assert sorted(links) == sorted(f"../pdf/{name}" for name, *_ in book_pdf.EDITIONS.values()), links
+    for link in links:
+        target = (front.parent / link).resolve()
+        assert target.is_file(), f"the instructor edition's front page links {link}, which is not there"
+        assert target.read_bytes() == (HTML / "pdf" / target.name).read_bytes(), f"{link} is not the book's PDF"

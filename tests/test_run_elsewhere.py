@@ -95,10 +95,15 @@ def environment():
     try:
         venv = home / "venv"
         subprocess.run([sys._base_executable, "-m", "venv", str(venv)], check=True)
+        # Without PYTHONDONTWRITEBYTECODE (set on some machines, CI's among them): pip compiles
+        # nothing (--no-compile, below), so each module is compiled once, when a notebook first
+        # imports it, and kept; with it every kernel compiled SymPy, SciPy and Matplotlib from
+        # source again (about 4 s of CPU a kernel, for some 30 kernels and pytest processes).
         env = {
             key: value
             for key, value in os.environ.items()
-            if key not in ("VIRTUAL_ENV", "PYTHONPATH", "PYTHONHOME") and not key.startswith("JUPYTER")
+            if key not in ("VIRTUAL_ENV", "PYTHONPATH", "PYTHONHOME", "PYTHONDONTWRITEBYTECODE")
+            and not key.startswith("JUPYTER")
         }
         env["PATH"] = f"{venv / 'bin'}{os.pathsep}{env['PATH']}"
         for variable in ("JUPYTER_CONFIG_DIR", "JUPYTER_DATA_DIR", "JUPYTER_RUNTIME_DIR", "IPYTHONDIR"):

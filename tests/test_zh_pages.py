@@ -3,9 +3,10 @@ Chinese notebook, and the language switch keeps the reader's place.
 
 The built book (``make book``) is served from 127.0.0.1 and opened in headless Chromium. On a
 Chinese page the search box's placeholder, the header's tooltips (as a reader sees them, on
-hovering a button) and the footer must read in Chinese, in mainland usage (打印, not 列印);
-the same checks on the English page must find English, so they can tell. The language switch,
-clicked with a section in view, must land on that section of the twin page.
+hovering a button), the names of its landmarks and controls (aria-label) and the footer must
+read in Chinese, in mainland usage (打印, not 列印); the same checks on the English page must
+find English, so they can tell. The language switch, clicked with a section in view, must land
+on that section of the twin page.
 """
 
 import functools
@@ -29,6 +30,9 @@ import browser_check  # noqa: E402
 PAGE = "chapters/3_2_1_energy_spring_mass.html"
 # Words that stay Latin in Chinese text: names, formats, licences, keys, the switch to English.
 LATIN = {"PDF", "MIT", "CC", "BY", "SA", "English", "Ctrl", "ipynb", "pdf"}
+# The names a screen reader announces for the page's landmarks and controls ("Main" for the book's
+# navigation, "Page" for its printed contents, ...): every aria-label, as the page's scripts leave them.
+LABELS = """() => [...document.querySelectorAll('[aria-label]')].map(e => e.getAttribute('aria-label'))"""
 TOOLTIPS = """() => [...document.querySelectorAll(
         '.bd-header-article [data-bs-toggle="tooltip"], .bd-header-article .dropdown-item')]
     .map(e => e.getAttribute('data-bs-original-title') || e.getAttribute('data-bs-title')
@@ -88,6 +92,7 @@ def _furniture(context, edition):
         "tooltip on hover": shown,
         "tooltips": " ".join(page.evaluate(TOOLTIPS)),
         "footer": page.inner_text("footer.bd-footer-content"),
+        "labels": " ".join(page.evaluate(LABELS)),
     }
     page.close()
     return furniture
@@ -98,12 +103,14 @@ def test_a_chinese_pages_furniture_is_chinese(browser):
     assert {part: english_words(text) for part, text in furniture.items()} == dict.fromkeys(furniture, [])
     assert "打印" in furniture["tooltips"] and "列印" not in furniture["tooltips"]
     assert "搜索" in furniture["placeholder"]
+    assert "全书导航" in furniture["labels"] and "本页目录" in furniture["labels"], furniture["labels"]
 
 
 def test_an_english_pages_furniture_is_english(browser):
     furniture = _furniture(browser, "")
     assert all(english_words(text) for text in furniture.values()), furniture
     assert "Search this book..." in furniture["placeholder"]
+    assert {"Main", "Page"} <= set(furniture["labels"].split()), furniture["labels"]
 
 
 @pytest.mark.parametrize(

@@ -11,7 +11,9 @@ the page's language; a widget is printed as the still picture the HTML book show
 PDFs are then joined with pypdf in the order of ``_toc.yml``, with bookmarks (part, page and
 its sections), page numbers at the foot of each sheet, and links between pages turned into
 links inside the PDF. Both PDFs go into ``_build/html/pdf/`` and ``_build/html/zh/pdf/``
-(the same files), where the front page of either edition links them as ``../pdf/...``.
+(the same files), where the front page of either edition links them as ``../pdf/...``;
+``--link-into`` puts them where another built site's front page links them too (``make pdf``:
+the instructor edition's, which is the same preface; it links the students' book on paper).
 """
 
 import argparse
@@ -149,6 +151,11 @@ HEADINGS = """() => Array.from(document.querySelectorAll('h1, h2, h3, h4, h5, h6
         });
         return copy.textContent.replace(/\\s+/g, ' ').trim();
     })"""
+# Whether the page links the print style itself (the book's pages do: html_css_files). Print
+# media is emulated before the page loads, so MathJax then typesets at the printed column's
+# width once; only a page without it is given the style afterwards and typeset again.
+LINKS_PRINT_CSS = """() => Array.from(document.styleSheets)
+    .some(sheet => (sheet.href || '').split('?')[0].endsWith('/_static/print.css'))"""
 RETYPESET = """() => window.MathJax && MathJax.startup && MathJax.startup.document
     ? MathJax.startup.document.rerenderPromise(MathJax._.core.MathItem.STATE.METRICS).then(() => true) : false"""
 
@@ -216,15 +223,18 @@ async def _print_page(browser, base_url, edition, printed, fragments):
     page.on("pageerror", lambda error: printed.problems.append(f"page error: {error}"))
     await page.emulate_media(media="print")
     await page.goto(f"{base_url}/{EDITIONS[edition][1]}{printed.docname}.html", wait_until="load")
-    await page.add_style_tag(content=PRINT_CSS.read_text(encoding="utf-8"))
+    restyled = not await page.evaluate(LINKS_PRINT_CSS)
+    if restyled:
+        await page.add_style_tag(content=PRINT_CSS.read_text(encoding="utf-8"))
     status = await page.evaluate(WAIT_FOR_MATHJAX)
     if status == "MathJax did not load":
         printed.problems.append(status)
     printed.animations = await page.evaluate(STILL_ANIMATIONS, ANIMATION_NOTE[edition])
     await page.evaluate(ANCHOR_LINKS, sorted(fragments))
     if status == "typeset":
-        # The print style changed the column: MathJax breaks the lines again for its width.
-        await page.evaluate(RETYPESET)
+        if restyled:
+            # The print style changed the column: MathJax breaks the lines again for its width.
+            await page.evaluate(RETYPESET)
         fitted = await page.evaluate(FIT_DISPLAYS)
         printed.scaled = fitted["scaled"]
         for formula in fitted["left"]:
@@ -448,7 +458,8 @@ def _check_cjk_font():
 
 def build(html_root, editions=("en", "zh"), folders=("pdf", "zh/pdf")):
     """Print each edition built in ``html_root`` into its first folder, and link the files into
-    the others; return ``{edition: (path, summary, problems)}``."""
+    the others (relative to ``html_root``, or absolute: another built site, such as the instructor
+    edition, whose front page links the same files); return ``{edition: (path, summary, problems)}``."""
     html_root = Path(html_root)
     if find_chromium() is None:
         raise SystemExit("Chromium is not installed (Debian package 'chromium'): run `make chromium`")
@@ -498,8 +509,16 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("html_root", type=Path)
     parser.add_argument("--edition", choices=sorted(EDITIONS), action="append")
+    parser.add_argument(
+        "--link-into",
+        type=Path,
+        action="append",
+        default=[],
+        help="also link the PDFs into this folder (repeatable), e.g. the instructor edition's pdf/",
+    )
     args = parser.parse_args(argv)
-    results = build(args.html_root, editions=args.edition or ("en", "zh"))
+    folders = ("pdf", "zh/pdf", *(folder.resolve() for folder in args.link_into))
+    results = build(args.html_root, editions=args.edition or ("en", "zh"), folders=folders)
     failed = False
     for path, summary, problems in results.values():
         print(f"{'ok  ' if not problems else 'FAIL'} {path} ({summary})")
