@@ -111,14 +111,15 @@ test-notebooks: $(STAMP)
 	$(PY) -m pytest -n $(JOBS) --dist loadfile -q -p no:cacheprovider --nbval exercises/src
 
 # The three editions with warnings as errors, from scratch, two builds at a time (a Sphinx build
-# uses one core; each keeps its own output and doctrees); inside make test, as make -j allows.
+# uses one core; each keeps its own output and doctrees); inside make test all three at once, since
+# half of make test waits for them.
 test-book: books
 	$(PY) -m pytest -q -p no:xdist tests/test_figure_alt.py
 
 .PHONY: books
 books: $(STAMP) $(NODE_STAMP)
 	rm -rf _build/html _build/.doctrees _build/.doctrees-zh
-	$(MAKE) --no-print-directory $(if $(IN_TEST),,-j2) book-english-strict book-chinese-strict book-instructor
+	$(MAKE) --no-print-directory $(if $(IN_TEST),-j3,-j2) book-english-strict book-chinese-strict book-instructor
 
 book-english-strict: $(STAMP) $(NODE_STAMP)
 	$(JB) build --quiet --warningiserror --keep-going .
