@@ -83,7 +83,8 @@ test-browser pdf test-run-elsewhere: books
 endif
 
 # The quick loop: the test files that start no kernel, browser or book build, chosen by their
-# measured time (CONTRIBUTING.md, "Tests"), and every doctest of dynlib but the wheel's (it builds one).
+# measured time (CONTRIBUTING.md, "Tests"), and every doctest of dynlib (the wheel builder's, in tools/, builds
+# a wheel: it runs in test-lib).
 CHECK_TESTS := $(addprefix tests/,$(addsuffix .py,test_bad_input test_chain test_draw test_errata_links \
   test_grading_build test_grading_equivalence test_grading_piecewise test_grading_soundness test_inertia test_lagrange \
   test_lagrange_mechanics test_models test_plots test_requirements test_rnea test_simulate \
@@ -91,7 +92,7 @@ CHECK_TESTS := $(addprefix tests/,$(addsuffix .py,test_bad_input test_chain test
 check: $(STAMP) $(NODE_STAMP)
 	@$(START_NOT_RUN)
 	@$(MAKE) --no-print-directory lint
-	$(PY) -m pytest -n $(JOBS) -q -p no:cacheprovider $(CHECK_TESTS) dynlib --ignore=dynlib/wheel.py
+	$(PY) -m pytest -n $(JOBS) -q -p no:cacheprovider $(CHECK_TESTS) dynlib
 	@$(REPORT_NOT_RUN)
 
 # ruff: lint and format check, configured in pyproject.toml.
@@ -103,7 +104,7 @@ lint: $(STAMP)
 AFTER_BOOK := tests/test_book_pages.py tests/test_search.py tests/test_zh_pages.py tests/test_glued_prose.py tests/test_figure_alt.py tests/test_lab.py tests/test_run_elsewhere.py tests/test_pdf.py
 
 test-lib: $(STAMP) $(NODE_STAMP) bwrap
-	$(PY) -m pytest -n $(JOBS) -q tests dynlib $(addprefix --ignore=,$(AFTER_BOOK))
+	$(PY) -m pytest -n $(JOBS) -q tests dynlib tools/dynlib_wheel.py $(addprefix --ignore=,$(AFTER_BOOK))
 
 # The exercise sources (with their solutions; not offered). The chapters' nbval run is in test-live:
 # tests/test_run_elsewhere.py compares their outputs in a student's environment, made from the book.

@@ -191,14 +191,8 @@ def test_the_report_of_the_class_passes_the_browser_check(klass):
     (checked,) = browser_check.check_book(out / "report", pages=["index.html"])
     assert checked.problems == []
 
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as playwright:
-        browser = playwright.chromium.launch(
-            executable_path=browser_check.find_chromium(), args=browser_check.CHROMIUM_ARGS
-        )
-        page = browser.new_page()
-        page.route("**/*", lambda route: route.continue_() if route.request.url.startswith("file:") else route.abort())
+    with browser_check.offline_context() as context:
+        page = context.new_page()
         page.goto((out / "report" / "index.html").as_uri(), wait_until="load")
         lang, plots, maths = (
             page.evaluate("document.documentElement.lang"),
@@ -215,7 +209,6 @@ def test_the_report_of_the_class_passes_the_browser_check(klass):
                 "Submissions that could not be graded",
             )
         }
-        browser.close()
     assert lang == "en"
     assert len(plots) == 1 + 3 and all(p["width"] > 0 and p["alt"].startswith("Bar chart of ") for p in plots)
     totals = Counter(score for score, _ in klass["expected"].values())

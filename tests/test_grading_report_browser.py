@@ -43,14 +43,8 @@ def test_the_report_passes_the_browser_check(tmp_path, language):
     (checked,) = browser_check.check_book(tmp_path / "report", pages=["index.html"])
     assert checked.problems == []
 
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as playwright:
-        browser = playwright.chromium.launch(
-            executable_path=browser_check.find_chromium(), args=browser_check.CHROMIUM_ARGS
-        )
-        page = browser.new_page()
-        page.route("**/*", lambda route: route.continue_() if route.request.url.startswith("file:") else route.abort())
+    with browser_check.offline_context() as context:
+        page = context.new_page()
         page.goto((tmp_path / "report" / "index.html").as_uri(), wait_until="load")
         lang = page.evaluate("document.documentElement.lang")
         page.keyboard.press("Tab")
@@ -65,7 +59,6 @@ def test_the_report_passes_the_browser_check(tmp_path, language):
         labels = set(page.evaluate(SCROLL_BOXES))
         decided = page.evaluate("document.querySelector('section[aria-labelledby=decisions] tbody').innerText")
         notice = page.evaluate("document.querySelector('section[aria-labelledby=decisions] [role=note]').innerText")
-        browser.close()
     assert lang == {"en": "en", "zh_CN": "zh-CN"}[language]
     assert (first, landed) == ("#main", "main")
     assert boxes == len(labels) >= 10 and labels <= reached

@@ -23,6 +23,7 @@ screenshot at each width (light mode) for a person to look at. A few pages are c
 
 import argparse
 import asyncio
+import contextlib
 import functools
 import http.server
 import posixpath
@@ -625,6 +626,25 @@ SEARCH_RESULTS = """() => Array.from(document.querySelectorAll('#search-results 
     .map(a => a.getAttribute('href').split('#')[0].split('?')[0])"""
 
 
+@contextlib.contextmanager
+def offline_context(allowed: str = "file:"):
+    """A headless Chromium context (synchronous Playwright) that may load only URLs starting with
+    ``allowed`` (the page's own files, or the test's local server): any other request is aborted,
+    so a page that would need the network shows it by failing."""
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as playwright:
+        browser = playwright.chromium.launch(executable_path=find_chromium(), args=CHROMIUM_ARGS)
+        context = browser.new_context()
+        context.route(
+            "**/*", lambda route: route.continue_() if route.request.url.startswith(allowed) else route.abort()
+        )
+        try:
+            yield context
+        finally:
+            browser.close()
+
+
 def search(html_root, queries):
     """Type each query into the built book's search page, offline; return {query: [page, ...]}.
 
@@ -632,24 +652,16 @@ def search(html_root, queries):
     """
     from urllib.parse import quote
 
-    from playwright.sync_api import sync_playwright
-
     server = _serve(Path(html_root))
     base_url = f"http://127.0.0.1:{server.server_address[1]}"
     found = {}
     try:
-        with sync_playwright() as playwright:
-            browser = playwright.chromium.launch(executable_path=find_chromium(), args=CHROMIUM_ARGS)
-            context = browser.new_context()
-            context.route(
-                "**/*", lambda route: route.continue_() if route.request.url.startswith(base_url) else route.abort()
-            )
+        with offline_context(base_url) as context:
             page = context.new_page()
             for query in queries:
                 page.goto(f"{base_url}/search.html?q={quote(query)}", wait_until="load")
                 page.wait_for_function(SEARCH_FINISHED)
                 found[query] = list(dict.fromkeys(page.evaluate(SEARCH_RESULTS)))
-            browser.close()
     finally:
         server.shutdown()
     return found
