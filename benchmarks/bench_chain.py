@@ -244,7 +244,8 @@ def main():
         print(f"   batched inverse dynamics, dynlib.fast {ours_id:.2f} us/state against Pinocchio's {theirs_id:.2f}.")
     (ours, calls, per_call), (theirs, _, their_call) = results["dynlib compiled closed form"], results["Pinocchio aba"]
     form = codegen.closed_form(puma)
-    mults, adds = count_operations([expr for _, expr in form.steps] + list(form.D) + list(form.h) + list(form.c))
+    terms = [*form.mass_matrix, *form.velocity_terms, *form.gravity_terms]
+    mults, adds = count_operations([expr for _, expr in form.steps] + terms)
     overhead = (theirs - calls * their_call) / calls * 1e6
     print(f"   ratio {ours / theirs:.1f}x. Floor: both integrate with the same LSODA calls ({calls}); the rest")
     print(f"   of a step (odeint's Python callback, state slicing, tau) costs {overhead:.1f} us per call either way.")

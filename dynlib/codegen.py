@@ -63,28 +63,31 @@ class Tape:
 class ClosedForm:
     """``tau = D qdd + h + c`` in closed form, with shared subexpressions named ``steps``.
 
-    ``D`` (n x n), ``h`` and ``c`` (n x 1) are SymPy matrices in the joint symbols ``q``,
+    ``mass_matrix`` (the chapter's ``D``, n x n), ``velocity_terms`` (the vector of ``h_i``)
+    and ``gravity_terms`` (``c``, both n x 1) are SymPy matrices in the joint symbols ``q``,
     ``qd`` and the names of ``steps``, a list of ``(name, expression)`` pairs in evaluation
-    order; ``h`` is the vector of velocity terms ``h_i``. ``kinetic`` and ``potential`` are
-    the energies in the same names. :meth:`explicit` substitutes the steps back.
+    order; ``kinetic_energy`` and ``potential_energy`` are the energies in the same names
+    (the names of the free functions and of :class:`dynlib.generated.GeneratedModel`).
+    :meth:`explicit` substitutes the steps back.
 
     >>> m, l, g = sp.symbols("m l g")
     >>> form = closed_form(SerialChain([Link(dh=(0, 0, l, 0), mass=m)], gravity=(g, 0, 0)))
-    >>> form.D.shape, form.h.shape, form.c.shape
+    >>> form.mass_matrix.shape, form.velocity_terms.shape, form.gravity_terms.shape
     ((1, 1), (1, 1), (1, 1))
     """
 
     q: tuple
     qd: tuple
-    D: sp.Matrix
-    h: sp.Matrix
-    c: sp.Matrix
-    kinetic: sp.Expr
-    potential: sp.Expr
+    mass_matrix: sp.Matrix
+    velocity_terms: sp.Matrix
+    gravity_terms: sp.Matrix
+    kinetic_energy: sp.Expr
+    potential_energy: sp.Expr
     steps: list
 
     def explicit(self) -> tuple[sp.Matrix, sp.Matrix, sp.Matrix]:
-        """``(D, h, c)`` with every step substituted: plain expressions in ``q, qd`` (small chains only).
+        """``(D, h, c)``, i.e. the mass matrix, velocity terms and gravity terms, with every step
+        substituted: plain expressions in ``q, qd`` (small chains only).
 
         >>> m, l, g = sp.symbols("m l g")
         >>> form = closed_form(SerialChain([Link(dh=(0, 0, l, 0), mass=m)], gravity=(g, 0, 0)))
@@ -94,7 +97,7 @@ class ClosedForm:
         values = {}
         for name, expr in self.steps:
             values[name] = expr.xreplace(values)
-        return tuple(m.xreplace(values) for m in (self.D, self.h, self.c))
+        return tuple(m.xreplace(values) for m in (self.mass_matrix, self.velocity_terms, self.gravity_terms))
 
 
 def _potential(p, q, gravity, tape):
@@ -257,14 +260,25 @@ class CompiledChain(GeneratedModel):
     def __init__(self, chain: SerialChain) -> None:
         _ = chain.numeric_parameters  # fail early, naming the link, if a parameter is still symbolic
         form = closed_form(chain)
-        super().__init__(form.q, form.qd, form.D, form.h, form.c, form.kinetic, form.potential, steps=form.steps)
+        super().__init__(
+            form.q,
+            form.qd,
+            form.mass_matrix,
+            form.velocity_terms,
+            form.gravity_terms,
+            form.kinetic_energy,
+            form.potential_energy,
+            steps=form.steps,
+        )
         n = chain.n
-        self._terms = _flat_function([*form.D, *form.h, *form.c], (*form.q, *form.qd), form.steps)
+        terms = [*form.mass_matrix, *form.velocity_terms, *form.gravity_terms]
+        self._terms = _flat_function(terms, (*form.q, *form.qd), form.steps)
         tau, tau_steps = closed_form_torques(chain)
         self._torques = _flat_function(list(tau), (*chain.q, *chain.qd, *chain.qdd), tau_steps)
         self._sizes = (n * n, n * n + n)
         tape, tau = Tape(), sp.symbols(f"tau_1:{n + 1}")
-        qdd = solve_on_tape(form.D, [t - b for t, b in zip(tau, form.h + form.c)], tape)
+        bias = form.velocity_terms + form.gravity_terms
+        qdd = solve_on_tape(form.mass_matrix, [t - b for t, b in zip(tau, bias)], tape)
         self._qdd = sp.lambdify(
             (*form.q, *form.qd, *tau),
             qdd,

@@ -27,7 +27,7 @@ from functools import cached_property
 import sympy as sp
 
 from dynlib import checks
-from dynlib.inertia import check_inertia, pseudo_inertia
+from dynlib.inertia import check_inertia
 from dynlib.rnea import Parameters
 
 REVOLUTE, PRISMATIC = "revolute", "prismatic"
@@ -108,15 +108,6 @@ class Link:
         False
         """
         return self.joint == REVOLUTE
-
-    @cached_property
-    def pseudo_inertia(self) -> sp.Matrix:
-        """The link's 4x4 pseudo-inertia ``J_i`` in frame i (:func:`dynlib.inertia.pseudo_inertia`).
-
-        >>> Link(dh=(0, 0, 1, 0), mass=2, com=(-0.5, 0, 0)).pseudo_inertia[:, 3].T
-        Matrix([[-1.0, 0, 0, 2]])
-        """
-        return sp.ImmutableMatrix(pseudo_inertia(self.mass, self.com, self.inertia, triangle=self.physical))
 
 
 @dataclass(frozen=True, eq=False, init=False, repr=False)

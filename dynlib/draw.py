@@ -300,7 +300,7 @@ def _frames(chain, q):
     q = np.asarray(q, dtype=float)
     if q.shape != (chain.n,):
         raise ValueError(f"q must be {chain.n} joint values, one per joint of the chain, got shape {q.shape}")
-    return kinematics.transforms(chain, q)
+    return kinematics.frame_transforms(chain, q)
 
 
 def chain_figure(chain, q, point=None, title=None):

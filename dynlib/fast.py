@@ -168,7 +168,8 @@ class FastChain(CompiledChain):
         tau, tau_steps = closed_form_torques(chain)
         torques = _source("torques", [("q", chain.q), ("qd", chain.qd), ("qdd", chain.qdd)], list(tau), tau_steps)
         tape, applied = Tape(), sp.symbols(f"tau_1:{n + 1}")
-        qdd = solve_on_tape(form.D, [t - b for t, b in zip(applied, form.h + form.c)], tape)
+        bias = form.velocity_terms + form.gravity_terms
+        qdd = solve_on_tape(form.mass_matrix, [t - b for t, b in zip(applied, bias)], tape)
         # the state's rate (qd, qdd) in one call, as the integrator wants it
         rate = _source(
             "rate",

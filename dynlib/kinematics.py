@@ -2,7 +2,7 @@
 
 ``T_i = A_1 ... A_i`` maps homogeneous frame-i coordinates to the base frame {0} (standard DH,
 :mod:`dynlib.description`). Symbolic functions take one-based link indices, as the chapter;
-:func:`transforms` evaluates every frame numerically for a batch of states.
+:func:`frame_transforms` gives every frame, symbolically or numerically for a batch of states.
 """
 
 import numpy as np
@@ -68,37 +68,33 @@ def link_transform(chain: SerialChain, i: int) -> sp.Matrix:
     return chain.remember(("A", i), lambda: dh_transform(*dh_table(chain).row(i - 1)))
 
 
-def frame_transform(chain: SerialChain, i: int) -> sp.Matrix:
-    """``T_i = A_1 A_2 ... A_i``, frame i in the base frame; ``T_0`` is the identity.
+def _frame(chain, i):
+    """``T_i = A_1 A_2 ... A_i`` symbolically (one-based i, checked by the caller); ``T_0 = E``."""
+    return chain.remember(("T", i), lambda: sp.eye(4) if i == 0 else _frame(chain, i - 1) * link_transform(chain, i))
+
+
+def frame_transforms(chain: SerialChain, q: object = None) -> tuple | np.ndarray:
+    """The frames ``T_0 ... T_n`` (``T_i = A_1 A_2 ... A_i``, frame i in the base frame; ``T_0 = E``).
+
+    Without ``q``: a tuple of n + 1 SymPy matrices in the joint symbols, so ``frame_transforms(chain)[i]``
+    is the chapter's ``T_i``. With states ``q`` of shape (n,) or (N, n): their numbers, an array of
+    shape (n + 1, 4, 4) or (N, n + 1, 4, 4).
 
     >>> two = SerialChain([Link(dh=(0, 0, 1, 0))] * 2)
-    >>> sp.trigsimp(frame_transform(two, 2)[0, 3])
+    >>> sp.trigsimp(frame_transforms(two)[2][0, 3])
     cos(q_1) + cos(q_1 + q_2)
+    >>> frame_transforms(two, [np.pi / 2, 0.0])[2][:3, 3].round(12) + 0.0
+    array([0., 2., 0.])
     """
-    i = link_index(chain, i, low=0)
-    return chain.remember(
-        ("T", i), lambda: sp.eye(4) if i == 0 else frame_transform(chain, i - 1) * link_transform(chain, i)
-    )
-
-
-def transforms(chain: SerialChain, q: object) -> np.ndarray:
-    """``T_0 ... T_n`` numerically: shape (N, n + 1, 4, 4), or (n + 1, 4, 4) for one state ``(n,)``.
-
-    >>> pendulum = SerialChain([Link(dh=(0, 0, 1, 0))])
-    >>> transforms(pendulum, [np.pi / 2])[1][:3, 3].round(12) + 0.0
-    array([0., 1., 0.])
-    """
+    if q is None:
+        return tuple(_frame(chain, i) for i in range(chain.n + 1))
     (q,), one = checks.states(chain.n, q=q)
-    T = batch_transforms(chain, q)
+    T = _numeric_frames(chain, q)
     return T[0] if one else T
 
 
-def batch_transforms(chain: SerialChain, q: np.ndarray) -> np.ndarray:
-    """:func:`transforms` for checked states of shape (N, n), without the checks (for algorithms).
-
-    >>> batch_transforms(SerialChain([Link(dh=(0, 0, 1, 0))]), np.zeros((2, 1))).shape
-    (2, 2, 4, 4)
-    """
+def _numeric_frames(chain, q):
+    """:func:`frame_transforms` of checked states ``q`` of shape (N, n)."""
     p, _ = chain.numeric_parameters
     N = len(q)
     T = np.empty((N, chain.n + 1, 4, 4))

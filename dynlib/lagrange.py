@@ -305,8 +305,8 @@ class ManipulatorForm:
     ----------
     q, qd, qdd : tuple
         Coordinates ``q_i(t)`` and their derivatives.
-    M : sympy.Matrix, ``n x n``
-        Mass matrix ``M_ij = d^2 K / dqd_i dqd_j``; the chapter's ``D_ij``.
+    mass_matrix : sympy.Matrix, ``n x n``
+        ``M``: ``M_ij = d^2 K / dqd_i dqd_j``; the chapter's ``D_ij``.
     christoffel : tuple of n sympy.Matrix, each ``n x n``
         ``christoffel[i][j, k]`` is the Christoffel symbol of the first kind::
 
@@ -318,35 +318,35 @@ class ManipulatorForm:
         with ``D_ikj``: the coefficient of the product ``qd_1 qd_2`` in ``tau_1`` is
         ``D_112 + D_121 = 2 D_112``. ``D_ijj`` are centripetal coefficients,
         ``D_ijk`` (``j != k``) Coriolis coefficients.
-    C : sympy.Matrix, ``n x n``
-        ``C_ij = sum_k D_ijk qd_k``, so ``C qd`` holds all velocity-product terms and
+    coriolis_matrix : sympy.Matrix, ``n x n``
+        ``C``: ``C_ij = sum_k D_ijk qd_k``, so ``C qd`` holds all velocity-product terms and
         ``dM/dt - 2 C`` is skew-symmetric.
-    G : sympy.Matrix, ``n x 1``
-        ``G_i = dP/dq_i``: gravity (and spring) forces; the chapter's ``D_i``.
-    R : sympy.Matrix, ``n x 1``
-        ``R_i = dD/dqd_i``: dissipative forces of the dissipation function ``D`` (zero
+    gravity_terms : sympy.Matrix, ``n x 1``
+        ``G``: ``G_i = dP/dq_i``: gravity (and spring) forces; the chapter's ``D_i``.
+    dissipation_terms : sympy.Matrix, ``n x 1``
+        ``R``: ``R_i = dD/dqd_i``: dissipative forces of the dissipation function ``D`` (zero
         without one).
     tau : sympy.Matrix, ``n x 1``
         The generalized forces ``Q_i``.
-    K, P : sympy.Expr
-        Kinetic and potential energy (kept for energy checks).
+    kinetic_energy, potential_energy : sympy.Expr
+        ``K`` and ``P`` (kept for energy checks).
 
     >>> theta, = coordinates("theta")
-    >>> manipulator_form(lagrange_equations(theta.diff(t)**2 / 2, 0, [theta])).M
+    >>> manipulator_form(lagrange_equations(theta.diff(t)**2 / 2, 0, [theta])).mass_matrix
     Matrix([[1]])
     """
 
     q: tuple
     qd: tuple
     qdd: tuple
-    M: sp.Matrix
+    mass_matrix: sp.Matrix
     christoffel: tuple
-    C: sp.Matrix
-    G: sp.Matrix
-    R: sp.Matrix
+    coriolis_matrix: sp.Matrix
+    gravity_terms: sp.Matrix
+    dissipation_terms: sp.Matrix
     tau: sp.Matrix
-    K: sp.Expr
-    P: sp.Expr
+    kinetic_energy: sp.Expr
+    potential_energy: sp.Expr
 
 
 def _is_zero(expr):
@@ -384,7 +384,7 @@ def manipulator_form(result: LagrangeResult) -> ManipulatorForm:
     >>> m, l, g, tau = sp.symbols("m l g tau")
     >>> r = lagrange_equations(m*l**2*theta.diff(t)**2/2, -m*g*l*sp.cos(theta), [theta], forces=[tau])
     >>> form = manipulator_form(r)
-    >>> form.M, form.G
+    >>> form.mass_matrix, form.gravity_terms
     (Matrix([[l**2*m]]), Matrix([[g*l*m*sin(theta(t))]]))
     """
     q, qd, qdd, n = result.q, result.qd, result.qdd, len(result.q)
@@ -410,15 +410,25 @@ def manipulator_form(result: LagrangeResult) -> ManipulatorForm:
                 "M qdd + C qd; the kinetic energy must be quadratic in the velocities"
             )
     return ManipulatorForm(
-        q=q, qd=qd, qdd=qdd, M=M, christoffel=christoffel, C=C, G=G, R=R, tau=result.Q, K=result.K, P=result.P
+        q=q,
+        qd=qd,
+        qdd=qdd,
+        mass_matrix=M,
+        christoffel=christoffel,
+        coriolis_matrix=C,
+        gravity_terms=G,
+        dissipation_terms=R,
+        tau=result.Q,
+        kinetic_energy=result.K,
+        potential_energy=result.P,
     )
 
 
 def chapter_coefficients(form: ManipulatorForm) -> dict:
     """The chapter's coefficients by their printed names, one-based: ``"D11"``, ``"D112"``, ``"D1"``.
 
-    ``"Dij"`` is ``M[i-1, j-1]``, ``"Dijk"`` is ``form.christoffel[i-1][j-1, k-1]``
-    (the convention of :class:`ManipulatorForm`), ``"Di"`` is ``G[i-1]``. The names
+    ``"Dij"`` is ``form.mass_matrix[i-1, j-1]``, ``"Dijk"`` is ``form.christoffel[i-1][j-1, k-1]``
+    (the convention of :class:`ManipulatorForm`), ``"Di"`` is ``form.gravity_terms[i-1]``. The names
     are unambiguous for up to nine coordinates.
 
     >>> theta, = coordinates("theta")
@@ -430,11 +440,12 @@ def chapter_coefficients(form: ManipulatorForm) -> dict:
     n = len(form.q)
     if n > 9:
         raise ValueError(
-            f"form: names like 'D123' are ambiguous for {n} > 9 coordinates; use form.M, form.christoffel and form.G"
+            f"form: names like 'D123' are ambiguous for {n} > 9 coordinates; "
+            "use form.mass_matrix, form.christoffel and form.gravity_terms"
         )
     out = {}
     for i in range(n):
-        out.update({f"D{i + 1}{j + 1}": form.M[i, j] for j in range(n)})
+        out.update({f"D{i + 1}{j + 1}": form.mass_matrix[i, j] for j in range(n)})
         out.update({f"D{i + 1}{j + 1}{k + 1}": form.christoffel[i][j, k] for j in range(n) for k in range(n)})
-        out[f"D{i + 1}"] = form.G[i]
+        out[f"D{i + 1}"] = form.gravity_terms[i]
     return out

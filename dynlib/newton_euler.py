@@ -17,7 +17,7 @@ import numpy as np
 
 from dynlib import checks, formulas, rnea
 from dynlib.description import Link, SerialChain  # noqa: F401  (Link: for the doctests)
-from dynlib.kinematics import batch_transforms
+from dynlib.kinematics import frame_transforms
 
 _NO_GRAVITY = (0.0, 0.0, 0.0)
 
@@ -146,7 +146,7 @@ def potential_energy(chain: SerialChain, q: object) -> np.ndarray:
     """
     (q,), one = checks.states(chain.n, q=q)
     p, g = chain.numeric_parameters
-    frames = np.moveaxis(batch_transforms(chain, q)[:, 1:], 0, -1)  # frames[i][r][k]: an array over the states
+    frames = np.moveaxis(frame_transforms(chain, q)[:, 1:], 0, -1)  # frames[i][r][k]: an array over the states
     P = formulas.potential_energy(p.mass, p.com, g, frames)
     return _one(np.broadcast_to(np.asarray(P, dtype=float), q.shape[:1]), one)
 

@@ -86,7 +86,8 @@ class NumericModel(GeneratedModel):
         qd = sp.symbols(f"qd0:{n}", cls=sp.Dummy)
         swap = {**dict(zip(form.qd, qd)), **dict(zip(form.q, q))}
         swap.update({s: sp.Float(v) for s, v in values.items()})
-        M, C, G, R, K, P = (sp.sympify(e).xreplace(swap) for e in (form.M, form.C, form.G, form.R, form.K, form.P))
+        parts = (form.mass_matrix, form.coriolis_matrix, form.gravity_terms, form.dissipation_terms)
+        M, C, G, R, K, P = (sp.sympify(e).xreplace(swap) for e in (*parts, form.kinetic_energy, form.potential_energy))
         super().__init__(
             q,
             qd,
@@ -210,7 +211,8 @@ def numeric_model(form: ManipulatorForm | LagrangeResult, params: Mapping, free:
         form = manipulator_form(form)
     if not isinstance(form, ManipulatorForm):
         raise ValueError(f"form: expected a ManipulatorForm or LagrangeResult, got {type(form).__name__}")
-    exprs = [*form.M, *form.C, *form.G, *form.R, form.K, form.P]
+    matrices = (form.mass_matrix, form.coriolis_matrix, form.gravity_terms, form.dissipation_terms)
+    exprs = [e for matrix in matrices for e in matrix] + [form.kinetic_energy, form.potential_energy]
     states = {s: sp.Dummy() for s in (*form.q, *form.qd, *form.qdd)}
     stripped = [sp.sympify(e).xreplace(states) for e in exprs]
     if any(e.has(t) for e in stripped):

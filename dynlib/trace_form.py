@@ -21,9 +21,9 @@ The five steps of the chapter, symbolically (every index one-based, as printed):
 import numpy as np
 import sympy as sp
 
-from dynlib import checks, formulas
+from dynlib import checks, formulas, inertia
 from dynlib.description import PRISMATIC, REVOLUTE, Link, SerialChain  # noqa: F401  (Link: for the doctests)
-from dynlib.kinematics import batch_transforms, frame_transform, link_index, link_transform
+from dynlib.kinematics import frame_transforms, link_index, link_transform
 
 # Q_j of the chapter's method: dA_j/dq_j = Q_j A_j for the two joint types.
 _Q = {
@@ -68,7 +68,7 @@ def U(chain: SerialChain, i: int, j: int) -> sp.Matrix:
     i, j = link_index(chain, i), link_index(chain, j, "j")
     if j > i:
         return sp.zeros(4)
-    return chain.remember(("U", i, j), lambda: frame_transform(chain, j - 1) * Q(chain, j) * _span(chain, j, i))
+    return chain.remember(("U", i, j), lambda: frame_transforms(chain)[j - 1] * Q(chain, j) * _span(chain, j, i))
 
 
 def U2(chain: SerialChain, i: int, j: int, k: int) -> sp.Matrix:
@@ -85,21 +85,30 @@ def U2(chain: SerialChain, i: int, j: int, k: int) -> sp.Matrix:
     a, b = min(j, k), max(j, k)
     return chain.remember(
         ("U2", i, a, b),
-        lambda: frame_transform(chain, a - 1) * Q(chain, a) * _span(chain, a, b - 1) * Q(chain, b) * _span(chain, b, i),
+        lambda: (
+            frame_transforms(chain)[a - 1] * Q(chain, a) * _span(chain, a, b - 1) * Q(chain, b) * _span(chain, b, i)
+        ),
     )
 
 
 def pseudo_inertia(chain: SerialChain, i: int) -> sp.Matrix:
     """Link i's 4x4 pseudo-inertia ``J_i = integral of r r^T dm`` in frame i (the chapter's ``I_i``).
 
-    Computed once per link by :func:`dynlib.inertia.pseudo_inertia`. A point mass halfway
+    :func:`dynlib.inertia.pseudo_inertia` of the link's mass, centre of mass and tensor, computed
+    once per chain description (the one door to a chain's ``J_i``). A point mass halfway
     along the link (frame 1 is at its far end): the last column is ``m c`` and ``m``.
 
     >>> m, l = sp.symbols("m l")
     >>> pseudo_inertia(SerialChain([Link(dh=(0, 0, l, 0), mass=m, com=(-l / 2, 0, 0))]), 1)[:, 3].T
     Matrix([[-l*m/2, 0, 0, m]])
     """
-    return sp.Matrix(chain.links[link_index(chain, i) - 1].pseudo_inertia)
+    i = link_index(chain, i)
+    link = chain.links[i - 1]
+    J = chain.remember(
+        ("J", i),
+        lambda: sp.ImmutableMatrix(inertia.pseudo_inertia(link.mass, link.com, link.inertia, triangle=link.physical)),
+    )
+    return sp.Matrix(J)
 
 
 def point_velocity(chain: SerialChain, i: int, r: object) -> sp.Matrix:
@@ -174,7 +183,7 @@ def potential_energy(chain: SerialChain) -> sp.Expr:
     >>> potential_energy(SerialChain([Link(dh=(0, 0, l, 0), mass=m)], gravity=(0, -g, 0)))
     g*l*m*sin(q_1)
     """
-    return sp.sympify(_potential(chain, {i: frame_transform(chain, i) for i in range(1, chain.n + 1)}))
+    return sp.sympify(_potential(chain, dict(enumerate(frame_transforms(chain)[1:], start=1))))
 
 
 def lagrangian(chain: SerialChain) -> sp.Expr:
@@ -331,13 +340,13 @@ BLOCK = 256
 
 def _pseudo_inertias(chain):
     return chain.remember(
-        "J numeric", lambda: np.array([np.array(link.pseudo_inertia, dtype=float) for link in chain.links])
+        "J numeric", lambda: np.array([np.array(pseudo_inertia(chain, i), dtype=float) for i in range(1, chain.n + 1)])
     )
 
 
 def _U_arrays(chain, q):
     """``U[:, j, k] = U_{j+1, k+1}`` and ``U2[:, j, k, m]``, zero where a derivative index exceeds j."""
-    T = batch_transforms(chain, q)
+    T = frame_transforms(chain, q)
     n = chain.n
     Qs = np.array([np.array(_Q[link.joint], dtype=float) for link in chain.links])
     # dT_j/dq_k = Delta_k T_j with Delta_k = T_{k-1} Q_k T_{k-1}^{-1}: the chapter's U_jk.
@@ -369,8 +378,15 @@ def trace_terms(chain: SerialChain, q: object) -> tuple[np.ndarray, np.ndarray, 
     p, g = chain.numeric_parameters
     D = np.einsum("njkab,jbc,njiac->nik", U_, J, U_, optimize=True) + np.diag(p.actuator)
     H = np.einsum("njkmab,jbc,njiac->nikm", U2_, J, U_, optimize=True)
-    moments = J[:, :, 3]  # m_j [r_j; 1]
-    c = -np.einsum("a,njiab,jb->ni", np.append(g, 0.0), U_, moments, optimize=True)
+    # c_i = dP/dq_i: the potential energy's sum with dT_j/dq_i = U_ji in place of T_j (as symbolically)
+    frames = np.moveaxis(U_, 0, -1)  # frames[j, i][r][k]: an array over the states
+    c = np.stack(
+        [
+            np.broadcast_to(formulas.potential_energy(p.mass[i:], p.com[i:], g, frames[i:, i]), (len(q),))
+            for i in range(chain.n)
+        ],
+        axis=-1,
+    )
     return D, H, c
 
 

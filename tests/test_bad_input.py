@@ -54,8 +54,6 @@ NOT_PROBED = {
         "(tests/test_formulas.py holds each to a derivation by hand)",
     ),
     "rnea.rnea": "the batched kernel behind newton_euler.inverse_dynamics, which checks its states",
-    "kinematics.batch_transforms": "transforms without the checks, for algorithms with checked states "
-    "(kinematics.transforms is the checked door)",
     "kinematics.link_index": "the index check itself (its doctest shows the refusal)",
     "generated.GeneratedFunction": "made by GeneratedModel from SymPy expressions, not from user numbers",
     "generated.GeneratedModel": "its arguments are SymPy expressions made by numeric_model and compile_chain",
@@ -118,7 +116,6 @@ TENSOR = Kind(ALL - {"zero"}, entry=(0, 0))  # a zero principal moment is allowe
 ROTATION = Kind(ALL, entry=(0, 0))
 DH_ROW = Kind(ALL - {"negative", "zero"}, entry=(2,))  # the probes go into a, the link length
 TIMES = Kind(ALL - {"negative", "zero"}, entry=(0,))  # an earlier first time is still increasing
-FRAME_INDEX = Kind(ALL - {"zero"})  # frame 0 is the base
 
 N = 2  # the chain and the models below have two joints
 
@@ -209,7 +206,6 @@ OVERRIDES = {
     "inertia.inertia_from_pseudo": {"J": (None, sp.diag(1, 1, 1, 2))},
     "inertia.check_inertia": {"name": (None, "tensor")},
     "inertia.check_rotation": {"name": (None, "rotation")},
-    "kinematics.frame_transform": {"i": (FRAME_INDEX, 1)},
     "trace_form.U": {"i": (INDEX, 2)},
     "trace_form.U2": {"i": (INDEX, 2)},
     "crosscheck.split_at_joint": {"i": (Kind(ALL - {"zero"}), 1)},  # zero-based, for Pinocchio's joints

@@ -72,7 +72,7 @@ def test_U_through_Q_matrices_equals_derivative_of_T(random_chain):
     at = dict(zip(chain.q, (0.3, -0.7, 1.1)))
     for i in range(1, 4):
         for j in range(1, 4):
-            direct = kinematics.frame_transform(chain, i).diff(chain.q[j - 1])
+            direct = kinematics.frame_transforms(chain)[i].diff(chain.q[j - 1])
             assert np.allclose(np.array((trace_form.U(chain, i, j) - direct).subs(at), dtype=float), 0, atol=1e-12)
             for k in range(1, 4):
                 second = direct.diff(chain.q[k - 1])
@@ -112,9 +112,9 @@ def test_two_link_chain_reproduces_section_3_2_2_exactly():
     theta = dict(zip(chain.q, form.q)) | dict(zip(chain.qd, form.qd))
     qd = sp.Matrix(form.qd)
     velocity = sp.Matrix([(qd.T * Hi * qd)[0] for Hi in trace_form.velocity_coefficients(chain)])
-    assert sp.simplify(trace_form.mass_matrix(chain).xreplace(theta) - form.M) == sp.zeros(2)
-    assert sp.simplify(velocity.xreplace(theta) - form.C * qd) == sp.zeros(2, 1)
-    assert sp.simplify(trace_form.gravity_terms(chain).xreplace(theta) - form.G) == sp.zeros(2, 1)
+    assert sp.simplify(trace_form.mass_matrix(chain).xreplace(theta) - form.mass_matrix) == sp.zeros(2)
+    assert sp.simplify(velocity.xreplace(theta) - form.coriolis_matrix * qd) == sp.zeros(2, 1)
+    assert sp.simplify(trace_form.gravity_terms(chain).xreplace(theta) - form.gravity_terms) == sp.zeros(2, 1)
 
 
 def test_two_link_chain_against_the_printed_coefficients():
@@ -227,8 +227,8 @@ def test_bad_states_raise(random_chain):
         newton_euler.inverse_dynamics(chain, np.zeros((2, 3)), np.zeros(3), np.zeros((2, 3)))
     with pytest.raises(ValueError, match=r"qd, qdd: expected states for q, qd and qdd together, or none"):
         trace_form.inverse_dynamics(chain, np.zeros(3))
-    with pytest.raises(ValueError, match="i: expected a link index from 0 to 3"):
-        kinematics.frame_transform(chain, 4)
+    with pytest.raises(ValueError, match="i: expected a link index from 1 to 3"):
+        kinematics.link_transform(chain, 4)
 
 
 def test_symbolic_chain_refuses_numeric_call_naming_link():

@@ -111,7 +111,7 @@ def test_the_algorithms_share_the_formulas():
     q = np.random.default_rng(5).uniform(-3, 3, size=(6, 2))
     frames, heights = _two_link_by_hand(q[:, 0], q[:, 1], l1, l2, s1, s2, np.cos, np.sin)
     by_hand = m1 * g * heights[0] + m2 * g * heights[1]
-    T = kinematics.transforms(chain, q)
+    T = kinematics.frame_transforms(chain, q)
     assert np.allclose(
         T[:, 2, :3], np.moveaxis([[np.broadcast_to(x, 6) for x in row] for row in frames[1]], -1, 0), rtol=0, atol=1e-14
     )

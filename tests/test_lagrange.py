@@ -47,10 +47,11 @@ def test_cart_pendulum_mass_matrix_by_hand(cart_pendulum):
     mc, m, l = sp.symbols("mc m l")
     expected = sp.Matrix([[mc + m, m * l * sp.cos(theta)], [m * l * sp.cos(theta), m * l**2]])
     form = lagrange.manipulator_form(cart_pendulum)
-    assert all(_zero(e) for e in form.M - expected)
+    assert all(_zero(e) for e in form.mass_matrix - expected)
     # the only velocity term: -m l sin(theta) thetad^2 in the cart's equation
     assert all(
-        _zero(e) for e in form.C * sp.Matrix(form.qd) - sp.Matrix([-m * l * sp.sin(theta) * theta.diff(t) ** 2, 0])
+        _zero(e)
+        for e in form.coriolis_matrix * sp.Matrix(form.qd) - sp.Matrix([-m * l * sp.sin(theta) * theta.diff(t) ** 2, 0])
     )
 
 
@@ -70,7 +71,7 @@ def test_coefficient_form_reassembles_the_equations(cart_pendulum):
 
 def test_mdot_minus_2c_is_skew_symmetric(cart_pendulum):
     form = lagrange.manipulator_form(cart_pendulum)
-    N = form.M.diff(t) - 2 * form.C
+    N = form.mass_matrix.diff(t) - 2 * form.coriolis_matrix
     assert all(_zero(e) for e in N + N.T)
 
 

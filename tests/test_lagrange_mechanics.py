@@ -117,10 +117,10 @@ def disagreement(result, method, form=None):
     ``{"eom" | "mass_matrix" | "forcing": [(index, difference), ...]}``, empty when they agree."""
     form = form or lagrange.manipulator_form(result)
     eom = method.form_lagranges_equations()
-    forcing = form.tau - form.C * sp.Matrix(form.qd) - form.G - form.R
+    forcing = form.tau - form.coriolis_matrix * sp.Matrix(form.qd) - form.gravity_terms - form.dissipation_terms
     found = {
         "eom": _differences(result.lhs - result.Q, eom),
-        "mass_matrix": _differences(form.M, method.mass_matrix),
+        "mass_matrix": _differences(form.mass_matrix, method.mass_matrix),
         "forcing": _differences(forcing, method.forcing),
     }
     return {key: value for key, value in found.items() if value}
@@ -148,8 +148,8 @@ def test_the_comparison_sees_a_perturbed_result(system):
     bump[last] = sp.Rational(1, 1000) * result.qd[0]
     shaken = dataclasses.replace(result, lhs=result.lhs + bump)
     assert set(disagreement(shaken, method, form)) == {"eom"}
-    heavier = form.M.copy()
+    heavier = form.mass_matrix.copy()
     heavier[last, 0] += sp.Rational(1, 1000)
-    assert set(disagreement(result, method, dataclasses.replace(form, M=heavier))) == {"mass_matrix"}
-    weaker = dataclasses.replace(form, G=form.G * sp.Rational(999, 1000))
+    assert set(disagreement(result, method, dataclasses.replace(form, mass_matrix=heavier))) == {"mass_matrix"}
+    weaker = dataclasses.replace(form, gravity_terms=form.gravity_terms * sp.Rational(999, 1000))
     assert "forcing" in disagreement(result, method, weaker)

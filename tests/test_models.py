@@ -103,7 +103,7 @@ def test_two_link_coefficients_by_hand(arm):
 
 def test_two_link_mdot_minus_2c_skew(arm):
     form = lagrange.manipulator_form(arm)
-    N = form.M.diff(t) - 2 * form.C
+    N = form.mass_matrix.diff(t) - 2 * form.coriolis_matrix
     assert all(_zero(e) for e in N + N.T)
 
 

@@ -49,7 +49,7 @@ def test_frames_match_pinocchio_forward_kinematics(random_chain, random_states):
     data = model.createData()
     q = random_states(5, chain.n, N=1)[0][0]
     pin.forwardKinematics(model, data, q)
-    T = kinematics.transforms(chain, q)
+    T = kinematics.frame_transforms(chain, q)
     for i in range(1, chain.n + 1):
         _, post = split_at_joint(chain.numeric_parameters[0], i - 1)
         frame = data.oMi[i] * post
