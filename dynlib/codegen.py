@@ -130,7 +130,7 @@ def closed_form(chain: SerialChain) -> ClosedForm:
             rnea.recursion(p, q, zero, [int(j == k) for j in range(n)], none, sp.sin, sp.cos, tape) for k in range(n)
         ]
         D = sp.Matrix(n, n, lambda i, k: columns[max(i, k)][min(i, k)])  # symmetric by construction
-        kinetic = tape((sp.Matrix(qd).T * D * sp.Matrix(qd))[0] / 2)
+        kinetic = tape(formulas.kinetic_energy(D.tolist(), qd))
         potential = _potential(p, q, tuple(chain.gravity), tape)
         outputs = [*D, *h, *c, kinetic, potential]
         return ClosedForm(q, qd, D, sp.Matrix(h), sp.Matrix(c), kinetic, potential, tape.needed_by(outputs))

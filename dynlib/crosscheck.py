@@ -2,6 +2,11 @@
 
 Pinocchio (``pip install pin``, the ``crosscheck`` extra) is optional: this module imports it
 only when called.
+
+The DH convention is written here a second time on purpose, from Pinocchio's own rotations and
+translations (:func:`split_at_joint`) and not from :func:`dynlib.formulas.dh_matrix`: built from
+``formulas``, the model would carry any mistake of ``formulas`` into Pinocchio's results, and the
+comparison in ``tests/test_pinocchio_crosscheck.py`` could not see it.
 """
 
 import numpy as np

@@ -11,7 +11,8 @@ formula cannot drift between them:
   Trans(a_i, 0, 0) Rot(x, alpha_i)`` (standard DH, as in the chapter), from the cosines and
   sines of its angles;
 - :func:`potential_energy`: ``P = -sum_i m_i g^T T_i r_i`` with ``r_i`` the centre of mass of
-  link i in frame i (homogeneous) and ``g^T = [g_x, g_y, g_z, 0]``.
+  link i in frame i (homogeneous) and ``g^T = [g_x, g_y, g_z, 0]``;
+- :func:`kinetic_energy`: ``K = 1/2 qd^T D qd`` from the mass matrix ``D``.
 
 Each works entry by entry with ``+``, ``-`` and ``*`` only: an entry may be a Python or NumPy
 float, an array over a batch of states (shape ``(N,)``), or a SymPy expression. A matrix is a
@@ -118,3 +119,17 @@ def potential_energy(mass: Sequence, com: Sequence, gravity: Sequence, frames: S
         row = [_plus(*(_mul(gravity[j], T[j][k]) for j in range(3))) for k in range(4)]  # g^T T_i
         total = _minus(total, _plus(*(_mul(row[k], moment[k]) for k in range(4))))
     return total
+
+
+def kinetic_energy(mass_matrix: Sequence, qd: Sequence) -> object:
+    """``K = 1/2 qd^T D qd``: the kinetic energy from the mass matrix ``D`` (n rows of n entries).
+
+    Summed as ``1/2 sum_k (sum_i qd_i D_ik) qd_k``, the order of SymPy's ``(qd^T D) qd``. Two
+    unit masses, one moving at 2 m/s: ``K = 2``.
+
+    >>> float(kinetic_energy([[1.0, 0.0], [0.0, 1.0]], [2.0, 0.0]))
+    2.0
+    """
+    n = len(qd)
+    row = [_plus(*(_mul(qd[i], mass_matrix[i][k]) for i in range(n))) for k in range(n)]  # qd^T D
+    return _plus(*(_mul(row[k], qd[k]) for k in range(n))) / 2

@@ -132,7 +132,8 @@ def kinetic_energy(chain: SerialChain, q: object, qd: object) -> np.ndarray:
     4.0
     """
     (q, qd), one = checks.states(chain.n, q=q, qd=qd)
-    return _one(0.5 * np.einsum("ni,nik,nk->n", qd, mass_matrix(chain, q), qd), one)
+    K = formulas.kinetic_energy(np.moveaxis(mass_matrix(chain, q), 0, -1), qd.T)  # entries: arrays over the states
+    return _one(np.broadcast_to(np.asarray(K, dtype=float), q.shape[:1]), one)
 
 
 def potential_energy(chain: SerialChain, q: object) -> np.ndarray:

@@ -49,7 +49,7 @@ NOT_PROBED = {
     "rnea.recursion": "the Newton-Euler kernel on checked Parameters, run on floats, arrays and SymPy alike; "
     "its callers (newton_euler, codegen) check the states first",
     **dict.fromkeys(
-        ("formulas.joint_values", "formulas.dh_matrix", "formulas.potential_energy"),
+        ("formulas.joint_values", "formulas.dh_matrix", "formulas.potential_energy", "formulas.kinetic_energy"),
         "a formula on values its callers checked (Links, states), run on floats, arrays and SymPy alike "
         "(tests/test_formulas.py holds each to a derivation by hand)",
     ),

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from dynlib import codegen, formulas, kinematics, newton_euler, trace_form
+from dynlib import codegen, formulas, kinematics, newton_euler, rnea, trace_form
 from dynlib.description import Link, SerialChain
 
 
@@ -119,3 +119,26 @@ def test_the_algorithms_share_the_formulas():
     symbolic = sp.lambdify(chain.q, trace_form.potential_energy(chain))
     assert np.allclose([symbolic(*row) for row in q], by_hand, rtol=1e-13)
     assert np.allclose(codegen.compile_chain(chain).potential_energy(q), by_hand, rtol=1e-13)
+
+
+def test_the_recursions_frame_change_is_the_dh_rotation_by_hand():
+    """Newton-Euler (dynlib.rnea) applies the rotation of A_i, Rot(z, theta) Rot(x, alpha), factor by
+    factor instead of through formulas.dh_matrix (fewer multiplications, which section 3.3.3 counts):
+    both directions equal the rotation block of the product multiplied out by hand."""
+    theta, alpha = 0.7, -1.1
+    R = np.array(_by_hand(theta, 0.4, 0.3, alpha, sp.cos, sp.sin)[:3, :3], dtype=float)
+    v = (0.2, -0.5, 0.9)
+    parts = (np.cos(theta), np.sin(theta), np.cos(alpha), np.sin(alpha))
+    assert np.allclose(rnea._to_parent(*parts, v), R @ v, rtol=0, atol=1e-15)
+    assert np.allclose(rnea._to_link(*parts, v), R.T @ v, rtol=0, atol=1e-15)
+
+
+def test_kinetic_energy_is_the_quadratic_form_written_out_on_sympy_and_arrays():
+    """K = 1/2 (D11 qd1^2 + 2 D12 qd1 qd2 + D22 qd2^2) for a symmetric 2x2 D, on symbols and on a batch."""
+    D11, D12, D22, v1, v2 = sp.symbols("D11 D12 D22 v1 v2")
+    by_hand = (D11 * v1**2 + 2 * D12 * v1 * v2 + D22 * v2**2) / 2
+    assert sp.expand(formulas.kinetic_energy([[D11, D12], [D12, D22]], [v1, v2]) - by_hand) == 0
+    rng = np.random.default_rng(7)
+    d11, d12, d22, w1, w2 = rng.uniform(-2, 2, size=(5, 4))
+    K = formulas.kinetic_energy([[d11, d12], [d12, d22]], [w1, w2])
+    assert np.allclose(K, (d11 * w1**2 + 2 * d12 * w1 * w2 + d22 * w2**2) / 2, rtol=1e-14, atol=0)
