@@ -147,15 +147,16 @@ class GeneratedFunction:
 
 
 class GeneratedModel:
-    """A numeric model generated once from the symbolic ``M``, ``C qd``, ``G``, ``R``, ``K``, ``P``.
+    """A numeric model generated once from the symbolic ``M``, ``C qd``, ``G``, ``R``, ``K``, ``P``
+    (named as the model's methods: ``mass_matrix``, ``velocity_terms``, ...).
 
     Parameters
     ----------
     q, qd : the coordinate and velocity symbols the expressions are written in
-    M : n x n mass matrix (the chapter's ``D_ij``)
+    mass_matrix : n x n, ``M`` (the chapter's ``D_ij``)
     velocity_terms : n x 1, ``C(q, qd) qd`` (the chapter's ``h``)
     gravity_terms : n x 1, ``G(q)`` (the chapter's ``c``)
-    kinetic, potential : the energies ``K`` and ``P``
+    kinetic_energy, potential_energy : the energies ``K`` and ``P``
     dissipation_terms : n x 1, ``R(q, qd)``, the force of a dissipation function; zero if None
     parameters : symbols left as arguments, given at each call by :meth:`_values`
     steps : shared subexpressions ``(name, expression)`` the others use, or None
@@ -177,11 +178,11 @@ class GeneratedModel:
         self,
         q: Sequence,
         qd: Sequence,
-        M: sp.Matrix,
+        mass_matrix: sp.Matrix,
         velocity_terms: sp.Matrix,
         gravity_terms: sp.Matrix,
-        kinetic: sp.Expr,
-        potential: sp.Expr,
+        kinetic_energy: sp.Expr,
+        potential_energy: sp.Expr,
         dissipation_terms: sp.Matrix | None = None,
         parameters: Sequence = (),
         steps: Sequence | None = None,
@@ -189,7 +190,7 @@ class GeneratedModel:
     ) -> None:
         n = len(q)
         self.n = n
-        q, qd, p = tuple(q), tuple(qd), tuple(parameters)
+        q, qd, p, M = tuple(q), tuple(qd), tuple(parameters), sp.Matrix(mass_matrix)
         velocity_terms, gravity_terms = sp.Matrix(velocity_terms), sp.Matrix(gravity_terms)
         R = sp.zeros(n, 1) if dissipation_terms is None else sp.Matrix(dissipation_terms)
         bias = velocity_terms + gravity_terms + R
@@ -197,8 +198,8 @@ class GeneratedModel:
         self._velocity = GeneratedFunction(velocity_terms, (*q, *qd, *p), (n,), steps)
         self._gravity = GeneratedFunction(gravity_terms, (*q, *p), (n,), steps)
         self._bias = GeneratedFunction(bias, (*q, *qd, *p), (n,), steps)
-        self._K = GeneratedFunction([kinetic], (*q, *qd, *p), (), steps)
-        self._P = GeneratedFunction([potential], (*q, *p), (), steps)
+        self._K = GeneratedFunction([kinetic_energy], (*q, *qd, *p), (), steps)
+        self._P = GeneratedFunction([potential_energy], (*q, *p), (), steps)
         self._M_and_bias = GeneratedFunction([*M, *bias], (*q, *qd, *p), (n * n + n,), steps)
         self._qdd = None
         if solve_symbolically:

@@ -12,20 +12,6 @@ from dynlib import checks, formulas
 from dynlib.description import Link, SerialChain  # noqa: F401  (Link: for the doctests)
 
 
-def dh_transform(theta: object, d: object, a: object, alpha: object) -> sp.Matrix:
-    """``A = Rot(z, theta) Trans(0, 0, d) Trans(a, 0, 0) Rot(x, alpha)``, a 4x4 SymPy matrix.
-
-    >>> dh_transform(sp.Symbol("theta"), 0, 1, 0)
-    Matrix([
-    [cos(theta), -sin(theta), 0, cos(theta)],
-    [sin(theta),  cos(theta), 0, sin(theta)],
-    [         0,           0, 1,          0],
-    [         0,           0, 0,          1]])
-    """
-    theta, d, a, alpha = (checks.real_scalar(k, v) for k, v in zip(("theta", "d", "a", "alpha"), (theta, d, a, alpha)))
-    return sp.Matrix(formulas.dh_matrix(sp.cos(theta), sp.sin(theta), sp.cos(alpha), sp.sin(alpha), a, d))
-
-
 def link_index(chain: SerialChain, i: object, what: str = "i", low: int = 1) -> int:
     """Check a one-based link index (as in the chapter), from ``low`` to ``n``.
 
@@ -59,13 +45,25 @@ def dh_table(chain: SerialChain) -> sp.Matrix:
 
 
 def link_transform(chain: SerialChain, i: int) -> sp.Matrix:
-    """``A_i``, frame i in frame i-1, symbolic in ``q_i`` (one-based i).
+    """``A_i = Rot(z, theta_i) Trans(0, 0, d_i) Trans(a_i, 0, 0) Rot(x, alpha_i)``, frame i in frame
+    i-1, symbolic in ``q_i`` (one-based i; :func:`dynlib.formulas.dh_matrix` of row i of :func:`dh_table`).
 
+    >>> link_transform(SerialChain([Link(dh=(0, 0, 1, 0))]), 1)
+    Matrix([
+    [cos(q_1), -sin(q_1), 0, cos(q_1)],
+    [sin(q_1),  cos(q_1), 0, sin(q_1)],
+    [       0,         0, 1,        0],
+    [       0,         0, 0,        1]])
     >>> link_transform(SerialChain([Link(dh=(0, 0, 0, 0), joint="P")]), 1)[2, 3]
     q_1
     """
     i = link_index(chain, i)
-    return chain.remember(("A", i), lambda: dh_transform(*dh_table(chain).row(i - 1)))
+
+    def build():
+        theta, d, a, alpha = dh_table(chain).row(i - 1)
+        return sp.Matrix(formulas.dh_matrix(sp.cos(theta), sp.sin(theta), sp.cos(alpha), sp.sin(alpha), a, d))
+
+    return chain.remember(("A", i), build)
 
 
 def _frame(chain, i):

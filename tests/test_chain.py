@@ -20,7 +20,6 @@ from dynlib import (
     trajectories,
 )
 from dynlib.description import Link, SerialChain
-from dynlib.kinematics import dh_transform
 
 CHAINS = [(0, 5, (2,)), (1, 6, ()), (2, 4, (0, 3)), (3, 3, (1,)), (4, 7, (6,))]
 
@@ -91,8 +90,10 @@ def test_lagrange_route_gives_the_trace_form_equations(random_chain):
     )
 
 
-def test_dh_transform_is_the_chapter_product():
-    theta, d, a, alpha = sp.symbols("theta d a alpha")
+def test_link_transform_is_the_chapter_product():
+    offset, d, a, alpha = sp.symbols("theta_0 d a alpha")
+    chain = SerialChain([Link(dh=(offset, d, a, alpha))])
+    theta = offset + chain.q[0]
     rot_z = sp.Matrix(
         [[sp.cos(theta), -sp.sin(theta), 0, 0], [sp.sin(theta), sp.cos(theta), 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]
     )
@@ -100,7 +101,7 @@ def test_dh_transform_is_the_chapter_product():
         [[1, 0, 0, 0], [0, sp.cos(alpha), -sp.sin(alpha), 0], [0, sp.sin(alpha), sp.cos(alpha), 0], [0, 0, 0, 1]]
     )
     trans = sp.Matrix([[1, 0, 0, a], [0, 1, 0, 0], [0, 0, 1, d], [0, 0, 0, 1]])
-    assert sp.simplify(dh_transform(theta, d, a, alpha) - rot_z * trans * rot_x) == sp.zeros(4)
+    assert sp.simplify(kinematics.link_transform(chain, 1) - rot_z * trans * rot_x) == sp.zeros(4)
 
 
 # --- the two-link arm of section 3.2.2 ------------------------------------------------
