@@ -2,7 +2,7 @@
 
 ``T_i = A_1 ... A_i`` maps homogeneous frame-i coordinates to the base frame {0} (standard DH,
 :mod:`dynlib.description`). Symbolic functions take one-based link indices, as the chapter;
-:func:`transforms` evaluates every frame numerically for a batch of states.
+:func:`frame_transforms` gives every frame, symbolically or numerically for a batch of states.
 """
 
 import numpy as np
@@ -10,20 +10,6 @@ import sympy as sp
 
 from dynlib import checks, formulas
 from dynlib.description import Link, SerialChain  # noqa: F401  (Link: for the doctests)
-
-
-def dh_transform(theta: object, d: object, a: object, alpha: object) -> sp.Matrix:
-    """``A = Rot(z, theta) Trans(0, 0, d) Trans(a, 0, 0) Rot(x, alpha)``, a 4x4 SymPy matrix.
-
-    >>> dh_transform(sp.Symbol("theta"), 0, 1, 0)
-    Matrix([
-    [cos(theta), -sin(theta), 0, cos(theta)],
-    [sin(theta),  cos(theta), 0, sin(theta)],
-    [         0,           0, 1,          0],
-    [         0,           0, 0,          1]])
-    """
-    theta, d, a, alpha = (checks.real_scalar(k, v) for k, v in zip(("theta", "d", "a", "alpha"), (theta, d, a, alpha)))
-    return sp.Matrix(formulas.dh_matrix(sp.cos(theta), sp.sin(theta), sp.cos(alpha), sp.sin(alpha), a, d))
 
 
 def link_index(chain: SerialChain, i: object, what: str = "i", low: int = 1) -> int:
@@ -59,46 +45,54 @@ def dh_table(chain: SerialChain) -> sp.Matrix:
 
 
 def link_transform(chain: SerialChain, i: int) -> sp.Matrix:
-    """``A_i``, frame i in frame i-1, symbolic in ``q_i`` (one-based i).
+    """``A_i = Rot(z, theta_i) Trans(0, 0, d_i) Trans(a_i, 0, 0) Rot(x, alpha_i)``, frame i in frame
+    i-1, symbolic in ``q_i`` (one-based i; :func:`dynlib.formulas.dh_matrix` of row i of :func:`dh_table`).
 
+    >>> link_transform(SerialChain([Link(dh=(0, 0, 1, 0))]), 1)
+    Matrix([
+    [cos(q_1), -sin(q_1), 0, cos(q_1)],
+    [sin(q_1),  cos(q_1), 0, sin(q_1)],
+    [       0,         0, 1,        0],
+    [       0,         0, 0,        1]])
     >>> link_transform(SerialChain([Link(dh=(0, 0, 0, 0), joint="P")]), 1)[2, 3]
     q_1
     """
     i = link_index(chain, i)
-    return chain.remember(("A", i), lambda: dh_transform(*dh_table(chain).row(i - 1)))
+
+    def build():
+        theta, d, a, alpha = dh_table(chain).row(i - 1)
+        return sp.Matrix(formulas.dh_matrix(sp.cos(theta), sp.sin(theta), sp.cos(alpha), sp.sin(alpha), a, d))
+
+    return chain.remember(("A", i), build)
 
 
-def frame_transform(chain: SerialChain, i: int) -> sp.Matrix:
-    """``T_i = A_1 A_2 ... A_i``, frame i in the base frame; ``T_0`` is the identity.
+def _frame(chain, i):
+    """``T_i = A_1 A_2 ... A_i`` symbolically (one-based i, checked by the caller); ``T_0 = E``."""
+    return chain.remember(("T", i), lambda: sp.eye(4) if i == 0 else _frame(chain, i - 1) * link_transform(chain, i))
+
+
+def frame_transforms(chain: SerialChain, q: object = None) -> tuple | np.ndarray:
+    """The frames ``T_0 ... T_n`` (``T_i = A_1 A_2 ... A_i``, frame i in the base frame; ``T_0 = E``).
+
+    Without ``q``: a tuple of n + 1 SymPy matrices in the joint symbols, so ``frame_transforms(chain)[i]``
+    is the chapter's ``T_i``. With states ``q`` of shape (n,) or (N, n): their numbers, an array of
+    shape (n + 1, 4, 4) or (N, n + 1, 4, 4).
 
     >>> two = SerialChain([Link(dh=(0, 0, 1, 0))] * 2)
-    >>> sp.trigsimp(frame_transform(two, 2)[0, 3])
+    >>> sp.trigsimp(frame_transforms(two)[2][0, 3])
     cos(q_1) + cos(q_1 + q_2)
+    >>> frame_transforms(two, [np.pi / 2, 0.0])[2][:3, 3].round(12) + 0.0
+    array([0., 2., 0.])
     """
-    i = link_index(chain, i, low=0)
-    return chain.remember(
-        ("T", i), lambda: sp.eye(4) if i == 0 else frame_transform(chain, i - 1) * link_transform(chain, i)
-    )
-
-
-def transforms(chain: SerialChain, q: object) -> np.ndarray:
-    """``T_0 ... T_n`` numerically: shape (N, n + 1, 4, 4), or (n + 1, 4, 4) for one state ``(n,)``.
-
-    >>> pendulum = SerialChain([Link(dh=(0, 0, 1, 0))])
-    >>> transforms(pendulum, [np.pi / 2])[1][:3, 3].round(12) + 0.0
-    array([0., 1., 0.])
-    """
+    if q is None:
+        return tuple(_frame(chain, i) for i in range(chain.n + 1))
     (q,), one = checks.states(chain.n, q=q)
-    T = batch_transforms(chain, q)
+    T = _numeric_frames(chain, q)
     return T[0] if one else T
 
 
-def batch_transforms(chain: SerialChain, q: np.ndarray) -> np.ndarray:
-    """:func:`transforms` for checked states of shape (N, n), without the checks (for algorithms).
-
-    >>> batch_transforms(SerialChain([Link(dh=(0, 0, 1, 0))]), np.zeros((2, 1))).shape
-    (2, 2, 4, 4)
-    """
+def _numeric_frames(chain, q):
+    """:func:`frame_transforms` of checked states ``q`` of shape (N, n)."""
     p, _ = chain.numeric_parameters
     N = len(q)
     T = np.empty((N, chain.n + 1, 4, 4))

@@ -17,7 +17,7 @@ import numpy as np
 
 from dynlib import checks, formulas, rnea
 from dynlib.description import Link, SerialChain  # noqa: F401  (Link: for the doctests)
-from dynlib.kinematics import batch_transforms
+from dynlib.kinematics import frame_transforms
 
 _NO_GRAVITY = (0.0, 0.0, 0.0)
 
@@ -132,7 +132,8 @@ def kinetic_energy(chain: SerialChain, q: object, qd: object) -> np.ndarray:
     4.0
     """
     (q, qd), one = checks.states(chain.n, q=q, qd=qd)
-    return _one(0.5 * np.einsum("ni,nik,nk->n", qd, mass_matrix(chain, q), qd), one)
+    K = formulas.kinetic_energy(np.moveaxis(mass_matrix(chain, q), 0, -1), qd.T)  # entries: arrays over the states
+    return _one(np.broadcast_to(np.asarray(K, dtype=float), q.shape[:1]), one)
 
 
 def potential_energy(chain: SerialChain, q: object) -> np.ndarray:
@@ -146,7 +147,7 @@ def potential_energy(chain: SerialChain, q: object) -> np.ndarray:
     """
     (q,), one = checks.states(chain.n, q=q)
     p, g = chain.numeric_parameters
-    frames = np.moveaxis(batch_transforms(chain, q)[:, 1:], 0, -1)  # frames[i][r][k]: an array over the states
+    frames = np.moveaxis(frame_transforms(chain, q)[:, 1:], 0, -1)  # frames[i][r][k]: an array over the states
     P = formulas.potential_energy(p.mass, p.com, g, frames)
     return _one(np.broadcast_to(np.asarray(P, dtype=float), q.shape[:1]), one)
 
