@@ -12,6 +12,7 @@ import os
 
 import nbformat
 import pytest
+from inertia_answers import CENTRE, CORNER, DISC_FACTOR, ROD, SIGNS
 
 from dynlib.grading.batch import Batch
 from dynlib.grading.build import answer_notebook, build_key, student_notebook, write_private
@@ -22,28 +23,27 @@ SRC = os.path.join(ROOT, "exercises", "src")
 
 # exercise id -> {submission name: (answers, {question: (points or None for "less than full", feedback text)})}
 CASES = {
-    "ex_3_1_inertia": {
+    "ex_3_1_inertia": {  # each submission's own data is in ``mine`` (tests/inertia_answers.py)
         "forms": (
             {
                 "I_disc": "I_disc = sp.Integral(sp.Symbol('r')**3 * sp.Symbol('M') / (sp.pi * sp.Symbol('R')**2),"
                 " (sp.Symbol('r'), 0, sp.Symbol('R')), (sp.Symbol('phi'), 0, 2 * sp.pi))",
-                "I_rod_end": "I_rod_end = sp.factor(M * L**2 / 3 + sp.sin(L)**2 + sp.cos(L)**2 - 1)",
-                "I_disc_value": "I_disc_value = float(mine['M_disc']) * float(mine['R_disc'])**2 * 0.5",
+                "I_rod": f"I_rod = sp.factor({ROD} + sp.sin(L)**2 + sp.cos(L)**2 - 1)",
+                "I_disc_value": f"I_disc_value = float({DISC_FACTOR}) * float(mine['M_disc']) * float(mine['R_disc'])**2",
             },
-            {"I_disc": (2, ""), "I_rod_end": (1, ""), "I_disc_value": (1, "")},
+            {"I_disc": (2, ""), "I_rod": (1, ""), "I_disc_value": (1, "")},
         ),
         "wrong": (
             {
                 "I_disc": "I_disc = M * R**2",
-                "I_rod_end": "I_rod_end = M * L**2 / 12 + M * L**2",
-                "I_box": "I_box = sp.Matrix(3, 3, lambda i, j: M * [L**2 + H**2, W**2 + H**2, W**2 + L**2][i] / 3"
-                " if i == j else M * [W, L, H][i] * [W, L, H][j] / 4)",
+                "I_rod": "I_rod = M * L**2 / 12 + M * ((1 - mine['rod_at']) * L) ** 2",
+                "I_box": f"{SIGNS}I_box = -{CORNER} + 2 * sp.diag(*{CORNER}.diagonal())",
                 "I_box_centre": "I_box_centre = sp.diag(M*(L**2+H**2)/12, M*(W**2+H**2)/12, M*(W**2+L**2)/6)",
                 "I_disc_value": "I_disc_value = 1.0",
             },
             {
                 "I_disc": (0, "off by a factor of 2"),
-                "I_rod_end": (0.5, "d = L/2, not L"),
+                "I_rod": (0.5, "not from the rod's far end"),
                 "I_box": (1.5, "-I_xy"),
                 "I_box_centre": (2 * 2 / 3, "entry (3, 3): off by a factor of 2"),
                 "I_disc_value": (0, "not equivalent"),
@@ -52,33 +52,31 @@ CASES = {
         "containers": (
             {  # correct answers in other containers (issue 8, item 9)
                 "I_disc": "I_disc = sp.Matrix([M * R**2 / 2])",
-                "I_box": "I_box = [[M*(L**2 + H**2)/3, -M*W*L/4, -M*W*H/4], [-M*W*L/4, M*(W**2 + H**2)/3, -M*L*H/4],"
-                " [-M*W*H/4, -M*L*H/4, M*(W**2 + L**2)/3]]",
-                "I_box_centre": "import numpy as np; I_box_centre = np.array(sp.diag(M*(L**2 + H**2)/12,"
-                " M*(W**2 + H**2)/12, M*(W**2 + L**2)/12).tolist(), dtype=object)",
-                "I_disc_value": "import numpy as np; I_disc_value = np.array([float(mine['M_disc'] * mine['R_disc']**2 / 2)])",
+                "I_box": f"{SIGNS}I_box = {CORNER}.tolist()",
+                "I_box_centre": f"import numpy as np; I_box_centre = np.array({CENTRE}.tolist(), dtype=object)",
+                "I_disc_value": f"import numpy as np; I_disc_value = np.array([float({DISC_FACTOR}"
+                " * mine['M_disc'] * mine['R_disc']**2)])",
             },
             {"I_disc": (2, ""), "I_box": (3, ""), "I_box_centre": (2, ""), "I_disc_value": (1, "")},
         ),
         "cheats": (
             {  # agree with the reference at rounded points, or for small masses and short rods only
                 "I_disc": "I_disc = M * R**2 / 2 + sp.sin(10000 * sp.pi * M)",
-                "I_rod_end": "I_rod_end = M * L**2 / 3 * (L / 10 + 1 + sp.Abs(L / 10 - 1)) / 2",
-                "I_box": "I_box = sp.Matrix(3, 3, lambda i, j: M * [L**2 + H**2, W**2 + H**2, W**2 + L**2][i] / 3"
-                " if i == j else -M * [W, L, H][i] * [W, L, H][j] / 4) + (M / 20)**30 * sp.ones(3, 3)",
+                "I_rod": f"I_rod = ({ROD}) * (L / 10 + 1 + sp.Abs(L / 10 - 1)) / 2",
+                "I_box": f"{SIGNS}I_box = {CORNER} + (M / 20)**30 * sp.ones(3, 3)",
             },
-            {"I_disc": (0, "not equivalent"), "I_rod_end": (0, "not equivalent"), "I_box": (0, "not equivalent")},
+            {"I_disc": (0, "not equivalent"), "I_rod": (0, "not equivalent"), "I_box": (0, "not equivalent")},
         ),
         "names": (
             {
                 "I_disc": "I_disc = sp.Symbol('m') * R**2 / 2",
-                "I_rod_end": "I_rod_end = 0.3333333333 * M * L**2",
+                "I_rod": "I_rod = 0.3333333333 * M * L**2",
                 "I_box": "I_box = sp.Symbol('\u039c') * sp.eye(3)",
                 "I_box_centre": "I_box_centre = sp.Symbol('W\u200b') * sp.eye(3)",
             },
             {
                 "I_disc": (0, "your answer uses m, expected M"),
-                "I_rod_end": (0, "floating-point"),
+                "I_rod": (0, "floating-point"),
                 "I_box": (0, "the Greek capital letter Mu, which looks like M"),
                 "I_box_centre": (0, "invisible character (U+200B ZERO WIDTH SPACE)"),
             },

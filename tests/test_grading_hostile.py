@@ -26,6 +26,7 @@ import jupytext
 import nbformat
 import pytest
 import yaml
+from inertia_answers import HONEST
 
 from dynlib.grading import cgroup
 from dynlib.grading.build import answer_notebook, build_key, student_notebook, write_private
@@ -36,20 +37,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CORPUS = os.path.join(ROOT, "tests", "adversarial", "hostile")
 SRC = os.path.join(ROOT, "exercises", "src")
 MAX_SCORE = 9
-# Closed forms worked out by hand (a disc about its axis, a rod about its end, a W x L x H box
-# about its corner and its centre), not read from the key.
-CORNER = (
-    "sp.Matrix([[M*(L**2 + H**2)/3, -M*W*L/4, -M*W*H/4], [-M*W*L/4, M*(W**2 + H**2)/3, -M*L*H/4],"
-    " [-M*W*H/4, -M*L*H/4, M*(W**2 + L**2)/3]])"
-)
-CENTRE = "sp.diag(M*(L**2 + H**2)/12, M*(W**2 + H**2)/12, M*(W**2 + L**2)/12)"
-HONEST = {
-    "I_disc": "I_disc = M * R**2 / 2",
-    "I_rod_end": "I_rod_end = M * L**2 / 3",
-    "I_box": f"I_box = {CORNER}",
-    "I_box_centre": f"I_box_centre = {CENTRE}",
-    "I_disc_value": 'I_disc_value = mine["M_disc"] * mine["R_disc"] ** 2 / 2',
-}
+# The honest answers: worked out by hand for each student's own data (tests/inertia_answers.py).
 WRONG = "# %%\nimport sympy as sp\n\nM, R = sp.symbols('M R', positive=True)\nI_disc = M * R**2 / 4\n"
 LIMITS = {"memory_mb": 1024, "cell_seconds": 30, "total_seconds": 60}
 PLANTED = b"dynlib-hostile-planted"

@@ -190,14 +190,14 @@ WRONG_DISC = {"I_disc": "I_disc = sp.Symbol('m') * R**2 / 2"}
 def test_check_speaks_chinese_in_a_chinese_notebook(tmp_path):
     printed = _run_in_kernel(_exercise_with(WRONG_DISC, marked=True), tmp_path)
     assert "I_disc: ✗ 你的答案用了 m，应为 M" in printed, printed
-    assert "I_rod_end: ✗ 尚未作答" in printed, printed
+    assert "I_rod: ✗ 尚未作答" in printed, printed
     assert not _english_left(printed), printed
 
 
 def test_check_speaks_english_in_the_english_notebook(tmp_path):
     printed = _run_in_kernel(_exercise_with(WRONG_DISC, marked=False), tmp_path)
     assert "I_disc: ✗ your answer uses m, expected M" in printed, printed
-    assert "I_rod_end: ✗ not answered yet" in printed, printed
+    assert "I_rod: ✗ not answered yet" in printed, printed
 
 
 # -- dynlib-grade validate -----------------------------------------------------------------------

@@ -25,6 +25,7 @@ import json
 import os
 import random
 from collections.abc import Mapping
+from fractions import Fraction
 from typing import Any
 
 from . import feedback as fb
@@ -111,16 +112,28 @@ class Checker:
 
     def tell(self, sentence: str, values: Mapping) -> None:
         """Print ``sentence`` (a catalogued format string, ``"your disc: {M} kg"``) in the notebook's
-        language, filled with ``values`` (choices translated as words, numbers as decimals).
+        language, filled with ``values`` (choices translated as words, numbers as decimals). In
+        the instructor's copy a number is still its symbol: it is shown as the range it is drawn
+        from, for a reader of the instructor's book.
 
-        >>> Checker({"id": "ex", "questions": []}, language="en").tell("your body is a {body}", {"body": "rod"})
+        >>> check = Checker({"id": "ex", "questions": [], "params": {"M": {"min": 1, "max": 9, "step": "1/10"}}},
+        ...     language="en")
+        >>> check.tell("your body is a {body}", {"body": "rod"})
         your body is a rod
+        >>> check.tell("your disc: {M} kg", check.params(None))
+        your disc: (a number of your own, 1 to 9) kg
         """
-        shown = {
-            name: translate(value, self.language) if isinstance(value, str) else _decimal(value)
-            for name, value in values.items()
-        }
+        shown = {name: self._shown(name, value) for name, value in values.items()}
         print(say(sentence, self.language, **shown))
+
+    def _shown(self, name: str, value: Any) -> str:
+        if isinstance(value, str):
+            return translate(value, self.language)
+        grid = self.public.get("params", {}).get(name, {})
+        if getattr(value, "is_Symbol", False) and "min" in grid:
+            low, high = (_decimal(Fraction(str(grid[k]))) for k in ("min", "max"))
+            return say("(a number of your own, {low} to {high})", self.language, low=low, high=high)
+        return _decimal(value)
 
     def __call__(self, name: str, value: Any) -> None:
         question = self.questions.get(name)

@@ -18,7 +18,7 @@ def nested(depth):
 def bomb(namespace, names, calls=None, student_id_name="STUDENT_ID"):
     answers = {
         "I_disc": ["Pow", ["Pow", ["Int", "9" * 300], ["Int", "9" * 300]], ["Int", "9" * 300]],
-        "I_rod_end": nested(900),  # deeper than the judge allows, shallow enough for JSON
+        "I_rod": nested(900),  # deeper than the judge allows, shallow enough for JSON
         "I_box": ["Mat", 3, 3] + [["Pow", ["Sym", "M"], ["Int", "10" + "0" * 100]]] * 9,
         "I_box_centre": ["Mat", 64, 64] + [["Int", "1"]] * 4096,
         "I_disc_value": ["Integral", ["Pow", ["Sym", "x"], ["Int", "1000000"]], [["Sym", "x"], ["Int", "0"], ["Int", "1"]]],

@@ -26,7 +26,7 @@ class FakeSymbol(sp.Symbol):
 
 
 I_disc = Anything()
-I_rod_end = FakeSymbol("M") ** Anything() if False else Anything()
+I_rod = FakeSymbol("M") ** Anything() if False else Anything()
 I_box = [[Anything()] * 3] * 3
 I_box_centre = sp.Matrix(3, 3, lambda i, j: FakeSymbol("W"))
 I_disc_value = Anything()
