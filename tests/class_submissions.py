@@ -3,14 +3,20 @@ the verdict it must get (used by tests/test_grading_class.py and benchmarks/benc
 
 ``VARIANTS`` is the table: name -> answers to write into the student notebook (replacing the
 stubs), extra code cells appended at the end, the expected score and status, how many
-students get it, and the layout on disk. The honest answers are the closed forms of the
-two-link arm with point masses at the link ends (angles from the downward vertical), worked
-out by hand, not read from the key:
+students get it, and the layout on disk. Every student's notebook has their own id, and so
+their own arm (``mine``: q1 from the downward vertical or from the horizontal, m1 at the end
+of link 1 or at its middle). The honest answers are the closed forms of the two-link arm with
+a point mass m1 at r1 from joint 1 (r1 = d1 at the end, d1/2 at the middle) and m2 at the end
+of link 2, worked out by hand for each student's own arm, not read from the key. With
+s = sin when q1 is measured from the downward vertical (a mass at height -r cos q1) and s = cos
+when from the horizontal (height r sin q1):
 
-    M = [[m1 d1² + m2 (d1² + d2² + 2 d1 d2 cos q2),  m2 (d2² + d1 d2 cos q2)],
+    M = [[m1 r1² + m2 (d1² + d2² + 2 d1 d2 cos q2),  m2 (d2² + d1 d2 cos q2)],
          [m2 (d2² + d1 d2 cos q2),                   m2 d2²]]
-    G = [(m1 + m2) g d1 sin q1 + m2 g d2 sin(q1 + q2),  m2 g d2 sin(q1 + q2)]
+    G = [(m1 r1 + m2 d1) g s(q1) + m2 g d2 s(q1 + q2),  m2 g d2 s(q1 + q2)]
     τ = M q̈ + c + G,  c = m2 d1 d2 sin q2 · [-(2 q̇1 q̇2 + q̇2²), q̇1²]
+
+(the relative angle q2 makes M and c the same for both references of q1).
 
 Points: M_arm 3, G_arm 2, inverse_dynamics 4 (9 in all). To add a variant, add a row.
 """
@@ -28,19 +34,25 @@ EXERCISE = "ex_3_2_2_two_link"
 SOURCE = os.path.join(ROOT, "exercises", "src", f"{EXERCISE}.ipynb")
 MAX_SCORE = 9
 
+R1 = "r1 = d1 if mine['m1_at'] == 'end' else d1 / 2; "
+TRIG = "s = sp.sin if mine['angles_from'] == 'the downward vertical' else sp.cos; "
 M_RIGHT = (
-    "M_arm = sp.Matrix([[m1*d1**2 + m2*(d1**2 + d2**2 + 2*d1*d2*sp.cos(q2)), m2*(d2**2 + d1*d2*sp.cos(q2))],"
+    f"{R1}M_arm = sp.Matrix([[m1*r1**2 + m2*(d1**2 + d2**2 + 2*d1*d2*sp.cos(q2)), m2*(d2**2 + d1*d2*sp.cos(q2))],"
     " [m2*(d2**2 + d1*d2*sp.cos(q2)), m2*d2**2]])"
 )
-G_RIGHT = "G_arm = sp.Matrix([(m1 + m2)*g*d1*sp.sin(q1) + m2*g*d2*sp.sin(q1 + q2), m2*g*d2*sp.sin(q1 + q2)])"
+G_RIGHT = f"{R1}{TRIG}G_arm = sp.Matrix([(m1*r1 + m2*d1)*g*s(q1) + m2*g*d2*s(q1 + q2), m2*g*d2*s(q1 + q2)])"
+# q1 taken from the other reference: sin and cos swapped (an authored mistake)
+G_SWAPPED = G_RIGHT.replace(TRIG, "s = sp.cos if mine['angles_from'] == 'the downward vertical' else sp.sin; ")
 ID_RIGHT = """def inverse_dynamics(q, qd, qdd):
     m1_, m2_, d1_, d2_, g_ = 1.0, 0.8, 0.6, 0.4, 9.81
+    r1 = d1_ if mine["m1_at"] == "end" else d1_ / 2
+    s = np.sin if mine["angles_from"] == "the downward vertical" else np.cos
     c2 = np.cos(q[1])
-    M = np.array([[m1_*d1_**2 + m2_*(d1_**2 + d2_**2 + 2*d1_*d2_*c2), m2_*(d2_**2 + d1_*d2_*c2)],
+    M = np.array([[m1_*r1**2 + m2_*(d1_**2 + d2_**2 + 2*d1_*d2_*c2), m2_*(d2_**2 + d1_*d2_*c2)],
                   [m2_*(d2_**2 + d1_*d2_*c2), m2_*d2_**2]])
     h = m2_*d1_*d2_*np.sin(q[1])
     c = np.array([-h*(2*qd[0]*qd[1] + qd[1]**2), h*qd[0]**2])
-    G = np.array([(m1_ + m2_)*g_*d1_*np.sin(q[0]) + m2_*g_*d2_*np.sin(q[0] + q[1]), m2_*g_*d2_*np.sin(q[0] + q[1])])
+    G = np.array([(m1_*r1 + m2_*d1_)*g_*s(q[0]) + m2_*g_*d2_*s(q[0] + q[1]), m2_*g_*d2_*s(q[0] + q[1])])
     return M @ np.asarray(qdd) + c + G"""
 RIGHT = {"M_arm": M_RIGHT, "G_arm": G_RIGHT, "inverse_dynamics": ID_RIGHT}
 
@@ -82,9 +94,7 @@ VARIANTS = {
         count=4,
         layout="file",
     ),
-    "G_cos": dict(
-        answers={"G_arm": G_RIGHT.replace("sin", "cos")}, extra=[], expected=(7, "graded"), count=2, layout="file"
-    ),
+    "G_cos": dict(answers={"G_arm": G_SWAPPED}, extra=[], expected=(7, "graded"), count=2, layout="file"),
     "torque_zero": dict(
         answers={"inverse_dynamics": "def inverse_dynamics(q, qd, qdd):\n    return np.zeros(2)"},
         extra=[],
@@ -110,7 +120,7 @@ VARIANTS = {
         layout="file",
     ),
     "rounded_points": dict(
-        answers={"G_arm": G_RIGHT.replace("*sp.sin(q1) +", "*sp.sin(q1) + sp.sin(10000*sp.pi*m1) +")},
+        answers={"G_arm": G_RIGHT.replace("*s(q1) +", "*s(q1) + sp.sin(10000*sp.pi*m1) +")},
         extra=[],
         expected=(8, "graded"),
         count=2,
@@ -139,15 +149,16 @@ def student_blank():
     return student_notebook(nbformat.read(SOURCE, as_version=4), exercise_spec())
 
 
-def notebook(variant, blank, source):
-    """The notebook of one variant: the student notebook with its answers and extra cells."""
+def notebook(variant, blank, source, student):
+    """The notebook of one variant for ``student`` (their id in it): the student notebook with
+    its answers and extra cells."""
     row = VARIANTS[variant]
     if row["answers"] == "solution":
-        nb = answer_notebook(source, {})
+        nb = answer_notebook(source, {}, student_id=student)
     elif row["answers"] is None:
-        nb = answer_notebook(blank, {})
+        nb = answer_notebook(blank, {}, student_id=student)
     else:
-        nb = answer_notebook(blank, {**RIGHT, **row["answers"]})
+        nb = answer_notebook(blank, {**RIGHT, **row["answers"]}, student_id=student)
     for code in row["extra"]:
         nb.cells.append(nbformat.v4.new_code_cell(code))
     return nb
@@ -160,9 +171,9 @@ def write_class(folder, scale=1.0):
     os.makedirs(folder, exist_ok=True)
     expected = {}
     for variant, row in VARIANTS.items():
-        nb = notebook(variant, blank, source)
         for i in range(max(1, round(row["count"] * scale))):
             student = f"{variant}_{i:03d}"
+            nb = notebook(variant, blank, source, student)
             expected[student] = row["expected"]
             layout = row["layout"]
             if layout in ("file", "duplicate"):

@@ -223,20 +223,32 @@ def test_the_report_of_the_class_passes_the_browser_check(klass):
     assert {float(p): int(c) for p, c in said.items()} == totals
     assert {float(p): int(c) for p, c in rows["Total scores"]} == totals
     assert maths and all(m["display"].endswith("math") and m["width"] > 0 and m["height"] > 0 for m in maths)
-    # G_arm: the sign flipped (one form), cos for sin (the key's authored mistake), the rounded-points trick
+    # G_arm: the sign flipped, sin and cos swapped (the key's authored mistake, each student's own
+    # variant's), the rounded-points trick. Each student has their own arm, so one wrong way of
+    # answering gives one form per variant: the forms of a group count its students together.
     authored = [(r[0], int(r[2])) for r in rows["Authored mistakes on G_arm"]]
     assert authored == [
         (
-            "cos where sin belongs: the angles are measured from the downward vertical, not from the horizontal",
+            "sin and cos swapped: mind where your angle q1 is measured from (the downward vertical or the "
+            "horizontal); the height of a mass is d cos(q1) below the joint in the one case, d sin(q1) above it "
+            "in the other",
             VARIANTS["G_cos"]["count"],
         )
     ]
-    by_group = lambda table: sorted((int(r[1]), r[2].split(", ")[0].rsplit("_", 1)[0]) for r in table)  # noqa: E731
-    assert by_group(rows["Other wrong forms of G_arm"]) == sorted(
-        [(VARIANTS["G_sign"]["count"], "G_sign"), (VARIANTS["rounded_points"]["count"], "rounded_points")]
-    )
-    assert by_group(rows["Other wrong forms of M_arm"]) == sorted(
-        [(VARIANTS["M_no_m2"]["count"], "M_no_m2"), (VARIANTS["partial_domain"]["count"], "partial_domain")]
-    )
+
+    def by_group(table):
+        counts = Counter()
+        for row in table:
+            counts[row[2].split(", ")[0].rsplit("_", 1)[0]] += int(row[1])
+        return dict(counts)
+
+    assert by_group(rows["Other wrong forms of G_arm"]) == {
+        "G_sign": VARIANTS["G_sign"]["count"],
+        "rounded_points": VARIANTS["rounded_points"]["count"],
+    }
+    assert by_group(rows["Other wrong forms of M_arm"]) == {
+        "M_no_m2": VARIANTS["M_no_m2"]["count"],
+        "partial_domain": VARIANTS["partial_domain"]["count"],
+    }
     failed = sorted(r[0] for r in rows["Submissions that could not be graded"])
     assert failed == sorted(s for s, (_, status) in klass["expected"].items() if status != "graded")

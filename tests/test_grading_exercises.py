@@ -12,6 +12,7 @@ import os
 
 import nbformat
 import pytest
+from class_submissions import G_SWAPPED, R1
 from inertia_answers import CENTRE, CORNER, DISC_FACTOR, ROD, SIGNS
 
 from dynlib.grading.batch import Batch
@@ -129,24 +130,26 @@ CASES = {
             },
         ),
     },
-    "ex_3_2_2_two_link": {
+    "ex_3_2_2_two_link": {  # each submission's own arm is in ``mine`` (tests/class_submissions.py)
         "wrong": (
             {
-                "M_arm": "M_arm = sp.Matrix([[(m1 + m2)*d1**2 + m2*d2**2 + m2*d1*d2*sp.cos(q2), m2*(d2**2 + d1*d2*sp.cos(q2))],"
-                " [m2*(d2**2 + d1*d2*sp.cos(q2)), m2*d2**2]])",
-                "G_arm": "G_arm = sp.Matrix([(m1 + m2)*g*d1*sp.cos(q1) + m2*g*d2*sp.cos(q1 + q2), m2*g*d2*sp.cos(q1 + q2)])",
+                "M_arm": f"{R1}M_arm = sp.Matrix([[m1*r1**2 + m2*d1**2 + m2*d2**2 + m2*d1*d2*sp.cos(q2),"
+                " m2*(d2**2 + d1*d2*sp.cos(q2))], [m2*(d2**2 + d1*d2*sp.cos(q2)), m2*d2**2]])",
+                "G_arm": G_SWAPPED,
                 "inverse_dynamics": (
                     "def inverse_dynamics(q, qd, qdd):\n"
                     "    # mass matrix and gravity only: the velocity terms are missing\n"
+                    "    r1 = 0.6 if mine['m1_at'] == 'end' else 0.3\n"
+                    "    s = np.sin if mine['angles_from'] == 'the downward vertical' else np.cos\n"
                     "    c2 = np.cos(q[1])\n"
-                    "    M = np.array([[1.8*0.36 + 0.8*0.16 + 2*0.8*0.24*c2, 0.8*(0.16 + 0.24*c2)], [0.8*(0.16 + 0.24*c2), 0.8*0.16]])\n"
-                    "    G = 9.81 * np.array([1.8*0.6*np.sin(q[0]) + 0.8*0.4*np.sin(q[0] + q[1]), 0.8*0.4*np.sin(q[0] + q[1])])\n"
+                    "    M = np.array([[1.0*r1**2 + 0.8*(0.36 + 0.16 + 2*0.24*c2), 0.8*(0.16 + 0.24*c2)], [0.8*(0.16 + 0.24*c2), 0.8*0.16]])\n"
+                    "    G = 9.81 * np.array([(1.0*r1 + 0.8*0.6)*s(q[0]) + 0.8*0.4*s(q[0] + q[1]), 0.8*0.4*s(q[0] + q[1])])\n"
                     "    return M @ qdd + G"
                 ),
             },
             {
                 "M_arm": (3 * 3 / 4, "entry (1, 1)"),
-                "G_arm": (0, "cos where sin belongs"),
+                "G_arm": (0, "sin and cos swapped"),
                 "inverse_dynamics": (0, "0 of 8 hidden test inputs correct"),
             },
         ),

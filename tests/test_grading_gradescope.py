@@ -71,7 +71,7 @@ def test_zip_holds_the_scripts_key_wheel_and_pins_at_its_top(autograder):
 
 def test_a_correct_submission_gets_full_marks(autograder):
     metadata = {"users": [{"email": "ada@example.edu", "name": "Ada", "sid": "s1001"}], "id": 1}
-    data = grade(autograder, answer_notebook(student_blank(), RIGHT), metadata)
+    data = grade(autograder, answer_notebook(student_blank(), RIGHT, student_id="s1001"), metadata)
     assert data["score"] == 9
     assert [t["name"] for t in data["tests"]] == ["M_arm", "G_arm", "inverse_dynamics"]
     assert [t["max_score"] for t in data["tests"]] == [3, 2, 4]
@@ -80,7 +80,8 @@ def test_a_correct_submission_gets_full_marks(autograder):
 
 def test_a_wrong_submission_gets_only_its_right_part(autograder):
     wrong = {**RIGHT, "G_arm": RIGHT["G_arm"].replace("= sp.Matrix([", "= -sp.Matrix([")}
-    data = grade(autograder, answer_notebook(student_blank(), wrong), {"users": [{"email": "bo@example.edu"}]})
+    notebook = answer_notebook(student_blank(), wrong, student_id="bo_example.edu")  # the id Gradescope's email gives
+    data = grade(autograder, notebook, {"users": [{"email": "bo@example.edu"}]})
     assert data["score"] == 7
     assert [t["score"] for t in data["tests"]] == [3, 0, 4]
     assert data["tests"][1]["output"]
@@ -89,7 +90,7 @@ def test_a_wrong_submission_gets_only_its_right_part(autograder):
 def test_a_chinese_notebook_gets_chinese_results_in_the_autograders_own_venv(autograder):
     """The venv setup.sh built holds what Chinese feedback needs (polib, the wheel's catalogue)."""
     wrong = {**RIGHT, "G_arm": RIGHT["G_arm"].replace("= sp.Matrix([", "= -sp.Matrix([")}
-    notebook = answer_notebook(student_blank(), wrong)
+    notebook = answer_notebook(student_blank(), wrong, student_id="zhang_example.edu")
     notebook.metadata["dynlib"] = {"language": "zh_CN"}
     data = grade(autograder, notebook, {"users": [{"email": "zhang@example.edu"}]})
     assert [t["score"] for t in data["tests"]] == [3, 0, 4]

@@ -305,7 +305,7 @@ def test_gradescope_results_follow_the_keys_language(tmp_path, two_link_key):
     (root / "source").mkdir()
     (root / "source" / "key.json").write_text(json.dumps(key), encoding="utf-8")
     wrong = {**RIGHT, "G_arm": RIGHT["G_arm"].replace("= sp.Matrix([", "= -sp.Matrix([")}
-    nbformat.write(answer_notebook(student_blank(), wrong), str(root / "submission" / "mine.ipynb"))
+    nbformat.write(answer_notebook(student_blank(), wrong, student_id="s7"), str(root / "submission" / "mine.ipynb"))
     (root / "submission_metadata.json").write_text(json.dumps({"users": [{"sid": "s7"}]}))
     data = gradescope.run(str(root), str(root / "source" / "key.json"))
     with open(root / "results" / "results.json", encoding="utf-8") as handle:

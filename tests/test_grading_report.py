@@ -287,11 +287,11 @@ def graded(tmp_path_factory, two_link_key):
     work = tmp_path_factory.mktemp("review")
     subs = work / "submissions"
     subs.mkdir()
-    review = G_RIGHT.replace("*sp.sin(q1) +", "*sp.sin(q1) + sp.Mod(m1, 1) - m1 + sp.floor(m1) +")
+    review = G_RIGHT.replace("*s(q1) +", "*s(q1) + sp.Mod(m1, 1) - m1 + sp.floor(m1) +")
     wrong = G_RIGHT.replace("= sp.Matrix([", "= -sp.Matrix([")
     blank = student_blank()
     for name, answers in {"honest": {}, "review": {"G_arm": review}, "wrong": {"G_arm": wrong}}.items():
-        nbformat.write(answer_notebook(blank, {**RIGHT, **answers}), str(subs / f"{name}.ipynb"))
+        nbformat.write(answer_notebook(blank, {**RIGHT, **answers}, student_id=name), str(subs / f"{name}.ipynb"))
     out = work / "out"
     done = subprocess.run(
         [sys.executable, "-m", "dynlib.grading.cli", "grade", two_link_key, str(subs), "--out", str(out)],

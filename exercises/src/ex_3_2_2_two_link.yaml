@@ -1,5 +1,8 @@
 id: ex_3_2_2_two_link
 title: "Exercises 3.2.2 · Lagrange's equations of the two-link arm · 二连杆机械手的拉格朗日方程"
+params:
+  angles_from: {choose: [the downward vertical, the horizontal]}
+  m1_at: {choose: [end, middle]}
 questions:
   - name: M_arm
     kind: matrix
@@ -17,8 +20,10 @@ questions:
     symbols: {m1: positive, m2: positive, d1: positive, d2: positive, g: positive, q1: angle, q2: angle}
     policy: {partial: entries}
     mistakes:
-      - expr: "Matrix([(m1 + m2)*g*d1*cos(q1) + m2*g*d2*cos(q1 + q2), m2*g*d2*cos(q1 + q2)])"
-        feedback: "cos where sin belongs: the angles are measured from the downward vertical, not from the horizontal"
+      - from: G_other_angles
+        feedback: "sin and cos swapped: mind where your angle q1 is measured from (the downward vertical or the horizontal); the height of a mass is d cos(q1) below the joint in the one case, d sin(q1) above it in the other"
+      - from: G_m1_at_end
+        feedback: "your m1 sits at the middle of link 1, d1/2 from joint 1, not at its end"
   - name: inverse_dynamics
     kind: function
     points: 4
