@@ -228,7 +228,8 @@ PLAY_ANIMATIONS = """async () => {
         const press = action => document.querySelector(`button[onclick="anim${key}.${action}_animation()"]`).click();
         const before = image.src;
         press('play');
-        await wait(500);
+        // the first new frame, within 5 s (CHANGE_MS): a loaded machine may be slow to paint it
+        for (let waited = 0; image.src === before && waited < 5000; waited += 50) await wait(50);
         const after = image.src;
         press('pause');
         const paused = image.src;
@@ -283,9 +284,30 @@ REWIND_AT_END = """key => {
 }"""
 
 
+# How long a control may take to change an animation's frame: the player's timers and painting
+# are slow on a loaded machine, and a check must fail only when the frame never changes.
+CHANGE_MS = 5000
+
+
 async def _frame_after(page, image, ms):
     await page.wait_for_timeout(ms)
     return await image.get_attribute("src")
+
+
+async def _frame_changes(image, before):
+    """Whether the animation's picture shows another frame than ``before`` within CHANGE_MS."""
+    return await image.evaluate(
+        """(img, [before, ms]) => new Promise(done => {
+            const start = performance.now();
+            const look = () => {
+                if (img.src !== before) done(true);
+                else if (performance.now() - start > ms) done(false);
+                else setTimeout(look, 25);
+            };
+            look();
+        })""",
+        [before, CHANGE_MS],
+    )
 
 
 async def _check_animation_keys(page, report):
@@ -303,7 +325,7 @@ async def _check_animation_keys(page, report):
             problem = "Tab does not reach its frame slider"
         else:
             await page.keyboard.press("ArrowRight")
-            if await _frame_after(page, image, 50) == before:
+            if not await _frame_changes(image, before):
                 problem = "the right arrow on its frame slider does not step it"
         if problem is None:
             if not await _tab_to(page, key, "play_animation"):
@@ -311,7 +333,7 @@ async def _check_animation_keys(page, report):
             else:
                 before = await image.get_attribute("src")
                 await page.keyboard.press("Enter")
-                if await _frame_after(page, image, 500) == before:
+                if not await _frame_changes(image, before):
                     problem = "Enter on its Play button does not play it"
         if problem is None:
             if not await _tab_to(page, key, "pause_animation", backwards=True):
@@ -330,7 +352,7 @@ async def _check_animation_keys(page, report):
                 await page.evaluate(REWIND_AT_END, key)
                 before = await image.get_attribute("src")
                 await page.keyboard.press("Enter")
-                if await _frame_after(page, image, 50) == before:
+                if not await _frame_changes(image, before):
                     problem = "Enter on its Next frame button does not step it"
         if problem is not None:
             report.problems.append(f"animation {key} cannot be used by keyboard: {problem}")
