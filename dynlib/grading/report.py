@@ -39,7 +39,7 @@ from collections.abc import Mapping, Sequence
 
 from .i18n import ENGLISH, normalize, say
 from .results import load_results, write_atomic
-from .review import COLUMNS, judged, parse_reviews
+from .review import COLUMNS, judged, number, parse_reviews
 from .review import FILE as REVIEWS
 from .status import Status
 
@@ -78,11 +78,6 @@ def has_form(entry: Mapping) -> bool:
 def bars(counts: Mapping[float, int]) -> list[tuple[float, int]]:
     """(value, count) pairs in the order of the values."""
     return sorted(counts.items())
-
-
-def number(x: float) -> str:
-    """A score as people write it: ``9``, ``8.25``."""
-    return f"{x:g}"
 
 
 class Report:

@@ -161,7 +161,7 @@ def _decided(entry, decision, language):
         if decision.decision == "accept"
         else "reviewed by the instructor: rejected ({points} of {max_points} points)"
     )
-    feedback = [say(message, language, points=_number(decision.points), max_points=_number(most))]
+    feedback = [say(message, language, points=number(decision.points), max_points=number(most))]
     return {
         **entry,
         "points": decision.points,
@@ -177,5 +177,10 @@ def _decided(entry, decision, language):
     }
 
 
-def _number(x):
+def number(x: float) -> str:
+    """Points as people write them: ``9``, ``8.25``.
+
+    >>> number(9.0), number(8.25)
+    ('9', '8.25')
+    """
     return f"{x:g}"
