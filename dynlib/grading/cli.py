@@ -2,6 +2,7 @@
 
     dynlib-grade build [--src exercises/src] [--student exercises] [--key exercises/_key]
     dynlib-grade grade KEY SUBMISSIONS --out RESULTS [--jobs 2] [--seed N] [--gradescope FILE] [--language zh_CN]
+        [--kernels auto|exec|zygote]
     dynlib-grade validate NOTEBOOK [--spec PUBLIC.json] [--language zh_CN]
     dynlib-grade gradescope KEY --out autograder.zip [--language zh_CN]
     dynlib-grade report RESULTS [--language zh_CN]
@@ -27,6 +28,7 @@ import sys
 from collections.abc import Mapping
 
 from .i18n import normalize, resolve, translate
+from .starter import STARTERS
 from .status import Status
 
 
@@ -89,6 +91,7 @@ def cmd_grade(args: argparse.Namespace) -> int:
         limits=_limits(args),
         seed=args.seed,
         language=args.language,
+        start=None if args.kernels == "auto" else args.kernels,
     )
     try:
         timing = batch.run()
@@ -265,6 +268,14 @@ def parser() -> argparse.ArgumentParser:
     g.add_argument("--seed", type=int, help="sampling seed (default: derived from the key)")
     g.add_argument("--gradescope", help="also write this single submission's Gradescope results.json here")
     g.add_argument("--language", help="the feedback's language for notebooks without a marker: en, zh_CN")
+    g.add_argument(
+        "--kernels",
+        choices=("auto", *STARTERS),
+        default="auto",
+        help="how kernels start: exec gives each its own interpreter and hash seed, at about three times"
+        " the CPU; zygote forks them from one process per runner (default auto: zygote for a class,"
+        " exec for a single submission; exercises/GRADING.md, 'How kernels start')",
+    )
     for name, kind in (("cell_seconds", float), ("total_seconds", float), ("memory_mb", int), ("output_kb", int)):
         g.add_argument("--" + name.replace("_", "-"), dest=name, type=kind)
     g.set_defaults(func=cmd_grade)
