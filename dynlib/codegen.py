@@ -9,8 +9,9 @@ makes them a :class:`CompiledChain` (a :class:`dynlib.generated.GeneratedModel`)
 for the comparison of methods in section 3.3.3.
 """
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import sympy as sp
@@ -270,16 +271,30 @@ class CompiledChain(GeneratedModel):
             form.potential_energy,
             steps=form.steps,
         )
-        n = chain.n
+        self._chain, self._sizes = chain, (chain.n * chain.n, chain.n * chain.n + chain.n)
+
+    # Each function is generated on first use (printing SymPy's code is most of the cost of a
+    # chain): a caller that only asks for torques does not pay for the accelerations' code.
+    @cached_property
+    def _terms(self) -> Callable:
+        form = closed_form(self._chain)
         terms = [*form.mass_matrix, *form.velocity_terms, *form.gravity_terms]
-        self._terms = _flat_function(terms, (*form.q, *form.qd), form.steps)
+        return _flat_function(terms, (*form.q, *form.qd), form.steps)
+
+    @cached_property
+    def _torques(self) -> Callable:
+        chain = self._chain
         tau, tau_steps = closed_form_torques(chain)
-        self._torques = _flat_function(list(tau), (*chain.q, *chain.qd, *chain.qdd), tau_steps)
-        self._sizes = (n * n, n * n + n)
-        tape, tau = Tape(), sp.symbols(f"tau_1:{n + 1}")
+        return _flat_function(list(tau), (*chain.q, *chain.qd, *chain.qdd), tau_steps)
+
+    @cached_property
+    def _qdd(self) -> Callable:
+        """``qdd`` of one state, ``D`` solved on the tape (:func:`solve_on_tape`), as one function."""
+        form, tape = closed_form(self._chain), Tape()
+        tau = sp.symbols(f"tau_1:{self.n + 1}")
         bias = form.velocity_terms + form.gravity_terms
         qdd = solve_on_tape(form.mass_matrix, [t - b for t, b in zip(tau, bias)], tape)
-        self._qdd = sp.lambdify(
+        return sp.lambdify(
             (*form.q, *form.qd, *tau),
             qdd,
             modules="math",

@@ -17,12 +17,13 @@ methods (``mass_matrix``, ``bias``, the energies, ...) are the pure-Python ones 
 :class:`dynlib.codegen.CompiledChain`. Units are SI.
 """
 
+import contextlib
 import hashlib
 import importlib.util
 import os
 import sys
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -120,6 +121,8 @@ def _load(source: str, cache: bool) -> dict:
 
     Numba caches a function by its source file, so the cached module is a file named by the hash
     of its text, written once (atomically: parallel test workers may race) and never changed.
+    Compiling holds a lock on the module's name, so that of several processes asking for the same
+    chain at once one compiles and the others load its machine code.
     """
     _numba()
     if not cache:
@@ -140,8 +143,31 @@ def _load(source: str, cache: bool) -> dict:
     spec = importlib.util.spec_from_file_location(f"dynlib_fast_{name}", path)
     module = importlib.util.module_from_spec(spec)
     sys.modules[spec.name] = module  # Numba's cache finds the functions' globals through it
-    spec.loader.exec_module(module)
+    with _locked(directory / f".{name}.lock"):
+        spec.loader.exec_module(module)  # the functions' signatures are given: Numba compiles or loads here
     return vars(module)
+
+
+@contextlib.contextmanager
+def _locked(path: Path) -> Iterator[None]:
+    """Hold an exclusive lock on ``path`` (POSIX ``flock``; where there is none, or the file
+    cannot be opened, nothing is locked and at worst two processes both compile)."""
+    try:
+        import fcntl
+    except ImportError:
+        yield
+        return
+    try:
+        handle = open(path, "a")  # noqa: SIM115  (closed below, after the lock is released)
+    except OSError:
+        yield
+        return
+    with handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
 
 
 class FastChain(CompiledChain):

@@ -201,11 +201,20 @@ class GeneratedModel:
         self._K = GeneratedFunction([kinetic_energy], (*q, *qd, *p), (), steps)
         self._P = GeneratedFunction([potential_energy], (*q, *p), (), steps)
         self._M_and_bias = GeneratedFunction([*M, *bias], (*q, *qd, *p), (n * n + n,), steps)
-        self._qdd = None
-        if solve_symbolically:
-            tau = sp.symbols(f"tau0:{n}", cls=sp.Dummy)
-            qdd = (M.adjugate() * (sp.Matrix(tau) - bias)) / M.det()
-            self._qdd = sp.lambdify((*q, *qd, *tau, *p), list(qdd), modules="math", cse=True)
+        self._solved = (q, qd, p, M, bias) if solve_symbolically else None
+
+    # Generated on first use, as the functions above: a test or a chapter that never asks for
+    # one state's accelerations does not pay for the symbolic solve and its code.
+    @cached_property
+    def _qdd(self) -> Callable | None:
+        """``qdd`` of one state as one generated function of ``(q, qd, tau, parameters)``, or None
+        when NumPy solves ``M qdd = tau - bias`` (``solve_symbolically`` false)."""
+        if self._solved is None:
+            return None
+        q, qd, p, M, bias = self._solved
+        tau = sp.symbols(f"tau0:{self.n}", cls=sp.Dummy)
+        qdd = (M.adjugate() * (sp.Matrix(tau) - bias)) / M.det()
+        return sp.lambdify((*q, *qd, *tau, *p), list(qdd), modules="math", cse=True)
 
     def _values(self) -> tuple:
         """The values of the parameters left as arguments (none here; see NumericModel)."""

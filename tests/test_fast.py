@@ -6,10 +6,12 @@ so, only when Numba is not installed.
 """
 
 import dataclasses
+import multiprocessing
 import sys
 
 import numpy as np
 import pytest
+from numba_cache import session_folder
 
 from dynlib import codegen, newton_euler, random_arms, robots, simulate
 from dynlib.codegen import CompiledChain
@@ -28,9 +30,18 @@ def _arms():
     return {"PUMA 560": robots.puma560(), "7 links": random_arms.random_arm(7, seed=4, prismatic=(6,))}
 
 
+@pytest.fixture(scope="module", autouse=True)
+def session_cache(tmp_path_factory):
+    """Every chain of this module compiled once per run, whichever worker asks first (numba_cache)."""
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv("DYNLIB_FAST_CACHE", str(session_folder(tmp_path_factory)))
+        yield
+
+
 @pytest.fixture(scope="module")
 def arms():
-    """``{name: (SerialChain, FastChain)}``, compiled once for the module (seconds each)."""
+    """``{name: (SerialChain, FastChain)}``, compiled once for the run (seconds each): the sizes
+    where the comparison means most, a real arm and seven links with a sliding joint."""
     return {name: (arm, fast_chain(arm)) for name, arm in _arms().items()}
 
 
@@ -79,10 +90,13 @@ def test_simulation_agrees_with_the_reference(arms):
 
 
 def test_a_perturbed_fast_path_fails_the_comparison():
-    """One mass changed by one part in 1e9 is caught: the tolerance is tighter than any real error."""
-    arm = random_arms.random_arm(3, seed=5, prismatic=(1,))
+    """One mass changed by one part in 1e9 is caught: the tolerance is tighter than any real error.
+
+    What is shown is the tolerance, not the size of an arm (the fixture's arms are compared at
+    it), so one link, compiled in under a second, shows it."""
+    arm = random_arms.random_arm(1, seed=5)
     links = list(arm.links)
-    links[2] = dataclasses.replace(links[2], mass=float(links[2].mass) * (1 + 1e-9))
+    links[0] = dataclasses.replace(links[0], mass=float(links[0].mass) * (1 + 1e-9))
     perturbed = fast_chain(SerialChain(links, gravity=tuple(arm.gravity)))
     q, qd, qdd = _states(3, arm.n)
     reference = codegen.compile_chain(arm).inverse_dynamics(q, qd, qdd)
@@ -100,7 +114,9 @@ def test_the_default_path_stays_pure_python(arms):
 def test_the_cache_gives_the_same_machine_code(tmp_path, monkeypatch):
     """A chain compiled with ``cache=False`` and one loaded from Numba's cache give the same torques."""
     monkeypatch.setenv("DYNLIB_FAST_CACHE", str(tmp_path))
-    arm = random_arms.random_arm(2, seed=6)
+    arm = random_arms.random_arm(
+        1, seed=6
+    )  # the cache's round trip, not the arm, is the point: one link compiles fastest
     compiled = FastChain(arm, cache=False)
     written, loaded = FastChain(arm, cache=True), FastChain(arm, cache=True)
     assert (compiled.from_cache, written.from_cache, loaded.from_cache) == (False, False, True)
@@ -113,6 +129,28 @@ def test_the_cache_gives_the_same_machine_code(tmp_path, monkeypatch):
     monkeypatch.setenv("DYNLIB_FAST_CACHE", str(tmp_path / "a file" / "cache"))  # cannot be made
     unwritable = FastChain(arm, cache=True)
     assert not unwritable.from_cache and np.array_equal(unwritable.inverse_dynamics(q, qd, qdd), expected)
+
+
+def _compile_after(barrier, results):
+    """In a forked process: wait for the other, then ask for the same one-link chain at once."""
+    barrier.wait()
+    results.put(FastChain(random_arms.random_arm(1, seed=7), cache=True).from_cache)
+
+
+def test_two_processes_asking_at_once_compile_the_chain_once(tmp_path, monkeypatch):
+    """Two processes (as two test workers) asking for one chain at the same moment: one compiles,
+    the other waits for its lock and loads the machine code from the cache."""
+    monkeypatch.setenv("DYNLIB_FAST_CACHE", str(tmp_path))
+    fork = multiprocessing.get_context("fork")  # the children inherit the imports: no second start-up
+    barrier, results = fork.Barrier(2), fork.Queue()
+    children = [fork.Process(target=_compile_after, args=(barrier, results)) for _ in range(2)]
+    for child in children:
+        child.start()
+    found = sorted(results.get(timeout=300) for _ in children)
+    for child in children:
+        child.join(timeout=60)
+    assert [child.exitcode for child in children] == [0, 0]
+    assert found == [False, True]
 
 
 def test_without_numba_the_error_says_how_to_install_it(monkeypatch):
