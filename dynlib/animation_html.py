@@ -164,6 +164,24 @@ def _gif_or_player(player, interval_ms, alt):
     )
 
 
+class _OneDrawWriter(HTMLWriter):
+    """Matplotlib's ``HTMLWriter``, with each frame drawn once.
+
+    ``Animation.save`` draws every frame on the canvas (``draw_idle``, which on an image canvas
+    draws at once) and then again to grab it (``savefig``, which draws from scratch); the first
+    picture is never read. While saving, the canvas's ``draw_idle`` does nothing.
+    """
+
+    def setup(self, fig, outfile, dpi=None, frame_dir=None):
+        super().setup(fig, outfile, dpi, frame_dir)
+        self._canvas = fig.canvas
+        self._canvas.draw_idle = lambda *args, **kwargs: None
+
+    def finish(self):
+        del self._canvas.draw_idle  # the class's own again
+        super().finish()
+
+
 def encode_animation(animation: object, fps: float, alt: dict) -> str:
     """A Matplotlib ``FuncAnimation`` as the self-contained HTML of the module docstring.
 
@@ -180,7 +198,7 @@ def encode_animation(animation: object, fps: float, alt: dict) -> str:
     >>> html.startswith('<div class="dynlib-animation"'), 'alt="A blank square."' in html
     (True, True)
     """
-    writer = HTMLWriter(fps=fps, embed_frames=True, default_mode="loop")
+    writer = _OneDrawWriter(fps=fps, embed_frames=True, default_mode="loop")
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "animation.html"
         # No "Software" entry: the PNG frames then carry no version string or URL.

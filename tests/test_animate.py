@@ -14,7 +14,7 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from PIL import Image  # noqa: E402
 
-from dynlib import animate  # noqa: E402
+from dynlib import animate, animation_html  # noqa: E402
 
 
 def joints_by_complex_numbers(q, lengths, reference):
@@ -117,6 +117,22 @@ def test_animation_interval_plays_in_real_time(swing):
     anim = animate.animate_arm(t, q, [1.0, 0.8], frames=11)
     interval_ms = float(re.search(r"new Animation\(frames, img_id, slider_id, ([\d.]+),", anim.html).group(1))
     assert interval_ms == pytest.approx(1000 * 2.0 / 10, abs=1)
+
+
+def test_each_frame_is_drawn_once_and_the_canvas_is_left_as_it_was():
+    """Encoding draws each frame once (Matplotlib's save also drew it on the canvas, unread)."""
+    from matplotlib.animation import FuncAnimation
+
+    fig, ax = plt.subplots(figsize=(1, 1), dpi=20)
+    (line,) = ax.plot([0, 1], [0, 0])
+    drawn, draw = [], fig.draw
+    fig.draw = lambda renderer: drawn.append(line.get_ydata()[1]) or draw(renderer)
+    animation = FuncAnimation(fig, lambda k: line.set_ydata([0, k]), frames=4)
+    html = animation_html.encode_animation(animation, 10.0, {"en": "A line.", "zh": "一条线。"})
+    plt.close(fig)
+    assert drawn == [0, 1, 2, 3]
+    assert "draw_idle" not in vars(fig.canvas)  # the canvas's own method again
+    assert len(frames_of(html)) == 4
 
 
 def test_long_animation_stays_small():

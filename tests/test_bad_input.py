@@ -28,6 +28,7 @@ from importlib import import_module
 import numpy as np
 import pytest
 import sympy as sp
+from numba_cache import session_folder
 
 import dynlib
 from dynlib import codegen, description, fast, generated, lagrange, models, numeric_models, random_arms, robots
@@ -245,7 +246,7 @@ INSTANCES = {
     "generated.MatrixModel": functools.cache(lambda: _TwoSprings()),
     "numeric_models.NumericModel": _model,
     "codegen.CompiledChain": functools.cache(lambda: codegen.compile_chain(random_arms.random_arm(N, seed=3))),
-    # Numba compiles it once (tens of seconds) and keeps it in its cache for later runs.
+    # Numba compiles it once per run (seconds), in the session's cache (fixture session_cache).
     "fast.FastChain": functools.cache(lambda: fast.fast_chain(random_arms.random_arm(N, seed=3))),
 }
 
@@ -263,6 +264,14 @@ class _TwoSprings(generated.MatrixModel):
 
     def energy(self, q, qd):
         return 0.5 * (qd @ qd + np.array([2.0, 3.0]) @ q**2)
+
+
+@pytest.fixture(scope="module", autouse=True)
+def session_cache(tmp_path_factory):
+    """The FastChain probed here compiled once per run, by whichever worker asks first (numba_cache)."""
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv("DYNLIB_FAST_CACHE", str(session_folder(tmp_path_factory)))
+        yield
 
 
 def _modules():
