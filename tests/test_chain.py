@@ -107,30 +107,54 @@ def test_link_transform_is_the_chapter_product():
 # --- the two-link arm of section 3.2.2 ------------------------------------------------
 
 
-def test_two_link_chain_reproduces_section_3_2_2_exactly():
-    chain = robots.two_link_chain()
+@pytest.fixture(scope="module")
+def two_link():
+    """The two-link chain, its trace form derived once for the tests that only read it."""
+    return robots.two_link_chain()
+
+
+def _identically_zero(expr):
+    """Whether a trigonometric polynomial (or a matrix of them) is zero for every angle.
+
+    With sin and cos written as exponentials of i times the angles and multiplied out, such an
+    expression is a sum of distinct exponentials, zero exactly when every coefficient cancels:
+    an exact test, several times cheaper than ``simplify``.
+    """
+    return sp.expand(sp.sympify(expr).rewrite(sp.exp)) == (sp.zeros(*expr.shape) if hasattr(expr, "shape") else 0)
+
+
+def test_identically_zero_tells_an_identity_from_a_near_miss():
+    a, b = sp.symbols("a b")
+    assert _identically_zero(sp.sin(a + b) - sp.sin(a) * sp.cos(b) - sp.cos(a) * sp.sin(b))
+    assert _identically_zero(sp.Matrix([sp.sin(a) ** 2 + sp.cos(a) ** 2 - 1, 0]))
+    assert not _identically_zero(sp.sin(a + b) - sp.sin(a) * sp.cos(b))
+    assert not _identically_zero(sp.Matrix([sp.cos(2 * a) - 2 * sp.cos(a) ** 2]))
+
+
+def test_two_link_chain_reproduces_section_3_2_2_exactly(two_link):
+    chain = two_link
     form = lagrange.manipulator_form(models.two_link_arm())
     theta = dict(zip(chain.q, form.q)) | dict(zip(chain.qd, form.qd))
     qd = sp.Matrix(form.qd)
     velocity = sp.Matrix([(qd.T * Hi * qd)[0] for Hi in trace_form.velocity_coefficients(chain)])
-    assert sp.simplify(trace_form.mass_matrix(chain).xreplace(theta) - form.mass_matrix) == sp.zeros(2)
-    assert sp.simplify(velocity.xreplace(theta) - form.coriolis_matrix * qd) == sp.zeros(2, 1)
-    assert sp.simplify(trace_form.gravity_terms(chain).xreplace(theta) - form.gravity_terms) == sp.zeros(2, 1)
+    assert _identically_zero(trace_form.mass_matrix(chain).xreplace(theta) - form.mass_matrix)
+    assert _identically_zero(velocity.xreplace(theta) - form.coriolis_matrix * qd)
+    assert _identically_zero(trace_form.gravity_terms(chain).xreplace(theta) - form.gravity_terms)
 
 
-def test_two_link_chain_against_the_printed_coefficients():
+def test_two_link_chain_against_the_printed_coefficients(two_link):
     """The chapter's D_11, D_12, D_122, D_112 + D_121, D_211 and D_1 of section 3.2.2, typed in."""
-    chain = robots.two_link_chain()
+    chain = two_link
     m1, m2, d1, d2, g = sp.symbols("m1 m2 d1 d2 g")
     _, q2 = chain.q
     q1 = chain.q[0]
     D, H, c = trace_form.mass_matrix(chain), trace_form.velocity_coefficients(chain), trace_form.gravity_terms(chain)
-    assert sp.simplify(D[0, 0] - ((m1 + m2) * d1**2 + m2 * d2**2 + 2 * m2 * d1 * d2 * sp.cos(q2))) == 0
-    assert sp.simplify(D[0, 1] - m2 * (d2**2 + d1 * d2 * sp.cos(q2))) == 0
-    assert sp.simplify(H[0][1, 1] + m2 * d1 * d2 * sp.sin(q2)) == 0
-    assert sp.simplify(H[0][0, 1] + H[0][1, 0] + 2 * m2 * d1 * d2 * sp.sin(q2)) == 0
-    assert sp.simplify(H[1][0, 0] - m2 * d1 * d2 * sp.sin(q2)) == 0
-    assert sp.simplify(c[0] - ((m1 + m2) * g * d1 * sp.sin(q1) + m2 * g * d2 * sp.sin(q1 + q2))) == 0
+    assert _identically_zero(D[0, 0] - ((m1 + m2) * d1**2 + m2 * d2**2 + 2 * m2 * d1 * d2 * sp.cos(q2)))
+    assert _identically_zero(D[0, 1] - m2 * (d2**2 + d1 * d2 * sp.cos(q2)))
+    assert _identically_zero(H[0][1, 1] + m2 * d1 * d2 * sp.sin(q2))
+    assert _identically_zero(H[0][0, 1] + H[0][1, 0] + 2 * m2 * d1 * d2 * sp.sin(q2))
+    assert _identically_zero(H[1][0, 0] - m2 * d1 * d2 * sp.sin(q2))
+    assert _identically_zero(c[0] - ((m1 + m2) * g * d1 * sp.sin(q1) + m2 * g * d2 * sp.sin(q1 + q2)))
 
 
 # --- physical properties ----------------------------------------------------------------

@@ -13,7 +13,10 @@ M0, M1, k, c, F = sp.symbols("M0 M1 k c F")
 
 
 def _zero(expr):
-    return sp.simplify(sp.expand(expr)) == 0
+    """Zero for every value of the symbols: with sin and cos as exponentials and multiplied out,
+    a trigonometric polynomial is zero exactly when it expands to 0 (exact, and cheaper than
+    ``simplify``); anything else still gets ``simplify``."""
+    return sp.expand(sp.sympify(expr).rewrite(sp.exp)) == 0 or sp.simplify(sp.expand(expr)) == 0
 
 
 def _moment_z(r, f):
