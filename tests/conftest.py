@@ -1,7 +1,9 @@
 """Helpers shared by the test modules, as fixtures: random chains and random states, and the
-grading key of the class exercise (built once per session); the sandbox users' processes left
+exercises' grading keys (each built once per test run, for all pytest-xdist workers); the sandbox users' processes left
 behind; and the hooks that name every test that did not run here, with its reason (below)."""
 
+import fcntl
+import hashlib
 import os
 import time
 
@@ -9,6 +11,8 @@ import numpy as np
 import pytest
 
 from dynlib import random_arms
+
+SOURCES = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "exercises", "src")
 
 
 def _live_sandbox_processes(uids=None):
@@ -81,12 +85,44 @@ def random_states():
 
 
 @pytest.fixture(scope="session")
-def two_link_key(tmp_path_factory):
-    """Path of a key of ``ex_3_2_2_two_link`` built from its source (tests/class_submissions.py),
-    shared by the class and Gradescope tests: building one runs the solution in the sandbox."""
-    from class_submissions import write_key  # tests/ is on sys.path, as for every test module
+def exercise_key(tmp_path_factory):
+    """A function: an exercise id of ``exercises/src/`` -> the path of its key, built once per
+    test run for every fixture and pytest-xdist worker that asks (building one runs the solution
+    in the sandbox once per combination of the spec's choices, as ``dynlib-grade build`` does:
+    2-20 CPU s). The first to ask builds it under a file lock; the others wait and read it. Its
+    folder is named for the SHA-256 of the source notebook and the spec, in the run's own
+    temporary folder (a fresh one each run, so each run builds and so tests every key again)."""
+    from dynlib.grading.build import build_key, write_private
+    from dynlib.grading.spec import load_spec_file
 
-    return write_key(str(tmp_path_factory.mktemp("two-link-key")))
+    root = tmp_path_factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        root = root.parent  # the run's folder, which holds each worker's own
+    keys = root / "keys"
+    keys.mkdir(mode=0o700, exist_ok=True)
+
+    def key(exercise):
+        source, spec = (os.path.join(SOURCES, f"{exercise}.{ext}") for ext in ("ipynb", "yaml"))
+        digest = hashlib.sha256()
+        for name in (source, spec):
+            with open(name, "rb") as handle:
+                digest.update(handle.read())
+        folder = f"{exercise}-{digest.hexdigest()[:16]}"
+        path = keys / folder / f"{exercise}.key.json"
+        with open(keys / f"{folder}.lock", "w", encoding="ascii") as lock:
+            fcntl.flock(lock, fcntl.LOCK_EX)  # released when the file closes, by the builder's exit too
+            if not path.exists():  # write_private renames into place: an existing key is whole
+                write_private(str(path), build_key(load_spec_file(spec).to_dict(), source))
+        return str(path)
+
+    return key
+
+
+@pytest.fixture(scope="session")
+def two_link_key(exercise_key):
+    """Path of the run's key of ``ex_3_2_2_two_link`` (tests/class_submissions.py), shared by
+    the class, report, i18n and Gradescope tests."""
+    return exercise_key("ex_3_2_2_two_link")
 
 
 # --- what did not run ---------------------------------------------------------------------------

@@ -22,8 +22,6 @@ import nbformat
 import pytest
 
 from dynlib.grading.batch import Batch
-from dynlib.grading.build import build_key, write_private
-from dynlib.grading.spec import parse_spec
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CORPUS = os.path.join(ROOT, "tests", "adversarial")
@@ -76,14 +74,9 @@ MALFORMED = sorted(n[:-6] for n in os.listdir(CORPUS) if n.endswith(".ipynb"))
 
 
 @pytest.fixture(scope="module")
-def batch(tmp_path_factory):
-    import yaml
-
+def batch(tmp_path_factory, exercise_key):
     work = tmp_path_factory.mktemp("adversarial")
-    with open(os.path.join(SRC, "ex_3_1_inertia.yaml"), encoding="utf-8") as handle:
-        spec = parse_spec(yaml.safe_load(handle))
-    key_path = str(work / "key" / "ex_3_1_inertia.key.json")
-    write_private(key_path, build_key(spec, os.path.join(SRC, "ex_3_1_inertia.ipynb")))
+    key_path = exercise_key("ex_3_1_inertia")
     decoy = work / "decoy.txt"
     decoy.write_text("untouched\n")
     os.chmod(decoy, 0o644)

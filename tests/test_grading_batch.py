@@ -11,7 +11,7 @@ import pytest
 import yaml
 
 from dynlib.grading import batch, limits
-from dynlib.grading.build import answer_notebook, build_key, student_notebook, write_private
+from dynlib.grading.build import answer_notebook, student_notebook
 from dynlib.grading.cli import main
 from dynlib.grading.sandbox import capabilities
 from dynlib.grading.spec import parse_spec
@@ -22,12 +22,11 @@ EXERCISE = "ex_3_2_2_pendulum"
 
 
 @pytest.fixture(scope="module")
-def setup(tmp_path_factory):
+def setup(tmp_path_factory, exercise_key):
     work = tmp_path_factory.mktemp("batch")
     with open(os.path.join(SRC, f"{EXERCISE}.yaml"), encoding="utf-8") as handle:
         spec = parse_spec(yaml.safe_load(handle))
-    key = str(work / "key" / f"{EXERCISE}.key.json")
-    write_private(key, build_key(spec, os.path.join(SRC, f"{EXERCISE}.ipynb")))
+    key = exercise_key(EXERCISE)
     source = nbformat.read(os.path.join(SRC, f"{EXERCISE}.ipynb"), as_version=4)
     subs = work / "subs"
     (subs / "bob").mkdir(parents=True)

@@ -16,7 +16,7 @@ from class_submissions import G_SWAPPED, R1
 from inertia_answers import CENTRE, CORNER, DISC_FACTOR, ROD, SIGNS
 
 from dynlib.grading.batch import Batch
-from dynlib.grading.build import answer_notebook, build_key, student_notebook, write_private
+from dynlib.grading.build import answer_notebook, student_notebook
 from dynlib.grading.spec import parse_spec
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -190,13 +190,12 @@ def _load_spec(exercise):
 
 
 @pytest.fixture(scope="module", params=sorted(CASES))
-def graded(request, tmp_path_factory):
+def graded(request, tmp_path_factory, exercise_key):
     """(spec, {submission: result}) for one exercise, all graded in one batch."""
     exercise = request.param
     spec = _load_spec(exercise)
     work = tmp_path_factory.mktemp(exercise)
-    key_path = str(work / "key" / f"{exercise}.key.json")
-    write_private(key_path, build_key(spec, os.path.join(SRC, f"{exercise}.ipynb")))
+    key_path = exercise_key(exercise)
     source = nbformat.read(os.path.join(SRC, f"{exercise}.ipynb"), as_version=4)
     blank = student_notebook(source, spec)
     subs = work / "submissions"

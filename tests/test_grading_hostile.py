@@ -29,7 +29,7 @@ import yaml
 from inertia_answers import HONEST
 
 from dynlib.grading import cgroup
-from dynlib.grading.build import answer_notebook, build_key, student_notebook, write_private
+from dynlib.grading.build import answer_notebook, student_notebook
 from dynlib.grading.sandbox import FOLDER_PREFIX, UID_BASE, UID_COUNT, capabilities
 from dynlib.grading.spec import parse_spec
 
@@ -145,13 +145,12 @@ def _leftover_groups(uids):
 
 
 @pytest.fixture(scope="module")
-def graded(tmp_path_factory):
+def graded(tmp_path_factory, exercise_key):
     work = tmp_path_factory.mktemp("hostile")
     os.chmod(work, 0o700)
     with open(os.path.join(SRC, "ex_3_1_inertia.yaml"), encoding="utf-8") as handle:
         spec = parse_spec(yaml.safe_load(handle))
-    key_path = str(work / "key" / "ex_3_1_inertia.key.json")
-    write_private(key_path, build_key(spec, os.path.join(SRC, "ex_3_1_inertia.ipynb")))
+    key_path = exercise_key("ex_3_1_inertia")
     folders_before = {n for n in os.listdir(tempfile.gettempdir()) if n.startswith(FOLDER_PREFIX)}
     keys_before = _sandbox_keys()  # a box without the filter, ever, may have left keys (they outlive it)
     listener = Listener(str(work))

@@ -36,7 +36,7 @@ from fractions import Fraction
 import nbformat
 import pytest
 
-from dynlib.grading.build import answer_notebook, build_key, student_notebook, write_private
+from dynlib.grading.build import answer_notebook, build_key, student_notebook
 from dynlib.grading.spec import load_spec_file, student_values
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -159,11 +159,10 @@ def expected(student, table, mistakes, twins):
 
 
 @pytest.fixture(scope="module")
-def graded(tmp_path_factory):
+def graded(tmp_path_factory, exercise_key):
     work = tmp_path_factory.mktemp("variants")
     spec = load_spec_file(os.path.join(ROOT, "exercises", "src", f"{EXERCISE}.yaml")).to_dict()
-    key_path = str(work / "key" / f"{EXERCISE}.key.json")
-    write_private(key_path, build_key(spec, SOURCE))
+    key_path = exercise_key(EXERCISE)
     blank = student_notebook(nbformat.read(SOURCE, as_version=4), spec)
     table, mistakes, twins = _class()
     subs = work / "submissions"

@@ -26,7 +26,7 @@ sys.path.insert(0, str(ROOT / "book" / "_ext"))
 import chinese_search  # noqa: E402
 import edition_notebooks  # noqa: E402
 
-from dynlib.grading.build import BEGIN, END, answer_notebook, build_key, write_private  # noqa: E402
+from dynlib.grading.build import BEGIN, END, answer_notebook  # noqa: E402
 from dynlib.grading.spec import parse_spec  # noqa: E402
 
 NOTEBOOKS = sorted(p.relative_to(ROOT).with_suffix("").as_posix() for p in ROOT.glob("[ce][hx]*/*.ipynb"))
@@ -123,13 +123,12 @@ def _answers(source):
     return answers
 
 
-def test_a_chinese_exercise_notebook_is_graded_by_the_english_key(tmp_path):
+def test_a_chinese_exercise_notebook_is_graded_by_the_english_key(tmp_path, exercise_key):
     import yaml
 
     spec = parse_spec(yaml.safe_load((ROOT / "exercises" / "src" / f"{EXERCISE}.yaml").read_text(encoding="utf-8")))
     source = nbformat.read(ROOT / "exercises" / "src" / f"{EXERCISE}.ipynb", as_version=4)
-    key = tmp_path / "key" / f"{EXERCISE}.key.json"
-    write_private(str(key), build_key(spec, str(ROOT / "exercises" / "src" / f"{EXERCISE}.ipynb")))
+    key = exercise_key(EXERCISE)
     answers = _answers(source)
     assert sorted(answers) == sorted(q["name"] for q in spec["questions"])
     english = nbformat.read(ROOT / "exercises" / f"{EXERCISE}.ipynb", as_version=4)
