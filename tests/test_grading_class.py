@@ -1,7 +1,12 @@
 """A whole class (tests/class_submissions.py: 60 submissions of ex_3_2_2_two_link) graded as an
-instructor would, through the command line with --jobs 2: every verdict as the table says;
-then the same folder again, stopped by SIGINT midway and resumed, with identical verdicts,
-no process and no temporary folder left behind.
+instructor would, through the command line with --jobs 2, stopped by SIGINT midway and resumed:
+every verdict as the table says, no process and no temporary folder left behind, neither after
+the interrupt nor at the end; then the same folder again, which retries only what was not graded.
+
+The class is graded once for all these tests (each kernel is a student's notebook run for real:
+the batch that is stopped and resumed is the one whose verdicts are checked). The resume runs
+with --jobs 1, so that one runner runs the rest of the class (over 40 kernels) kernel after
+kernel, whose open files are checked.
 
 The batch runs in a subprocess whose TMPDIR is a folder of this test's own, so every kernel
 folder it makes, and every process it starts (their environment names that folder), can be
@@ -24,6 +29,8 @@ pytestmark = pytest.mark.skipif(os.geteuid() != 0, reason="the full sandbox (own
 
 @pytest.fixture(scope="module")
 def klass(tmp_path_factory, two_link_key):
+    """The class graded: ``grade --jobs 2`` stopped by SIGINT once 12 results are written (what
+    it said and left behind then is kept under ``interrupted``), then resumed with ``--jobs 1``."""
     work = tmp_path_factory.mktemp("class")
     key = two_link_key
     subs = work / "submissions"
@@ -31,16 +38,58 @@ def klass(tmp_path_factory, two_link_key):
     tmp = work / "tmp"
     tmp.mkdir()
     env = {**os.environ, "TMPDIR": str(tmp)}
-    first = grade(key, subs, work / "out", env)
-    return {"work": work, "key": key, "subs": subs, "expected": expected, "tmp": tmp, "env": env, "first": first}
+    out = work / "out"
+    interrupted = interrupt(key, subs, out, env, tmp)
+    resumed = grade(key, subs, out, env, jobs=1)
+    return {
+        "work": work,
+        "key": key,
+        "subs": subs,
+        "expected": expected,
+        "tmp": tmp,
+        "env": env,
+        "interrupted": interrupted,
+        "resumed": resumed,
+    }
 
 
-def command(key, subs, out):
-    return [sys.executable, "-m", "dynlib.grading.cli", "grade", key, str(subs), "--out", str(out), "--jobs", "2"]
+def interrupt(key, subs, out, env, tmp):
+    """Start the batch, send SIGINT to its process group (what Ctrl-C in the terminal does) once
+    12 results are written; return what it said and what was left once it ended."""
+    batch = subprocess.Popen(
+        command(key, subs, out),
+        env=env,
+        cwd="/",
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
+    results = out / "submissions"
+    deadline = time.monotonic() + 600
+    while not (results.is_dir() and len(os.listdir(results)) >= 12) and time.monotonic() < deadline:
+        assert batch.poll() is None, batch.communicate()
+        time.sleep(0.2)
+    os.killpg(batch.pid, signal.SIGINT)
+    stdout, stderr = batch.communicate(timeout=120)
+    return {
+        "returncode": batch.returncode,
+        "stdout": stdout,
+        "stderr": stderr,
+        "no_leftovers": no_leftovers(tmp),
+        "leftovers": leftovers(tmp),
+        "tmp": os.listdir(tmp),
+        "states": [n for n in os.listdir(out / ".work") if n.endswith(".state.json")],
+        "partial": verdicts(out),
+    }
 
 
-def grade(key, subs, out, env):
-    done = subprocess.run(command(key, subs, out), env=env, cwd="/", capture_output=True, text=True, timeout=900)
+def command(key, subs, out, jobs=2):
+    return [sys.executable, "-m", "dynlib.grading.cli", "grade", key, str(subs), "--out", str(out), "--jobs", str(jobs)]
+
+
+def grade(key, subs, out, env, jobs=2):
+    done = subprocess.run(command(key, subs, out, jobs), env=env, cwd="/", capture_output=True, text=True, timeout=900)
     assert done.returncode == 0, done.stderr[-2000:]
     return done.stdout
 
@@ -86,7 +135,7 @@ def test_every_verdict_is_the_expected_one(klass):
     wrong = {s: (got.get(s), e) for s, e in klass["expected"].items() if got.get(s) != e}
     assert not wrong, wrong
     assert set(got) == set(klass["expected"])  # the checkpoint copies were not graded as students
-    assert f"{len(klass['expected'])} submissions to grade" in klass["first"]
+    assert f"{len(klass['expected'])} submissions to grade" in klass["interrupted"]["stdout"]
 
 
 def test_feedback_names_the_duplicates_and_the_failed_cell(klass):
@@ -107,7 +156,7 @@ def test_a_runner_keeps_the_same_open_files_kernel_after_kernel(klass):
         if runner:
             by_runner.setdefault(runner["pid"], []).append((runner["job"], runner["open_files"]))
     longest = max(by_runner.values(), key=len)
-    assert len(longest) >= 25  # one runner ran (about) half the class, kernel after kernel
+    assert len(longest) >= 25  # the resume's one runner ran the rest of the class, kernel after kernel
     counts = [n for _, n in sorted(longest)]
     assert max(counts[1:]) - min(counts[1:]) <= 2, counts  # no descriptor leaks from kernel to kernel
 
@@ -125,32 +174,17 @@ def test_a_rerun_retries_only_what_was_not_graded(klass):
 
 
 def test_sigint_midway_then_resume_gives_the_same_verdicts(klass):
-    out = klass["work"] / "out-interrupted"
-    batch = subprocess.Popen(
-        command(klass["key"], klass["subs"], out),
-        env=klass["env"],
-        cwd="/",
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        start_new_session=True,
-    )
-    results = out / "submissions"
-    deadline = time.monotonic() + 600
-    while not (results.is_dir() and len(os.listdir(results)) >= 12) and time.monotonic() < deadline:
-        assert batch.poll() is None, batch.communicate()
-        time.sleep(0.2)
-    os.killpg(batch.pid, signal.SIGINT)  # what Ctrl-C in the terminal does: the foreground group
-    _, err = batch.communicate(timeout=120)
-    assert batch.returncode == 130, err[-2000:]
-    assert "run the same command again to resume" in err
-    assert no_leftovers(klass["tmp"]), leftovers(klass["tmp"])
-    assert os.listdir(klass["tmp"]) == []
-    assert not [n for n in os.listdir(out / ".work") if n.endswith(".state.json")]
-    partial = len(os.listdir(results))
-    assert 12 <= partial < len(klass["expected"])
-    grade(klass["key"], klass["subs"], out, klass["env"])
-    assert verdicts(out) == verdicts(klass["work"] / "out") == klass["expected"]
+    stopped = klass["interrupted"]
+    assert stopped["returncode"] == 130, stopped["stderr"][-2000:]
+    assert "run the same command again to resume" in stopped["stderr"]
+    assert stopped["no_leftovers"], stopped["leftovers"]
+    assert stopped["tmp"] == []
+    assert not stopped["states"]
+    assert 12 <= len(stopped["partial"]) < len(klass["expected"])
+    kept = sum(1 for _, status in stopped["partial"].values() if status == "graded")
+    said = f"{len(klass['expected']) - kept} submissions to grade (1 at a time)"
+    assert said in klass["resumed"] and f"{kept} kept from earlier runs" in klass["resumed"], klass["resumed"][:500]
+    assert verdicts(klass["work"] / "out") == klass["expected"]
     assert no_leftovers(klass["tmp"]) and os.listdir(klass["tmp"]) == []
 
 
