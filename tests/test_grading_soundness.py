@@ -180,7 +180,9 @@ def test_random_wrong_answers_never_get_full_marks():
             wrong = reference + sp.sin(rng.choice([10**4, 2 * 10**4, 10**5]) * sp.pi * x) / rng.randint(1, 9)
         else:  # an exponent changed
             wrong = reference.subs(x, x ** sp.Rational(rng.randint(11, 13), 12))
-        if sp.simplify(wrong - reference) == 0:
+        # an exponent drawn as 12/12 gives the reference itself; expand finds that (simplify took
+        # 5 of this test's 8 CPU s), and an equal answer it missed would fail the assertion, not pass
+        if sp.expand(wrong - reference) == 0:
             continue
         verdict = grade(qq, reference, wrong, student=f"s{trial}")
         assert verdict["points"] < 2, (wrong, verdict)
