@@ -10,12 +10,13 @@ the physics of each exercise; many more are generated at random and must all fai
 """
 
 import random
+import time
 
 import numpy as np
 import pytest
 import sympy as sp
 
-from dynlib.grading import sampling
+from dynlib.grading import judge_symbolic, sampling
 from dynlib.grading.batch import Batch
 from dynlib.grading.build import probe_pool
 from dynlib.grading.case import Case, sample_points
@@ -142,12 +143,18 @@ def test_an_unprovable_answer_under_scrutiny_needs_review_not_marks():
     assert "Abs" in verdict["feedback"][0] and "instructor" in verdict["feedback"][0]
 
 
-def test_under_scrutiny_a_symbolic_stage_out_of_time_needs_review():
-    answer = M * sp.Abs(sp.Symbol("R")) ** 2 / 2  # proved when there is time
-    out_of_time = grade(question(DISC[1]), DISC[0], answer, confirm_seconds=0.001)
+def test_under_scrutiny_a_symbolic_stage_out_of_time_needs_review(monkeypatch):
+    answer = M * sp.Abs(sp.Symbol("R")) ** 2 / 2
+    assert grade(question(DISC[1]), DISC[0], answer)["status"] == "correct"  # proved when there is time
+    # The symbolic stage made to outlast its 0.2 s (the judge's fork inherits the patch). A budget
+    # of 1 ms alone was a race: a judging process that read the first verdict late, on a loaded
+    # machine, found the proof already sent.
+    real = judge_symbolic.confirm
+    monkeypatch.setattr(judge_symbolic, "confirm", lambda *args: time.sleep(60) or real(*args))
+    out_of_time = grade(question(DISC[1]), DISC[0], answer, confirm_seconds=0.2)
     assert out_of_time["status"] == "needs review" and out_of_time["points"] == 0
     # an ordinary answer keeps the marks its numeric evidence over the whole domain earned
-    plain = grade(question(DISC[1]), DISC[0], M * R * R / 2, confirm_seconds=0.001)
+    plain = grade(question(DISC[1]), DISC[0], M * R * R / 2, confirm_seconds=0.2)
     assert plain["points"] == 2
 
 
