@@ -140,11 +140,13 @@ def alt_counts(alt):
     return {float(p): int(c) for p, c in re.findall(r"(\d+(?:\.\d+)?) (?:points|分)[:：] ?(\d+)", alt)}
 
 
-@pytest.fixture
-def english(tmp_path):
+@pytest.fixture(scope="module")
+def english(tmp_path_factory):
+    """The report of ``class_results()``, made once for the tests that read it."""
+    folder = tmp_path_factory.mktemp("english")
     results, expected = class_results()
-    write_results(tmp_path, results)
-    return report(tmp_path), expected, tmp_path
+    write_results(folder, results)
+    return report(folder), expected, folder
 
 
 def test_the_page_is_one_offline_file_in_english(english):
