@@ -6,11 +6,13 @@ must show typeset math, load every image, reach no other host than the local ser
 console error, fit its display equations into the text column at a laptop's and a phone's
 width, and pass axe-core's WCAG 2.2 AA rules at both widths (its colour rules in the dark theme
 too), with its animations usable by keyboard and its scrolling equations reachable by Tab; each must
-declare its language and link to its twin in the other edition. Screenshots are saved under
-``_build/screenshots/<viewport>/`` for a person to look at. The instructor edition's pages are
-opened too.
+declare its language and link to its twin in the other edition. With ``BOOK_SCREENSHOTS=1`` in
+the environment, full-page screenshots are saved under ``_build/screenshots/<viewport>/`` for a
+person to look at (no test reads them; off by default). The instructor edition's pages are opened
+too.
 """
 
+import os
 import posixpath
 import re
 import shutil
@@ -59,9 +61,17 @@ def _needs_chromium():
         pytest.skip("Chromium is not installed")
 
 
+# Full-page screenshots at both widths are for a person to look at: no test reads them, and they cost
+# about an eighth of the check's CPU. Saved only when asked for: `BOOK_SCREENSHOTS=1 make test-browser`
+# (or `python tools/browser_check.py _build/html --screenshots _build/screenshots`).
+SCREENSHOTS = ROOT / "_build" / "screenshots" if os.environ.get("BOOK_SCREENSHOTS") == "1" else None
+
+
 def _emptied(screenshots):
     """``screenshots`` with its viewports' folders removed, so that a person looks at this run's
-    pages only (not at a page since renamed, or an older run's PNG files)."""
+    pages only (not at a page since renamed, or an older run's PNG files); None stays None."""
+    if screenshots is None:
+        return None
     for viewport, *_ in browser_check.VIEWPORTS:
         shutil.rmtree(screenshots / viewport, ignore_errors=True)
     return screenshots
@@ -138,6 +148,13 @@ MADE_PAGES = {
         '<button aria-label="Search">Search Ctrl+K</button>'
     ),
     "dark.html": _page(f"{DARK_SWITCH}<p>Readable in light mode only.</p>"),
+    # Defects of the phone's width only, as the theme's header has its controls: a button shown only
+    # there, with no name, and a button whose only text the phone's layout hides.
+    "phone_only.html": _page(
+        "<style>@media (min-width: 600px) { .phone-only { display: none; } }"
+        " @media (max-width: 599px) { .laptop-only { display: none; } }</style>"
+        '<button class="phone-only"></button><button><span class="laptop-only">Contents</span></button>'
+    ),
     # MathJax with its hidden MathML for screen readers turned off.
     "silent.html": _with_mathjax(
         '<p><span class="math">\\(E = m c^2\\)</span></p>',
@@ -170,7 +187,7 @@ def reports():
         pytest.fail("the book is not built: run `make book` first")
     if browser_check.find_chromium() is None:
         pytest.skip("Chromium is not installed and could not be (Debian package 'chromium'); pages not checked")
-    found = browser_check.check_book(HTML, screenshots=_emptied(ROOT / "_build" / "screenshots"), pages=PAGES)
+    found = browser_check.check_book(HTML, screenshots=_emptied(SCREENSHOTS), pages=PAGES)
     return {report.page: report for report in found}
 
 
@@ -194,7 +211,7 @@ def solution_reports():
         pytest.fail("the instructor edition is not built: run `make book-instructor` first")
     _needs_chromium()
     found = browser_check.check_book(
-        INSTRUCTOR, screenshots=_emptied(ROOT / "_build" / "screenshots" / "instructor"), pages=SOLUTION_PAGES
+        INSTRUCTOR, screenshots=_emptied(SCREENSHOTS and SCREENSHOTS / "instructor"), pages=SOLUTION_PAGES
     )
     return {report.page: report for report in found}
 
@@ -403,10 +420,22 @@ def test_instructor_chapters_link_to_the_solution_pages():
 
 
 def test_check_reports_accessibility_violations_with_rule_and_element(made):
+    """Each violation once, with its rule and element: the phone's pass judges again only what its
+    width changed (browser_check.WIDTH_RULES, CHANGED_AT_PHONE), and these elements it does not."""
     problems = "\n".join(made["unlabelled.html"].problems)
     for rule, element in [("image-alt", "img"), ("label", "input"), ("label-content-name-mismatch", "button")]:
         assert re.search(rf"accessibility, desktop width, light mode: {rule} \(.*\) at {element}\b", problems), problems
-        assert re.search(rf"accessibility, phone width, light mode: {rule} \(", problems), problems
+        assert not re.search(rf"accessibility, phone width, light mode: {rule} \(", problems), problems
+
+
+def test_check_catches_a_defect_the_phones_width_brings(made):
+    """A button the phone's width shows with no name, and one whose text the phone's layout hides:
+    reported at the phone's width, not at the laptop's."""
+    problems = made["phone_only.html"].problems
+    named = [p for p in problems if "button-name" in p]
+    assert len(named) == 1 and named[0].startswith("accessibility, phone width, light mode: button-name"), problems
+    assert named[0].count("; ") == 1, problems  # both buttons, no more
+    assert not [p for p in problems if "desktop width" in p], problems
 
 
 def test_check_runs_the_rules_in_dark_mode_too(made):
