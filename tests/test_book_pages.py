@@ -515,3 +515,28 @@ def test_the_books_animations_are_described_in_the_editions_language(edition, wo
     _needs_chromium()
     found = _player_texts(url=(HTML / edition / "chapters" / "3_2_2_pendulum.html").as_uri())
     assert words in found["alt"], found["alt"]
+
+
+def test_axe_gives_the_formulas_glyphs_no_colour_verdict(tmp_path):
+    """Why the colour rules leave out the typeset glyphs (browser_check.GLYPHS): axe-core judges the
+    pale words beside a formula but none of the formula's glyphs, though they are just as pale. If a
+    new axe-core judged them, this fails: then the glyphs belong in the colour rules again."""
+    _needs_chromium()
+    (tmp_path / "_static").mkdir()
+    (tmp_path / "_static" / "mathjax").symlink_to(HTML / "_static" / "mathjax")
+    (tmp_path / "pale.html").write_text(
+        _with_mathjax('<p style="color: #ddd">Pale words and <span class="math">\\(E = m c^2 + \\dot q\\)</span></p>')
+    )
+    with browser_check.offline_context() as context:
+        page = context.new_page()
+        page.goto((tmp_path / "pale.html").as_uri(), wait_until="load")
+        assert page.evaluate(browser_check.WAIT_FOR_MATHJAX) == "typeset"
+        page.add_script_tag(path=str(browser_check.AXE))
+        judged = page.evaluate(
+            """async () => {
+                const results = await axe.run(document, {runOnly: {type: 'rule', values: ['color-contrast']}});
+                return ['violations', 'passes'].flatMap(kind => results[kind].flatMap(rule => rule.nodes))
+                    .map(node => document.querySelector(node.target[0]).closest('mjx-math') ? 'glyph' : 'text');
+            }"""
+        )
+    assert judged == ["text"], judged
