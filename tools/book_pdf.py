@@ -39,7 +39,7 @@ from pypdf import PdfReader, PdfWriter
 from pypdf.generic import ArrayObject, FloatObject, NameObject, NullObject, TextStringObject
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from browser_check import CHROMIUM_ARGS, WAIT_FOR_MATHJAX, find_chromium, offline_page  # noqa: E402
+from browser_check import CHROMIUM_ARGS, WAIT_FOR_MATHJAX, find_chromium  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 PRINT_CSS = ROOT / "book" / "_static" / "print.css"
@@ -59,6 +59,9 @@ MARGIN_MM = {"top": 14, "bottom": 18, "left": 16, "right": 16}
 COLUMN_PX = round((210 - MARGIN_MM["left"] - MARGIN_MM["right"]) / 25.4 * 96)
 PAGES_AT_ONCE = 2
 TIMEOUT_MS = 180_000
+# The book must print offline: Chromium sends every request but those to the loopback address
+# (the local server, which Chromium never proxies) to a proxy on a port where nothing listens.
+OFFLINE_ARGS = ["--proxy-server=http://127.0.0.1:9"]
 
 # Scale down each display equation whose typeset content is wider than its container, and each
 # table that reaches past the article's edge, then report the equations still wider (cut at the margin):
@@ -218,10 +221,9 @@ def _linked_fragments(edition_root):
     return found
 
 
-async def _print_page(browser, base_url, edition, printed, fragments):
-    page = await offline_page(browser, base_url, COLUMN_PX, 1000, printed.problems, TIMEOUT_MS)
-    page.on("pageerror", lambda error: printed.problems.append(f"page error: {error}"))
-    await page.emulate_media(media="print")
+async def _print_page(page, base_url, edition, printed, fragments):
+    """Load one page of the book into ``page`` (a tab of :func:`_print_edition`), fit it to the
+    printed column and print it into ``printed.pdf``."""
     await page.goto(f"{base_url}/{EDITIONS[edition][1]}{printed.docname}.html", wait_until="load")
     restyled = not await page.evaluate(LINKS_PRINT_CSS)
     if restyled:
@@ -255,23 +257,46 @@ async def _print_page(browser, base_url, edition, printed, fragments):
         outline=True,
         tagged=True,
     )
-    await page.context.close()
 
 
 async def _print_edition(base_url, edition, pages, fragments):
-    """Print every page (a few at once), then the contents and the sheets' numbers; return the
-    latter's PDF (see :func:`extras_html`)."""
+    """Print every page, then the contents and the sheets' numbers; return the latter's PDF
+    (see :func:`extras_html`).
+
+    The pages are printed in :data:`PAGES_AT_ONCE` tabs of one browser context, each tab loading
+    one page after another: the pages share the context's cache and each tab's renderer, so the
+    theme's scripts and MathJax are fetched and compiled once, not once a page (a new context a
+    page took twice the CPU). Nothing is intercepted (Playwright's routing turns Chromium's cache
+    off): Chromium reaches no host but the local server (:data:`OFFLINE_ARGS`), and every
+    request a page makes to another host is a problem of that page.
+    """
     from playwright.async_api import async_playwright
 
     async with async_playwright() as playwright:
-        browser = await playwright.chromium.launch(executable_path=find_chromium(), args=CHROMIUM_ARGS)
-        at_once = asyncio.Semaphore(PAGES_AT_ONCE)
+        browser = await playwright.chromium.launch(
+            executable_path=find_chromium(), args=[*CHROMIUM_ARGS, *OFFLINE_ARGS]
+        )
+        context = await browser.new_context(viewport={"width": COLUMN_PX, "height": 1000})
+        context.set_default_timeout(TIMEOUT_MS)
+        waiting = list(pages)
 
-        async def one(printed):
-            async with at_once:
-                await _print_page(browser, base_url, edition, printed, fragments.get(printed.docname, set()))
+        async def tab():
+            page = await context.new_page()
+            printing = Printed("", None)
 
-        await asyncio.gather(*(one(printed) for printed in pages))
+            def offline(request):
+                if not request.url.startswith((base_url, "data:")):
+                    printing.problems.append(f"tried to reach the network: {request.url}")
+
+            page.on("request", offline)
+            page.on("pageerror", lambda error: printing.problems.append(f"page error: {error}"))
+            await page.emulate_media(media="print")
+            while waiting:
+                printing = waiting.pop(0)
+                await _print_page(page, base_url, edition, printing, fragments.get(printing.docname, set()))
+            await page.close()
+
+        await asyncio.gather(*(tab() for _ in range(PAGES_AT_ONCE)))
         page = await browser.new_page()
         await page.set_content(extras_html(pages, edition))
         extras = await page.pdf(format="A4", prefer_css_page_size=True, print_background=False)
