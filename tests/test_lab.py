@@ -84,7 +84,7 @@ def save(page):
 def untrusted_view_shows_what_is_stored(page, path):
     pictures, animations, widgets = stored_outputs(ROOT / path)
     # A widget's output shows its stored still picture until the notebook runs.
-    page.wait_for_function(f"() => ({LOADED_PICTURES})() >= {pictures}", timeout=60_000)
+    page.wait_for_function(f"() => ({LOADED_PICTURES})() >= {pictures}", timeout=60_000, polling=lab_session.POLL_MS)
     assert page.locator('img[id^="_anim_img"]').count() == 0, "a script ran in an untrusted notebook"
     gifs = gif_animations(page)
     assert len(gifs) == animations

@@ -40,6 +40,7 @@ from pypdf.generic import ArrayObject, FloatObject, NameObject, NullObject, Text
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from browser_check import CHROMIUM_ARGS, WAIT_FOR_MATHJAX, find_chromium  # noqa: E402
+from offline_chromium import OFFLINE_ARGS  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 PRINT_CSS = ROOT / "book" / "_static" / "print.css"
@@ -59,9 +60,6 @@ MARGIN_MM = {"top": 14, "bottom": 18, "left": 16, "right": 16}
 COLUMN_PX = round((210 - MARGIN_MM["left"] - MARGIN_MM["right"]) / 25.4 * 96)
 PAGES_AT_ONCE = 2
 TIMEOUT_MS = 180_000
-# The book must print offline: Chromium sends every request but those to the loopback address
-# (the local server, which Chromium never proxies) to a proxy on a port where nothing listens.
-OFFLINE_ARGS = ["--proxy-server=http://127.0.0.1:9"]
 
 # Scale down each display equation whose typeset content is wider than its container, and each
 # table that reaches past the article's edge, then report the equations still wider (cut at the margin):

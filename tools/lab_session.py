@@ -29,8 +29,12 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from browser_check import CHROMIUM_ARGS, find_chromium  # noqa: E402
+from offline_chromium import OFFLINE_ARGS  # noqa: E402
 
 PORTS = range(8890, 8900)
+# How often a long wait looks at the page again. Playwright's default looks at every animation
+# frame (60 a second), which kept the renderer busy for the minutes a Run All takes.
+POLL_MS = 200
 # The JavaScript of a rendered notebook: how many code cells are still queued or running.
 CELLS_BUSY = """() => Array.from(document.querySelectorAll('.jp-CodeCell .jp-InputPrompt'))
     .filter(prompt => prompt.textContent.includes('*')).length"""
@@ -138,15 +142,14 @@ def _stop(process):
 
 @contextlib.contextmanager
 def lab_browser(lab, viewport=(1400, 1000)):
-    """A Chromium context that may reach ``lab`` and nothing else."""
+    """A Chromium context that may reach ``lab`` (on the loopback address) and nothing else
+    (``tools/offline_chromium.py``; not Playwright's routing, which would turn the cache off and
+    have each notebook's page fetch and compile JupyterLab's scripts again)."""
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as playwright:
-        browser = playwright.chromium.launch(executable_path=find_chromium(), args=CHROMIUM_ARGS)
+        browser = playwright.chromium.launch(executable_path=find_chromium(), args=[*CHROMIUM_ARGS, *OFFLINE_ARGS])
         context = browser.new_context(viewport={"width": viewport[0], "height": viewport[1]})
-        context.route(
-            "**/*", lambda route: route.continue_() if route.request.url.startswith(lab.url) else route.abort()
-        )
         try:
             yield context
         finally:
@@ -178,6 +181,7 @@ def wait_for_idle_kernel(page, timeout=90_000):
     page.wait_for_function(
         "() => /\\| Idle/.test(document.querySelector('.jp-StatusBar-Widget, #jp-main-statusbar').textContent)",
         timeout=timeout,
+        polling=POLL_MS,
     )
 
 
@@ -187,7 +191,9 @@ def run_all(page, timeout=900_000):
     page.locator(".lm-Menu-itemLabel", has_text="Run All Cells").first.click()
     page.wait_for_timeout(500)
     page.wait_for_function(
-        f"() => ({CELLS_BUSY})() === 0 && (({CELLS_NOT_RUN})() === 0 || ({STDERR})().length > 0)", timeout=timeout
+        f"() => ({CELLS_BUSY})() === 0 && (({CELLS_NOT_RUN})() === 0 || ({STDERR})().length > 0)",
+        timeout=timeout,
+        polling=POLL_MS,
     )
 
 

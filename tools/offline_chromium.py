@@ -1,0 +1,18 @@
+"""Chromium that reaches no host but this machine's loopback address, without Playwright's routing.
+
+    browser = playwright.chromium.launch(executable_path=find_chromium(), args=[*CHROMIUM_ARGS, *OFFLINE_ARGS])
+
+Chromium never sends a request for a loopback address (``127.0.0.1``, the local server of the
+built book or of JupyterLab) through a proxy; every other request, a host name or an address, goes to
+the proxy :data:`OFFLINE_ARGS` names, where nothing listens, and fails. Playwright's
+``route("**/*", ...)`` refused them as well, but it intercepts every request of the page and turns
+Chromium's cache off, so each page fetched and compiled the same scripts (MathJax, JupyterLab's
+bundles) again: printing the book took twice the CPU. Whoever must report a request to another
+host watches ``page.on("request")`` (``tools/book_pdf.py``).
+
+>>> OFFLINE_ARGS
+['--proxy-server=http://127.0.0.1:9']
+"""
+
+# Port 9 (discard) on the loopback address: nothing listens there, so the proxy refuses at once.
+OFFLINE_ARGS = ["--proxy-server=http://127.0.0.1:9"]
