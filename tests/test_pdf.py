@@ -8,6 +8,7 @@ to pictures with poppler's ``pdftoppm`` and looked at: the contents, a figure, a
 still frame. Every font is embedded.
 """
 
+import functools
 import re
 import shutil
 import subprocess
@@ -74,7 +75,9 @@ class _Article(HTMLParser):
             self._heading[-1] += data
 
 
+@functools.cache
 def _article(edition, docname):
+    """The built page's headings and pictures, parsed once for every test that reads them."""
     parser = _Article()
     parser.feed((HTML / book_pdf.EDITIONS[edition][1] / f"{docname}.html").read_text(encoding="utf-8"))
     return parser
@@ -92,9 +95,10 @@ def _needs(tool):
         pytest.skip(f"{tool} is not installed (Debian package poppler-utils: `make poppler`)")
 
 
+@functools.cache
 def _text(path):
     """The PDF's text in the order it is drawn (``-raw``: a bilingual heading stays one line),
-    one sheet after another, separated by form feeds."""
+    one sheet after another, separated by form feeds; extracted once a file."""
     _needs("pdftotext")
     return subprocess.run(["pdftotext", "-raw", str(path), "-"], capture_output=True, text=True, check=True).stdout
 
