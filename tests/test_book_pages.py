@@ -420,12 +420,10 @@ def test_instructor_chapters_link_to_the_solution_pages():
 
 
 def test_check_reports_accessibility_violations_with_rule_and_element(made):
-    """Each violation once, with its rule and element: the phone's pass judges again only what its
-    width changed (browser_check.WIDTH_RULES, CHANGED_AT_PHONE), and these elements it does not."""
     problems = "\n".join(made["unlabelled.html"].problems)
     for rule, element in [("image-alt", "img"), ("label", "input"), ("label-content-name-mismatch", "button")]:
         assert re.search(rf"accessibility, desktop width, light mode: {rule} \(.*\) at {element}\b", problems), problems
-        assert not re.search(rf"accessibility, phone width, light mode: {rule} \(", problems), problems
+        assert re.search(rf"accessibility, phone width, light mode: {rule} \(", problems), problems
 
 
 def test_check_catches_a_defect_the_phones_width_brings(made):
@@ -518,9 +516,9 @@ def test_the_books_animations_are_described_in_the_editions_language(edition, wo
 
 
 def test_axe_gives_the_formulas_glyphs_no_colour_verdict(tmp_path):
-    """Why the colour rules leave out the typeset glyphs (browser_check.GLYPHS): axe-core judges the
-    pale words beside a formula but none of the formula's glyphs, though they are just as pale. If a
-    new axe-core judged them, this fails: then the glyphs belong in the colour rules again."""
+    """Why the dark mode's colour rules leave out the typeset glyphs (browser_check.DARK_MODE_SKIPS):
+    axe-core judges the pale words beside a formula but none of the formula's glyphs, though they are
+    just as pale. If a new axe-core judged them, this fails: then the glyphs belong in those rules."""
     _needs_chromium()
     (tmp_path / "_static").mkdir()
     (tmp_path / "_static" / "mathjax").symlink_to(HTML / "_static" / "mathjax")

@@ -14,13 +14,12 @@ Enter, Space and the arrow keys), that MathJax's speech engine stays off while i
 for screen readers stays on, and that the console shows no error. At both widths it measures
 every display equation: none may be wider than the text column, except, on the phone, a matrix
 that scrolls inside its own box with a visible cue, and that box must be reachable by Tab and
-scroll with the arrow keys. At the laptop's width it runs axe-core's WCAG 2.2 AA rules (:data:`AXE_TAGS`)
-in the theme's light mode and their colour rules (:data:`COLOUR_RULES`) in its dark mode; at the
-phone's, what the width can change (:data:`WIDTH_RULES` on the page, every rule on the elements
-rendered differently: :data:`CHANGED_AT_PHONE`); it reports each violation with its rule and the
-elements it was found on. With ``--screenshots`` it saves a full-page screenshot at each width
-(light mode) for a person to look at. A few pages are checked at once (:data:`PAGES_AT_ONCE`).
-The test suite calls :func:`check_book`.
+scroll with the arrow keys. At both widths it runs axe-core's WCAG 2.2 AA rules (:data:`AXE_TAGS`)
+in the theme's light mode, and at the laptop's their colour rules (:data:`COLOUR_RULES`) in its
+dark mode, and reports each violation with its rule and the elements it was found on. With ``--screenshots``
+it saves a full-page screenshot at each width (light mode) for a person to look at (the tests save them
+only when ``BOOK_SCREENSHOTS=1``: nothing reads them). A few pages are checked at once
+(:data:`PAGES_AT_ONCE`). The test suite calls :func:`check_book`.
 """
 
 import argparse
@@ -47,15 +46,10 @@ AXE = Path(__file__).resolve().parents[1] / "node_modules" / "axe-core" / "axe.m
 AXE_TAGS = ["wcag2a", "wcag2aa", "wcag21a", "wcag21aa", "wcag22aa"]
 # Each violation is reported with the first few elements it was found on, and how many more.
 AXE_NODES_LISTED = 3
-RUN_AXE = """([type, values, skip, off, changed]) => {
-    // ``changed``: only the elements CHANGED_AT_PHONE kept (none: nothing to judge).
-    if (changed && !window.__changedAtPhone.length) return [];
-    return axe.run({include: changed ? window.__changedAtPhone : [document], exclude: skip.map(selector => [selector])},
-            {runOnly: {type, values}, rules: Object.fromEntries(off.map(id => [id, {enabled: false}])),
-             resultTypes: ['violations']})
-        .then(results => results.violations.map(rule => ({
-            id: rule.id, help: rule.help, nodes: rule.nodes.map(node => node.target.join(' '))})));
-}"""
+RUN_AXE = """([type, values, skip]) => axe.run({include: [document], exclude: skip.map(selector => [selector])},
+        {runOnly: {type, values}, resultTypes: ['violations']})
+    .then(results => results.violations.map(rule => ({
+        id: rule.id, help: rule.help, nodes: rule.nodes.map(node => node.target.join(' '))})))"""
 # The theme's own switch (pydata-sphinx-theme: light, dark, system), pressed until the page is in
 # ``mode``; false when the page has no switch or it never reaches that mode.
 SET_THEME = """async mode => {
@@ -72,84 +66,15 @@ SET_THEME = """async mode => {
 }"""
 THEMES = ("light", "dark")
 # The rules whose verdict a colour mode can change; the others (names, roles, structure, sizes) are
-# the same in both modes, so the dark mode runs only these, at the laptop's width.
+# the same in both modes, so the dark mode runs only these, at the laptop's width (the colours do
+# not change with the width), and without the typeset formulas' glyphs, which take the colour of
+# their text (the book sets no colour in its math) and are two thirds of a long page's elements.
 COLOUR_RULES = ["color-contrast", "link-in-text-block"]
-# The typeset formulas' glyphs (aria-hidden, with the hidden MathML beside them that screen readers
-# read) are two thirds of a long page's elements, and axe-core's colour rules give no verdict on them:
-# on 3.1.1 and 3.3.1 (axe 4.14.1) color-contrast found only the non-BMP letters (U+1D444 ...)
-# applicable, each "incomplete" (nonBmp), none passed or failed, and none failed with the formulas
-# coloured #ddd on white. So the colour rules, in both modes, leave them out (the half of
-# color-contrast's time they took bought nothing); every other rule sees them (aria-hidden-focus
-# judges each formula's glyphs).
-GLYPHS = ["mjx-container > mjx-math"]
-# At the phone's width axe-core runs again only what the width can change (the DOM is the same: one
-# page, resized). On the whole page, the rules that measure the layout: target-size (sizes and gaps
-# of targets) and scrollable-region-focusable (what overflows). Every rule, on the elements whose
-# rendering differs from the laptop's (CHANGED_AT_PHONE): shown or hidden, colours, font, overflow,
-# position, attributes or text; axe judges only what is rendered, and a name, a list or a table is
-# computed from what it holds, so the closest such ancestor of a changed element is judged with it.
-WIDTH_RULES = ["target-size", "scrollable-region-focusable"]
-# How an element is rendered, as far as axe-core's rules can tell: rendered or not, its attributes
-# (but the check's own mark), its own text, and the computed styles the rules read. Inside a
-# formula only its box counts (typeset again at the phone's width: the same TeX, new glyph elements).
-_RENDERING = """const STYLES = ['display', 'visibility', 'color', 'backgroundColor', 'backgroundImage',
-        'fontSize', 'fontWeight', 'opacity', 'textDecorationLine', 'overflowX', 'overflowY', 'position'];
-    const rendering = element => {
-        const style = getComputedStyle(element);
-        return [element.getClientRects().length > 0,
-            element.getAttributeNames().filter(name => name !== 'data-check-scroll')
-                .map(name => `${name}=${element.getAttribute(name)}`).join(' '),
-            Array.from(element.childNodes).filter(node => node.nodeType === Node.TEXT_NODE)
-                .map(node => node.nodeValue).join(''),
-            ...STYLES.map(name => style[name])].join('|');
-    };
-    const elements = () => Array.from(document.body.querySelectorAll('*'))
-        .filter(element => element.tagName === 'MJX-CONTAINER' || !element.closest('mjx-container'));
-    const formulas = () => Array.from(document.querySelectorAll('mjx-container'));"""
-REMEMBER_LAPTOP = (
-    "() => {"
-    + _RENDERING
-    + """
-    window.__atLaptop = new Map(elements().filter(e => e.tagName !== 'MJX-CONTAINER')
-        .map(element => [element, {rendering: rendering(element), parent: element.parentElement}]));
-    window.__formulasAtLaptop = formulas().map(rendering);
-}"""
-)
-# The elements whose verdict depends on what they hold: a name computed from content (links, buttons,
-# labels, headings, the roles named from content), a list's items, a table's cells, focus inside
-# aria-hidden. (A landmark's verdict does not: it is named by its attributes.)
-_NAMED_FROM_CONTENT = "button link menuitem tab option checkbox radio switch treeitem heading tooltip cell row"
-_HOLDING = "list listbox menu tablist tree grid table rowgroup"
-HOLDERS = ", ".join(
-    ["a[href]", "button", "label", "legend", "summary", "select", "h1, h2, h3, h4, h5, h6", "ul, ol, dl, table"]
-    + ["iframe", "[aria-hidden]"]
-    + [f"[role={role}]" for role in (_NAMED_FROM_CONTENT + " " + _HOLDING).split()]
-)
-CHANGED_AT_PHONE = (
-    "holders => {"
-    + _RENDERING
-    + """
-    const changed = new Set(), seen = new Set();
-    const add = (element, shown) => {
-        if (shown) changed.add(element);
-        const holder = element.parentElement && element.parentElement.closest(holders);
-        if (holder) changed.add(holder);
-    };
-    for (const element of elements()) {
-        if (element.tagName === 'MJX-CONTAINER') continue;
-        seen.add(element);
-        const before = window.__atLaptop.get(element), now = rendering(element);
-        if (!before || before.rendering !== now) add(element, element.getClientRects().length > 0);
-    }
-    for (const [element, before] of window.__atLaptop)
-        if (!seen.has(element) && before.parent && before.parent.isConnected) add(before.parent, true);
-    formulas().forEach((box, k) => { if (window.__formulasAtLaptop[k] !== rendering(box)) add(box, true); });
-    // Judge each once: an element inside another one kept is judged with it.
-    window.__changedAtPhone = Array.from(changed)
-        .filter(element => !Array.from(changed).some(other => other !== element && other.contains(element)));
-    return window.__changedAtPhone.length;
-}"""
-)
+# Each axe.run builds its own model of the whole page first, whatever it is asked to judge: measured
+# on 3.3.1 (cgroup), the phone's pass cost more CPU split in two runs (the width's rules on the page,
+# every rule on the elements the width changes) than as one run of every rule; and leaving the glyphs
+# out of the light mode's colour rules bought nothing. So each width and mode is one run.
+DARK_MODE_SKIPS = ["mjx-container > mjx-math"]
 # Formulas whose typeset output has no hidden MathML beside it: a screen reader would read nothing.
 WITHOUT_ASSISTIVE_MML = """() => Array.from(document.querySelectorAll('mjx-container'))
     .filter(box => !box.querySelector('mjx-assistive-mml math')).length"""
@@ -510,9 +435,8 @@ async def _tab_through_scroll_boxes(page, viewport, boxes, report):
 
 
 async def _check_accessibility(page, viewport, report):
-    """axe-core's WCAG 2.2 AA rules on the page in the theme's light mode and its colour rules in the
-    dark mode at the laptop's width; at the phone's, what the width changes (:data:`WIDTH_RULES`,
-    :data:`CHANGED_AT_PHONE`). The page is left in light mode."""
+    """axe-core's WCAG 2.2 AA rules on the page as it is in the theme's light mode, and at the
+    laptop's width its colour rules in the dark mode; the page is left in light mode."""
     started = time.monotonic()
     try:
         await _run_axe(page, viewport, report)
@@ -526,20 +450,12 @@ async def _run_axe(page, viewport, report):
         return
     if not await page.evaluate("() => typeof axe !== 'undefined'"):
         await page.add_script_tag(path=str(AXE))
-    if viewport == VIEWPORTS[0][0]:
-        runs = [
-            ("light", ["tag", AXE_TAGS, [], COLOUR_RULES, False]),
-            ("light", ["rule", COLOUR_RULES, GLYPHS, [], False]),
-        ]
-        if await page.locator(".theme-switch-button").count():
-            runs.append(("dark", ["rule", COLOUR_RULES, GLYPHS, [], False]))
-    else:
-        await page.evaluate(CHANGED_AT_PHONE, HOLDERS)
-        runs = [("light", ["rule", WIDTH_RULES, [], [], False]), ("light", ["tag", AXE_TAGS, [], WIDTH_RULES, True])]
-    for theme, rules in runs:
+    switch = await page.locator(".theme-switch-button").count()
+    for theme in THEMES if switch and viewport == VIEWPORTS[0][0] else THEMES[:1]:
         if not await page.evaluate(SET_THEME, theme) and theme != "light":
             report.problems.append(f"the theme's switch does not reach its {theme} mode")
             continue
+        rules = ["tag", AXE_TAGS, []] if theme == "light" else ["rule", COLOUR_RULES, DARK_MODE_SKIPS]
         for rule in await page.evaluate(RUN_AXE, rules):
             nodes, more = rule["nodes"][:AXE_NODES_LISTED], len(rule["nodes"]) - AXE_NODES_LISTED
             where = "; ".join(nodes) + (f"; and {more} more" if more > 0 else "")
@@ -547,9 +463,6 @@ async def _run_axe(page, viewport, report):
                 f"accessibility, {viewport} width, {theme} mode: {rule['id']} ({rule['help']}) at {where}"
             )
     await page.evaluate(SET_THEME, "light")
-    if viewport == VIEWPORTS[0][0]:
-        # The page as the phone's pass will compare it with: in light mode, after the laptop's checks.
-        await page.evaluate(REMEMBER_LAPTOP)
 
 
 def find_chromium():
