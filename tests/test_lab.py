@@ -141,22 +141,15 @@ def test_notebook_works_live_in_jupyterlab(lab, path):
         lab_session.close_notebook(page, server)
 
 
-def test_opening_and_saving_leaves_the_notebook_unchanged(lab):
+def test_opening_and_saving_leaves_the_notebook_unchanged_and_its_link_opens_the_exercises(lab):
+    """Two checks on one page load and one kernel of the chapter (each took a load of its own)."""
     server, context = lab
     path = "chapters/3_2_1_energy_spring_mass.ipynb"
     page = lab_session.open_notebook(context, server, path)
     try:
         page.wait_for_timeout(2000)  # the kernel's info (language_info) arrives after start-up
         save(page)
-    finally:
-        lab_session.close_notebook(page, server)
-    assert (server.root / path).read_bytes() == (ROOT / path).read_bytes()
-
-
-def test_a_chapter_link_opens_its_exercises(lab):
-    server, context = lab
-    page = lab_session.open_notebook(context, server, "chapters/3_2_1_energy_spring_mass.ipynb")
-    try:
+        assert (server.root / path).read_bytes() == (ROOT / path).read_bytes()
         link = page.locator(".jp-RenderedMarkdown a", has_text="The exercises for section 3.2.1").first
         link.scroll_into_view_if_needed()
         link.click()
