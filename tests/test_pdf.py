@@ -273,3 +273,30 @@ def test_the_instructor_editions_front_page_links_pdfs_that_are_there():
         target = (front.parent / link).resolve()
         assert target.is_file(), f"the instructor edition's front page links {link}, which is not there"
         assert target.read_bytes() == (HTML / "pdf" / target.name).read_bytes(), f"{link} is not the book's PDF"
+
+
+def test_a_page_that_reaches_for_the_network_is_reported_and_printed_offline(tmp_path):
+    """The book prints offline (``tools/offline_chromium.py``): a page's request to another host
+    fails and is a problem of that page, which ``make pdf`` fails on."""
+    import asyncio
+
+    from browser_check import find_chromium
+
+    if find_chromium() is None:
+        pytest.skip("Chromium is not installed (Debian package 'chromium'): the offline print not checked")
+    (tmp_path / "book").mkdir()
+    outside = "https://cdn.example.invalid/figure.png"  # .invalid: a name that never resolves
+    (tmp_path / "book" / "page.html").write_text(
+        f'<!DOCTYPE html><html lang="en"><body><article><h1>Page</h1><img src="{outside}" alt="x">'
+        "</article></body></html>",
+        encoding="utf-8",
+    )
+    server = book_pdf._serve(tmp_path)
+    try:
+        printed = book_pdf.Printed("book/page", None)
+        base_url = f"http://127.0.0.1:{server.server_address[1]}"
+        asyncio.run(book_pdf._print_edition(base_url, "en", [printed], {}))
+    finally:
+        server.shutdown()
+    assert printed.problems == [f"tried to reach the network: {outside}"]
+    assert printed.headings == ["Page"] and printed.pdf.startswith(b"%PDF")
