@@ -234,18 +234,16 @@ def test_every_offered_notebook_runs_and_each_chapter_reproduces_its_outputs(env
         copies[kind].append(shutil.copy2(HTML / relative, folder / kind / Path(relative).name))
     assert copies["chapters"] and copies["exercises"]
     (folder / "pytest.ini").write_text("[pytest]\n")  # no configuration from a folder above applies
-    # Chapters: outputs compared with the stored ones. Exercises hold no stored outputs, so
-    # --nbval-lax: every cell must run without an error, and no output is compared.
-    failed = {}
-    for kind, mode in (("chapters", "--nbval"), ("exercises", "--nbval-lax")):
-        result = subprocess.run(
-            [python, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-n", "2", "--dist", "loadfile"]
-            + [mode, "--nbval-current-env", kind],
-            cwd=folder,
-            env=environment["env"],
-            capture_output=True,
-            text=True,
-        )
-        if result.returncode != 0:
-            failed[kind] = (result.stdout + result.stderr)[-6000:]
-    assert failed == {}, "\n\n".join(f"{kind}:\n{text}" for kind, text in failed.items())
+    # One run of nbval for both kinds, its two workers sharing one queue (a run of its own for the
+    # exercises started a third and a fourth worker). Chapters: outputs compared with the stored
+    # ones. Exercises are stored unrun, without outputs: nbval compares no output of a cell stored
+    # unrun (as --nbval-lax would not), so each of their cells must run without an error.
+    result = subprocess.run(
+        [python, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-n", "2", "--dist", "loadfile"]
+        + ["--nbval", "--nbval-current-env", "chapters", "exercises"],
+        cwd=folder,
+        env=environment["env"],
+        capture_output=True,
+        text=True,
+    )
+    assert result.returncode == 0, (result.stdout + result.stderr)[-6000:]
