@@ -155,6 +155,8 @@ MADE_PAGES = {
         " @media (max-width: 599px) { .laptop-only { display: none; } }</style>"
         '<button class="phone-only"></button><button><span class="laptop-only">Contents</span></button>'
     ),
+    # A script from another host: the check runs offline, and says which request tried to leave.
+    "outside.html": _page('<script src="http://example.invalid/answers.js"></script><p>Offline?</p>'),
     # MathJax with its hidden MathML for screen readers turned off.
     "silent.html": _with_mathjax(
         '<p><span class="math">\\(E = m c^2\\)</span></p>',
@@ -434,6 +436,12 @@ def test_check_catches_a_defect_the_phones_width_brings(made):
     assert len(named) == 1 and named[0].startswith("accessibility, phone width, light mode: button-name"), problems
     assert named[0].count("; ") == 1, problems  # both buttons, no more
     assert not [p for p in problems if "desktop width" in p], problems
+
+
+def test_check_reports_a_request_to_another_host(made):
+    problems = made["outside.html"].problems
+    assert "tried to reach the network: http://example.invalid/answers.js" in problems, problems
+    assert not any("tried to reach the network" in p for p in made["fine.html"].problems)
 
 
 def test_check_runs_the_rules_in_dark_mode_too(made):

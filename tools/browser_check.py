@@ -36,6 +36,8 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from offline_chromium import OFFLINE_ARGS
+
 CHROMIUM = "/usr/bin/chromium"
 # axe-core, pinned in package-lock.json and installed by `npm ci`, injected into each page from
 # this file (no request: the page cannot tell it from its own scripts).
@@ -503,32 +505,37 @@ def _landing(relative, html):
     return posixpath.normpath(posixpath.join(posixpath.dirname(relative), found.group(1))) if found else relative
 
 
-async def offline_page(browser, base_url, width, height, problems, timeout_ms=None):
-    """A new page of ``width`` x ``height`` CSS px in a context of its own, whose every request
-    to another host than the local server ``base_url`` is refused and added to ``problems``
-    (the book must work offline). The browser check and ``tools/book_pdf.py`` open pages so."""
+async def _book_context(browser, timeout_ms=None):
+    """A context whose pages open at the laptop's size, in a Chromium started with
+    :data:`OFFLINE_ARGS`: a request to another host than the local server goes to a proxy where
+    nothing listens and fails (:func:`_open` reports it). Unlike Playwright's routing this keeps the
+    context's cache on, so the pages checked one after another in it fetch and compile the theme's
+    scripts and MathJax once (tools/offline_chromium.py)."""
+    _, width, height = VIEWPORTS[0]
     context = await browser.new_context(viewport={"width": width, "height": height})
     # Several pages load side by side on a runner with two cores: give each time.
     context.set_default_timeout(timeout_ms or TIMEOUT_MS)
-
-    async def only_local(route):
-        if route.request.url.startswith(base_url):
-            await route.continue_()
-        else:
-            problems.append(f"tried to reach the network: {route.request.url}")
-            await route.abort()
-
-    await context.route("**/*", only_local)
-    return await context.new_page()
+    return context
 
 
-async def _open(browser, base_url, relative, landing, report):
-    """A new page at the laptop's size (:func:`offline_page`), its problems reported against
-    this page; loaded up to the load event of the page it lands on (``landing``, see
-    :func:`_landing`)."""
-    _, width, height = VIEWPORTS[0]
-    page = await offline_page(browser, base_url, width, height, report.problems)
-    page.on("console", lambda msg: msg.type == "error" and report.problems.append(f"console error: {msg.text}"))
+def _page_error(message):
+    """Whether a console message is an error of the page's own: not Chromium's own request for
+    ``/favicon.ico``, which it makes of every site that names no icon (the book names none), once a
+    context's cache is kept, and which no page asked for."""
+    return message.type == "error" and not message.location.get("url", "").endswith("/favicon.ico")
+
+
+async def _open(context, base_url, relative, landing, report):
+    """A new page of ``context`` (:func:`_book_context`), its problems reported against this
+    page; loaded up to the load event of the page it lands on (``landing``, see :func:`_landing`)."""
+    page = await context.new_page()
+
+    def only_local(request):  # the book must work offline
+        if not request.url.startswith((base_url, "data:", "blob:")):
+            report.problems.append(f"tried to reach the network: {request.url}")
+
+    page.on("request", only_local)
+    page.on("console", lambda msg: _page_error(msg) and report.problems.append(f"console error: {msg.text}"))
     page.on("pageerror", lambda error: report.problems.append(f"page error: {error}"))
     page.on("requestfailed", lambda request: report.problems.append(f"request failed: {request.url}"))
     page.on("request", lambda request: _speech_engine(request.url, report))
@@ -584,9 +591,9 @@ async def _screenshot(page, screenshots, viewport, report):
         await page.screenshot(path=str(shot), full_page=True, type="jpeg", quality=SCREENSHOT_QUALITY)
 
 
-async def _check_page(browser, base_url, report, landing, screenshots):
+async def _check_page(context, base_url, report, landing, screenshots):
     """One page: everything at the laptop's width, then the display widths again at the phone's."""
-    page = await _open(browser, base_url, report.page, landing, report)
+    page = await _open(context, base_url, report.page, landing, report)
     formulas = await _typeset(page, report)
     await _check_reading(page, report, formulas)
     (laptop, *_), (phone, width, height) = VIEWPORTS
@@ -604,20 +611,29 @@ async def _check_page(browser, base_url, report, landing, screenshots):
     await _check_scroll_boxes(page, phone, report)
     await _check_accessibility(page, phone, report)
     await _screenshot(page, screenshots, phone, report)
-    await page.context.close()
+    await page.close()
 
 
 async def _check_pages(html_root, base_url, reports, screenshots):
     from playwright.async_api import async_playwright
 
     async with async_playwright() as playwright:
-        browser = await playwright.chromium.launch(executable_path=find_chromium(), args=CHROMIUM_ARGS)
-        open_pages = asyncio.Semaphore(PAGES_AT_ONCE)
+        browser = await playwright.chromium.launch(
+            executable_path=find_chromium(), args=[*CHROMIUM_ARGS, *OFFLINE_ARGS]
+        )
+        # One context for each page checked at once, each page in it after the one before: the
+        # theme's mode a check leaves (light) is all that a page hands on to the next.
+        contexts = asyncio.Queue()
+        for _ in range(PAGES_AT_ONCE):
+            contexts.put_nowait(await _book_context(browser))
 
         async def check(report):
             landing = _landing(report.page, (html_root / report.page).read_text(encoding="utf-8", errors="replace"))
-            async with open_pages:
-                await _check_page(browser, base_url, report, landing, screenshots)
+            context = await contexts.get()
+            try:
+                await _check_page(context, base_url, report, landing, screenshots)
+            finally:
+                contexts.put_nowait(context)
 
         await asyncio.gather(*(check(report) for report in reports))
         await browser.close()
