@@ -85,7 +85,25 @@ def random_states():
 
 
 @pytest.fixture(scope="session")
-def exercise_key(tmp_path_factory):
+def run_folder(tmp_path_factory):
+    """This test run's temporary folder, the same for all its pytest-xdist workers (a worker's own
+    is ``pytest-N/popen-gwK`` in it): what one worker makes there, the others find."""
+    base = tmp_path_factory.getbasetemp()
+    return base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base
+
+
+@pytest.fixture(scope="module")
+def fast_cache(run_folder):
+    """Numba's on-disk cache of ``dynlib.fast`` for this run, in :func:`run_folder`: each chain is
+    compiled once per run, by whichever worker asks first (the others wait on its lock and load
+    its machine code), never taken from an earlier run or the user's ``~/.cache/dynlib/fast``."""
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv("DYNLIB_FAST_CACHE", str(run_folder / "dynlib-fast"))
+        yield
+
+
+@pytest.fixture(scope="session")
+def exercise_key(run_folder):
     """A function: an exercise id of ``exercises/src/`` -> the path of its key, built once per
     test run for every fixture and pytest-xdist worker that asks (building one runs the solution
     in the sandbox once per combination of the spec's choices, as ``dynlib-grade build`` does:
@@ -95,10 +113,7 @@ def exercise_key(tmp_path_factory):
     from dynlib.grading.build import build_key, write_private
     from dynlib.grading.spec import load_spec_file
 
-    root = tmp_path_factory.getbasetemp()
-    if os.environ.get("PYTEST_XDIST_WORKER"):
-        root = root.parent  # the run's folder, which holds each worker's own
-    keys = root / "keys"
+    keys = run_folder / "keys"
     keys.mkdir(mode=0o700, exist_ok=True)
 
     def key(exercise):

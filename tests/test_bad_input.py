@@ -28,10 +28,12 @@ from importlib import import_module
 import numpy as np
 import pytest
 import sympy as sp
-from numba_cache import session_folder
 
 import dynlib
 from dynlib import codegen, description, fast, generated, lagrange, models, numeric_models, random_arms, robots
+
+# The FastChain probed here compiled once per run, by whichever worker asks first (conftest).
+pytestmark = pytest.mark.usefixtures("fast_cache")
 
 # Modules that are not physics, and why they are left to their own tests.
 NOT_PHYSICS = {
@@ -264,14 +266,6 @@ class _TwoSprings(generated.MatrixModel):
 
     def energy(self, q, qd):
         return 0.5 * (qd @ qd + np.array([2.0, 3.0]) @ q**2)
-
-
-@pytest.fixture(scope="module", autouse=True)
-def session_cache(tmp_path_factory):
-    """The FastChain probed here compiled once per run, by whichever worker asks first (numba_cache)."""
-    with pytest.MonkeyPatch.context() as patch:
-        patch.setenv("DYNLIB_FAST_CACHE", str(session_folder(tmp_path_factory)))
-        yield
 
 
 def _modules():

@@ -11,7 +11,6 @@ import sys
 
 import numpy as np
 import pytest
-from numba_cache import session_folder
 
 from dynlib import codegen, newton_euler, random_arms, robots, simulate
 from dynlib.codegen import CompiledChain
@@ -23,19 +22,13 @@ pytest.importorskip(
 
 from dynlib.fast import FastChain, fast_chain  # noqa: E402  (after the skip: needs Numba)
 
+# Every chain of this module compiled once per run, whichever worker asks first (conftest).
+pytestmark = pytest.mark.usefixtures("fast_cache")
 RELATIVE = 1e-12
 
 
 def _arms():
     return {"PUMA 560": robots.puma560(), "7 links": random_arms.random_arm(7, seed=4, prismatic=(6,))}
-
-
-@pytest.fixture(scope="module", autouse=True)
-def session_cache(tmp_path_factory):
-    """Every chain of this module compiled once per run, whichever worker asks first (numba_cache)."""
-    with pytest.MonkeyPatch.context() as patch:
-        patch.setenv("DYNLIB_FAST_CACHE", str(session_folder(tmp_path_factory)))
-        yield
 
 
 @pytest.fixture(scope="module")
