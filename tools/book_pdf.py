@@ -40,7 +40,7 @@ from pypdf.generic import ArrayObject, FloatObject, NameObject, NullObject, Text
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from browser_check import CHROMIUM_ARGS, WAIT_FOR_MATHJAX, find_chromium  # noqa: E402
-from offline_chromium import OFFLINE_ARGS  # noqa: E402
+from offline_chromium import OFFLINE_ARGS, report_outside_requests  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 PRINT_CSS = ROOT / "book" / "_static" / "print.css"
@@ -281,12 +281,7 @@ async def _print_edition(base_url, edition, pages, fragments):
         async def tab():
             page = await context.new_page()
             printing = Printed("", None)
-
-            def offline(request):
-                if not request.url.startswith((base_url, "data:")):
-                    printing.problems.append(f"tried to reach the network: {request.url}")
-
-            page.on("request", offline)
+            report_outside_requests(page, base_url, lambda problem: printing.problems.append(problem))
             page.on("pageerror", lambda error: printing.problems.append(f"page error: {error}"))
             await page.emulate_media(media="print")
             while waiting:

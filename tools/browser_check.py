@@ -36,7 +36,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from offline_chromium import OFFLINE_ARGS
+from offline_chromium import OFFLINE_ARGS, report_outside_requests
 
 CHROMIUM = "/usr/bin/chromium"
 # axe-core, pinned in package-lock.json and installed by `npm ci`, injected into each page from
@@ -529,12 +529,7 @@ async def _open(context, base_url, relative, landing, report):
     """A new page of ``context`` (:func:`_book_context`), its problems reported against this
     page; loaded up to the load event of the page it lands on (``landing``, see :func:`_landing`)."""
     page = await context.new_page()
-
-    def only_local(request):  # the book must work offline
-        if not request.url.startswith((base_url, "data:", "blob:")):
-            report.problems.append(f"tried to reach the network: {request.url}")
-
-    page.on("request", only_local)
+    report_outside_requests(page, base_url, report.problems.append)
     page.on("console", lambda msg: _page_error(msg) and report.problems.append(f"console error: {msg.text}"))
     page.on("pageerror", lambda error: report.problems.append(f"page error: {error}"))
     page.on("requestfailed", lambda request: report.problems.append(f"request failed: {request.url}"))

@@ -8,7 +8,7 @@ the proxy :data:`OFFLINE_ARGS` names, where nothing listens, and fails. Playwrig
 ``route("**/*", ...)`` refused them as well, but it intercepts every request of the page and turns
 Chromium's cache off, so each page fetched and compiled the same scripts (MathJax, JupyterLab's
 bundles) again: printing the book took twice the CPU. Whoever must report a request to another
-host watches ``page.on("request")`` (``tools/book_pdf.py``).
+host says so with :func:`report_outside_requests` (the browser check, ``tools/book_pdf.py``).
 
 >>> OFFLINE_ARGS
 ['--proxy-server=http://127.0.0.1:9']
@@ -16,3 +16,14 @@ host watches ``page.on("request")`` (``tools/book_pdf.py``).
 
 # Port 9 (discard) on the loopback address: nothing listens there, so the proxy refuses at once.
 OFFLINE_ARGS = ["--proxy-server=http://127.0.0.1:9"]
+
+
+def report_outside_requests(page, base_url: str, report) -> None:
+    """Call ``report(problem)`` for each request of ``page`` to anything but the local server at
+    ``base_url`` (or an inline ``data:`` or ``blob:`` URL): a page of the book must work offline."""
+
+    def seen(request):
+        if not request.url.startswith((base_url, "data:", "blob:")):
+            report(f"tried to reach the network: {request.url}")
+
+    page.on("request", seen)
